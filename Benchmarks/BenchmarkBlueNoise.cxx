@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
     const PreparedMesh prepared = prepareMesh(mesh, prep);
     for (int threads : threadCounts) {
       SdfOptions so;
+      so.tolerance = kBlueNoiseFieldTolerance;
       so.threads = threads;
       const double t0 = bench::now();
       const SignedDistanceField field(prepared.mesh, so);

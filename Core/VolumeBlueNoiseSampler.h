@@ -24,6 +24,11 @@
 
 namespace leaven {
 
+/// The SDF tolerance a blue-noise field needs: the field only culls (exact
+/// distances decide near the clearance), so a coarse field gives the same
+/// particles and builds about ten times faster than SdfOptions' default.
+constexpr double kBlueNoiseFieldTolerance = 1e-2;
+
 struct VolumeBlueNoiseOptions {
   double radius = 0.02;          ///< particle radius r (prepared frame); minimum distance 2r
   double density = 10.0;         ///< rho_V: candidates per cell (the paper recommends rho_V = trials)

@@ -30,6 +30,7 @@ vtkVolumeBlueNoiseSampler::vtkVolumeBlueNoiseSampler()
   this->MaximumParticles = static_cast<vtkIdType>(defaults.maximumParticles);
   this->NumberOfThreads = defaults.threads;
   this->OutputFrame = static_cast<int>(defaults.outputFrame);
+  this->SdfTolerance = leaven::kBlueNoiseFieldTolerance;
 }
 
 //------------------------------------------------------------------------------

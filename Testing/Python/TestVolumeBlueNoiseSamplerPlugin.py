@@ -145,10 +145,10 @@ for name in names:
 for name in ("Input", "Obstacles"):
     check(fresh_proxy.GetProperty(name).SMProperty.GetDocumentation() is not None, "%s needs a <Documentation>" % name)
 check(hasattr(fresh_vtk, "RemoveAllObstacles"), "the Obstacles clean command exists")
-# Core defaults reach the class (VolumeBlueNoiseOptions{} and SdfOptions{}).
+# Core defaults reach the class (VolumeBlueNoiseOptions{}, SdfOptions{} and kBlueNoiseFieldTolerance).
 core_defaults = {"Radius": 0.02, "Density": 10.0, "Trials": 10, "Seed": 0, "SurfaceClearance": 1.0, "Invert": 0,
                  "BoxPadding": 1.0, "Maximal": 1, "Relax": 0, "RelaxIterations": 30, "RestDensity": 1000.0,
-                 "SdfTolerance": 1e-3, "SdfMaximumDepth": 10, "SdfMaximumDegree": 6,
+                 "SdfTolerance": 1e-2, "SdfMaximumDepth": 10, "SdfMaximumDegree": 6,
                  "MaximumParticles": 250000000, "NumberOfThreads": 0, "OutputFrame": 0}
 for name, value in core_defaults.items():
     check(getattr(fresh_vtk, "Get" + name)() == value,
