@@ -153,6 +153,13 @@ struct NearSample {
 };
 constexpr int kMaximumNear = 128; // > the 116 cells of a conflict stencil
 
+/// What findGap() knows of a box's place in the domain.
+enum class Known {
+  Inside,  ///< entirely in the domain: no domain test below
+  Mixed,   ///< classified Mixed already: its children are not
+  Unknown  ///< classify before going on
+};
+
 /// Finds a point of \p box (a cell or part of one) that lies in the domain and
 /// that none of the \p count samples in \p near covers (closer than 2r). A
 /// box is covered when one sample is within 2r of its 8 corners (balls are
@@ -161,7 +168,7 @@ constexpr int kMaximumNear = 128; // > the 116 cells of a conflict stencil
 /// as covered (a hole inside would be a sliver between balls, deeper than 2r
 /// by a fraction of order (leaf / 2r)^2 only).
 bool findGap(const Box3& box, int depth, const NearSample* near, int count, double reach, const VolumeDomain& domain,
-             bool mixed, Vec3& gap) {
+             Known known, Vec3& gap) {
   const double r2 = reach * reach;
   const Vec3 centre = box.center();
   const double half = 0.5 * box.sizes().norm();
@@ -178,12 +185,13 @@ bool findGap(const Box3& box, int depth, const NearSample* near, int count, doub
       return false;
     relevant[kept++] = near[i];
   }
-  if (mixed) {
+  if (known == Known::Unknown) {
     const VolumeDomain::Region region = domain.classify(box);
     if (region == VolumeDomain::Region::Outside)
       return false;
-    mixed = region == VolumeDomain::Region::Mixed;
+    known = region == VolumeDomain::Region::Inside ? Known::Inside : Known::Mixed;
   }
+  const bool mixed = known == Known::Mixed;
   if (depth == 0) {
     std::array<Vec3, 9> points;
     points[0] = centre;
@@ -203,7 +211,7 @@ bool findGap(const Box3& box, int depth, const NearSample* near, int count, doub
   for (int k = 0; k < 8; ++k) {
     const Vec3 corner = box.corner(static_cast<Box3::CornerType>(k));
     if (findGap(Box3(centre.cwiseMin(corner), centre.cwiseMax(corner)), depth - 1, relevant.data(), kept, reach, domain,
-                mixed, gap))
+                mixed ? Known::Unknown : Known::Inside, gap))
       return true;
   }
   return false;
@@ -516,8 +524,19 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
               near[n++] = {q};
               return false;
             });
-            const bool mixed = !((states[c.brick].inside >> c.local) & 1u);
-            hasGap[i] = findGap(grid.cellBox(c), kDepth, near.data(), n, d, domain, mixed, gaps[i]);
+            // The setup classified this cell and, if Mixed, its octants: start from there.
+            const BrickState& s = states[c.brick];
+            const Box3 cellBox = grid.cellBox(c);
+            if ((s.inside >> c.local) & 1u) {
+              hasGap[i] = findGap(cellBox, kDepth, near.data(), n, d, domain, Known::Inside, gaps[i]);
+              continue;
+            }
+            for (int o = 0; o < 8 && !hasGap[i]; ++o) {
+              if ((s.octantOutside[c.local] >> o) & 1u)
+                continue;
+              const Known known = ((s.octantInside[c.local] >> o) & 1u) ? Known::Inside : Known::Mixed;
+              hasGap[i] = findGap(octantBox(cellBox, o), kDepth - 1, near.data(), n, d, domain, known, gaps[i]);
+            }
           }
         }, 256);
         std::array<std::vector<std::size_t>, PoissonGrid::kPhases> byPhase;
