@@ -1,6 +1,7 @@
 #pragma once
 /// \file MeshDistance.h
-/// Exact point-to-mesh distance on a CGAL AABB tree. The tree is built and its
+/// Exact point-to-mesh distance on a CGAL AABB tree (searched with Leaven's
+/// own traversal traits, see the .cxx). The tree is built and its
 /// distance-query acceleration prepared in the constructor, so every query is a
 /// const, thread-safe call. CGAL stays behind a pimpl: this header is light.
 

@@ -35,10 +35,12 @@ std::vector<HalfEdge> sortedHalfEdges(const TriangleMesh& mesh) {
 
 } // namespace
 
-SuspectTriangles findSuspectTriangles(const TriangleMesh& mesh) {
+SuspectTriangles findSuspectTriangles(const TriangleMesh& mesh, const MeshReport& report) {
   const std::size_t n = mesh.triangles.size();
   SuspectTriangles out;
   out.suspect.assign(n, 0);
+  for (std::int32_t t : report.selfIntersecting)
+    out.suspect[t] = 1;
 
   // Degenerate: repeated index or negligible area against the longest edge (as validateMesh).
   for (std::size_t t = 0; t < n; ++t) {

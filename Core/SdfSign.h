@@ -2,7 +2,8 @@
 /// \file SdfSign.h
 /// Internal to the signed distance field: the inside/outside helpers.
 ///  - Suspect triangles: on a boundary, non-manifold or inconsistently oriented
-///    edge, degenerate, or duplicated; near them no local sign test is trusted.
+///    edge, degenerate, duplicated, or self-intersecting; near them no local
+///    sign test is trusted.
 ///  - Angle-weighted pseudonormals (Baerentzen & Aanaes 2005): with p's closest
 ///    point c on a clean closed mesh, sign((p - c) . n) is the side of p, where
 ///    n is the pseudonormal of the feature (face, edge or vertex) c lies on.
@@ -21,8 +22,8 @@ struct SuspectTriangles {
   std::size_t count = 0;               ///< suspect triangles
 };
 
-/// O(T log T).
-SuspectTriangles findSuspectTriangles(const TriangleMesh& mesh);
+/// O(T log T); the self-intersecting triangles come from \p report (validateMesh(mesh)).
+SuspectTriangles findSuspectTriangles(const TriangleMesh& mesh, const MeshReport& report);
 
 class PseudoNormals {
 public:

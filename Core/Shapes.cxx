@@ -73,8 +73,9 @@ TriangleMesh box(const Vec3& min, const Vec3& max, int n) {
         for (int j = 0; j <= n; ++j) {
           Vec3 p;
           p[axis] = side ? max[axis] : min[axis];
-          p[u] = min[u] + (max[u] - min[u]) * i / n;
-          p[v] = min[v] + (max[v] - min[v]) * j / n;
+          // The far side exactly max (min + (max - min) may differ from it by a rounding, and then no weld).
+          p[u] = i == n ? max[u] : min[u] + (max[u] - min[u]) * i / n;
+          p[v] = j == n ? max[v] : min[v] + (max[v] - min[v]) * j / n;
           m.vertices.push_back(p);
         }
       for (int i = 0; i < n; ++i)

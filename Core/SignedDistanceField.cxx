@@ -5,7 +5,8 @@
 /// parallel batches, so an abort stops it within one batch):
 ///  1. Exact oracles: the CGAL AABB tree (MeshDistance) for the unsigned
 ///     distance; the sign from angle-weighted pseudonormals when validateMesh()
-///     says the mesh is clean and closed, otherwise from the fast generalized
+///     says the mesh is clean and closed (which includes free of
+///     self-intersections), otherwise from the fast generalized
 ///     winding number (SdfOptions::sign can force either).
 ///  2. Refinement by the error estimate. A grid of cubic root cells (isotropic
 ///     cells on long objects) is fitted at initialDegree. A leaf of degree p is
@@ -67,9 +68,10 @@
 /// queue order; reductions are serial. The field is the same for any thread count.
 ///
 /// Complexity: build O(L * (p^3 + 27) * Q) for L leaves and Q the cost of one
-/// exact query (O(log T) nodes for T triangles; about 5 us on 100k triangles
-/// with CGAL, which dominates), plus the degree ladder (about a quarter more);
-/// continuity O(iterations * faces * p^3); bounds O(L * p^6) without queries.
+/// exact query (O(log T) nodes for T triangles; about 2.5 us on 100k
+/// triangles, which dominates; the winding number, where used, adds about a
+/// tenth), plus the degree ladder (about a quarter more); continuity
+/// O(iterations * faces * p^3); bounds O(L * p^6) without queries.
 /// value() is O(depth + p^3) (about 150 ns).
 
 #include "SignedDistanceField.h"
@@ -108,10 +110,12 @@ constexpr double kParityGuard = 0.3;     // weight of the degree p - 1 norm in t
 constexpr double kRmsToMax = 3.0;        // typical maximum / RMS of a fitting error (measured; see the benchmark)
 constexpr int kChildDegreeDrop = 1;      // children of a split start this much below the parent's degree
 constexpr double kTrustMargin = 0.25;    // winding number distance from 1/2 to trust a side
+constexpr double kOnSurface = 1e-12;     // a sample this close (relative to the diagonal) is on the surface: no gradient
+                                         // (its direction would be the closest point's rounding)
 
 double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
-/// An exact sample: signed distance and its gradient (zero on the surface).
+/// An exact sample: signed distance and its gradient (zero on the surface, see kOnSurface).
 struct Sample {
   double value = 0.0;
   float gradient[3] = {0.f, 0.f, 0.f};
@@ -408,7 +412,7 @@ Builder::LatticePoint Builder::exactAt(const Vec3& x, const MeshDistance::Closes
     s = d_.pseudoInside(x, lp.closest) ? -1.0 : 1.0;
   }
   lp.sample.value = s * u;
-  if (u > 0.0)
+  if (u > kOnSurface * diagonal_)
     for (int k = 0; k < 3; ++k)
       lp.sample.gradient[k] = static_cast<float>(s * (x[k] - lp.closest.point[k]) / u);
   return lp;
@@ -548,7 +552,7 @@ Builder::Fit Builder::fit(const Leaf& leaf, int degree, Counters& counters) cons
         }
         Sample& smp = f.samples[q];
         smp.value = s * u;
-        if (u > 0.0)
+        if (u > kOnSurface * diagonal_)
           for (int k = 0; k < 3; ++k)
             smp.gradient[k] = static_cast<float>(s * (x[k] - cl.point[k]) / u);
         V[q] = smp.value;
@@ -977,7 +981,7 @@ SignedDistanceField::SignedDistanceField(const TriangleMesh& mesh, const SdfOpti
   d.hash = hashMesh(mesh);
   d.bounds = mesh.bounds();
   const MeshReport report = validateMesh(mesh);
-  const SuspectTriangles suspect = findSuspectTriangles(mesh);
+  const SuspectTriangles suspect = findSuspectTriangles(mesh, report);
   d.stats.suspectTriangles = suspect.count;
   switch (options.sign) {
   case SignChoice::Automatic:

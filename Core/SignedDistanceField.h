@@ -33,7 +33,7 @@ namespace leaven {
 
 /// Which inside/outside test the field uses (see SignMethod).
 enum class SignChoice {
-  Automatic,    ///< pseudonormals for clean closed meshes (validateMesh), winding number otherwise
+  Automatic,    ///< pseudonormals for clean closed meshes (validateMesh: no self-intersection either), winding number otherwise
   PseudoNormal, ///< force pseudonormals (only right on clean closed meshes)
   WindingNumber ///< force the generalized winding number
 };
@@ -85,7 +85,7 @@ struct SdfStats {
   std::array<int, 3> rootCells{};       ///< root cells per axis (the domain is rootCells * rootCellSize)
   double buildSeconds = 0.0;
   SignMethod sign = SignMethod::PseudoNormal;
-  std::size_t suspectTriangles = 0; ///< on boundary / non-manifold / inconsistent edges, degenerate or duplicate
+  std::size_t suspectTriangles = 0; ///< on boundary / non-manifold / inconsistent edges, degenerate, duplicate or self-intersecting
 
   std::size_t distanceQueries = 0;      ///< exact closest-point queries made by the build
   std::size_t windingQueries = 0;       ///< fast winding number evaluations made by the build

@@ -2,6 +2,12 @@
 
 #include "Errors.h"
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Surface_mesh.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -120,7 +126,46 @@ MeshReport validateMesh(const TriangleMesh& mesh) {
   }
   report.closed = !mesh.triangles.empty() && report.boundaryEdges == 0 && report.nonManifoldEdges == 0;
   report.consistentlyOriented = report.inconsistentEdges == 0;
+  if (report.isCleanClosed()) // so far: selfIntersecting is still empty
+    report.selfIntersecting = findSelfIntersections(mesh);
   return report;
+}
+
+std::vector<std::int32_t> findSelfIntersections(const TriangleMesh& mesh) {
+  namespace PMP = CGAL::Polygon_mesh_processing;
+  using Point = CGAL::Exact_predicates_inexact_constructions_kernel::Point_3;
+  using Mesh = CGAL::Surface_mesh<Point>;
+  // Face t is triangle t. add_face() refuses a non-manifold vertex: then the
+  // soup route, which splits such vertices (it is slower, hence not the default).
+  Mesh graph;
+  graph.reserve(mesh.vertices.size(), 3 * mesh.triangles.size() / 2, mesh.triangles.size());
+  for (const Vec3& v : mesh.vertices)
+    graph.add_vertex(Point(v.x(), v.y(), v.z()));
+  for (const auto& tri : mesh.triangles)
+    if (graph.add_face(Mesh::Vertex_index(tri[0]), Mesh::Vertex_index(tri[1]), Mesh::Vertex_index(tri[2])) ==
+        Mesh::null_face()) {
+      std::vector<Point> points(graph.points().begin(), graph.points().end());
+      std::vector<std::array<std::size_t, 3>> polygons;
+      polygons.reserve(mesh.triangles.size());
+      for (const auto& t : mesh.triangles)
+        polygons.push_back({std::size_t(t[0]), std::size_t(t[1]), std::size_t(t[2])});
+      PMP::orient_polygon_soup(points, polygons);
+      graph.clear();
+      PMP::polygon_soup_to_polygon_mesh(points, polygons, graph);
+      break;
+    }
+  // Sequential: measured faster than CGAL's parallel version, whose shuffle loses locality.
+  std::vector<std::pair<Mesh::Face_index, Mesh::Face_index>> pairs;
+  PMP::self_intersections(faces(graph), graph, std::back_inserter(pairs));
+  std::vector<std::int32_t> out;
+  out.reserve(2 * pairs.size());
+  for (const auto& [f, g] : pairs) {
+    out.push_back(static_cast<std::int32_t>(f.idx()));
+    out.push_back(static_cast<std::int32_t>(g.idx()));
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
 }
 
 std::string MeshReport::summary() const {
@@ -136,6 +181,8 @@ std::string MeshReport::summary() const {
     out << ", " << duplicateTriangles << " duplicate triangles";
   if (!consistentlyOriented)
     out << ", " << inconsistentEdges << " inconsistently oriented edges";
+  if (!selfIntersecting.empty())
+    out << ", " << selfIntersecting.size() << " self-intersecting triangles";
   if (woundInward())
     out << ", wound inward (normals point inside)";
   return out.str();

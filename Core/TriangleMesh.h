@@ -44,14 +44,18 @@ struct MeshReport {
   std::size_t boundaryEdges = 0;       ///< used by one triangle
   std::size_t nonManifoldEdges = 0;    ///< used by three or more triangles
   std::size_t inconsistentEdges = 0;   ///< two triangles traverse it in the same direction
+  /// Triangles that cross another one (findSelfIntersections()), in increasing
+  /// order; searched only when the mesh is otherwise clean and closed.
+  std::vector<std::int32_t> selfIntersecting;
   bool closed = false;                 ///< every edge used by exactly two triangles
   bool consistentlyOriented = false;   ///< no inconsistent edge
   double signedVolume = 0.0;           ///< sum of signed tetrahedron volumes (meaningful when closed)
   double area = 0.0;
 
-  /// Closed, manifold, consistently oriented and free of degenerate/duplicate triangles.
+  /// Closed, manifold, consistently oriented, free of degenerate/duplicate triangles and not self-intersecting.
   bool isCleanClosed() const {
-    return closed && consistentlyOriented && degenerateTriangles == 0 && duplicateTriangles == 0;
+    return closed && consistentlyOriented && degenerateTriangles == 0 && duplicateTriangles == 0 &&
+           selfIntersecting.empty();
   }
   /// A clean closed mesh whose normals point inward.
   bool woundInward() const { return isCleanClosed() && signedVolume < 0.0; }
@@ -59,7 +63,17 @@ struct MeshReport {
   std::string summary() const;
 };
 
-/// O(T log T) in the number of triangles.
+/// O(T log T) in the number of triangles, plus findSelfIntersections() on a
+/// mesh that is otherwise clean and closed.
 MeshReport validateMesh(const TriangleMesh& mesh);
+
+/// The triangles, in increasing order, that intersect another triangle other
+/// than in their shared vertices and edges (CGAL Polygon Mesh Processing, exact
+/// predicates). The triangles around a non-manifold vertex are split into fans
+/// first, so fans that touch at that vertex count too. Needs every edge to be
+/// used by exactly two triangles, consistently. CGAL's box intersection:
+/// O(T log^3 T + K) at worst for K intersecting pairs, about O(T log T) in
+/// practice (0.2 s on 100k triangles).
+std::vector<std::int32_t> findSelfIntersections(const TriangleMesh& mesh);
 
 } // namespace leaven

@@ -4,12 +4,15 @@
 #include "MeshDistance.h"
 #include "MeshPreparation.h"
 #include "Parallel.h"
+#include "RadixSort.h"
 #include "RandomStream.h"
 #include "Shapes.h"
+#include "TestUtilities.h"
 #include "TriangleMesh.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 
@@ -76,6 +79,42 @@ TEST(MeshReport, FindsDefects) {
   EXPECT_EQ(validateMesh(degenerate).degenerateTriangles, 1u);
 }
 
+TEST(MeshReport, FindsSelfIntersections) {
+  const TriangleMesh a = shapes::box({-1, -0.5, -0.5}, {0.3, 0.5, 0.5}, 2);
+  EXPECT_TRUE(validateMesh(leaven::testing::joined(a, shapes::box({2, 0, 0}, {3, 1, 1}))).isCleanClosed());
+
+  // Two interpenetrating boxes: closed and consistent, but not clean.
+  const TriangleMesh both = leaven::testing::joined(a, shapes::box({-0.3, -0.35, -0.4}, {1, 0.45, 0.6}, 2));
+  MeshReport r = validateMesh(both);
+  EXPECT_TRUE(r.closed && r.consistentlyOriented);
+  EXPECT_FALSE(r.selfIntersecting.empty());
+  EXPECT_FALSE(r.isCleanClosed());
+  EXPECT_NE(r.summary().find("self-intersecting"), std::string::npos) << r.summary();
+  for (std::int32_t t : r.selfIntersecting) {
+    // Only faces on planes that cross the other box: a's x = 0.3 and z = 0.5, the other's x = -0.3, y = -0.35,
+    // y = 0.45 and z = -0.4.
+    const Vec3 c = (both.corner(t, 0) + both.corner(t, 1) + both.corner(t, 2)) / 3.0;
+    const bool first = t < static_cast<std::int32_t>(a.triangles.size());
+    auto on = [&](int axis, double x) { return std::abs(c[axis] - x) < 1e-12; };
+    EXPECT_TRUE(first ? on(0, 0.3) || on(2, 0.5) : on(0, -0.3) || on(1, -0.35) || on(1, 0.45) || on(2, -0.4))
+        << c.transpose();
+  }
+
+  // Two boxes sharing one corner vertex (a non-manifold vertex, no face graph):
+  // the faces that touch at it count.
+  const TriangleMesh low = shapes::box({-1, -1, -1}, {0, 0, 0}), high = shapes::box({0, 0, 0}, {1, 1, 1});
+  TriangleMesh pinched = leaven::testing::joined(low, high);
+  auto origin = [](const TriangleMesh& m) {
+    return static_cast<std::int32_t>(std::find(m.vertices.begin(), m.vertices.end(), Vec3::Zero()) - m.vertices.begin());
+  };
+  const std::int32_t shared = origin(low), replaced = static_cast<std::int32_t>(low.vertices.size()) + origin(high);
+  for (auto& t : pinched.triangles)
+    std::replace(t.begin(), t.end(), replaced, shared);
+  r = validateMesh(pinched);
+  EXPECT_TRUE(r.closed && r.consistentlyOriented);
+  EXPECT_FALSE(r.selfIntersecting.empty());
+}
+
 TEST(MeshPreparation, NormalisesAndScales) {
   const TriangleMesh m = shapes::box({10, 20, 30}, {14, 22, 31});
   PreparationOptions o;
@@ -131,6 +170,28 @@ TEST(MeshDistance, ExactOnABoxAndThreadSafe) {
   EXPECT_THROW(MeshDistance(TriangleMesh{}), InvalidInput);
 }
 
+TEST(MeshDistance, ClosestAgreesWithCgalAndAnyWithinSeesWholeParts) {
+  // A torus (many ties on its symmetry planes) and a small sphere apart from it.
+  const TriangleMesh mesh = leaven::testing::joined(shapes::torus(), shapes::sphere(0.05, 2, Vec3(0, 0.8, 0)));
+  const MeshDistance dist(mesh);
+  RandomStream rng(8, 0);
+  MeshDistance::Closest previous = dist.closest(Vec3::Zero());
+  for (int i = 0; i < 5000; ++i) {
+    const Vec3 p(rng.uniform(-1.5, 1.5), rng.uniform(-1, 1), rng.uniform(-1.5, 1.5));
+    const double d = dist.distance(p); // CGAL's own search
+    for (const auto& c : {dist.closest(p), dist.closest(p, previous)}) {
+      EXPECT_NEAR(std::sqrt(c.squaredDistance), d, 1e-14) << p.transpose();
+      EXPECT_NEAR((c.point - p).squaredNorm(), c.squaredDistance, 1e-14);
+      previous = c;
+    }
+    EXPECT_EQ(dist.anyWithin(p, 1.01 * d), true);
+    EXPECT_EQ(dist.anyWithin(p, 0.99 * d), false);
+  }
+  // The whole sphere lies inside a ball around its centre that reaches no other triangle.
+  EXPECT_TRUE(dist.anyWithin(Vec3(0, 0.8, 0), 0.2));
+  EXPECT_FALSE(dist.anyWithin(Vec3(0, 0.8, 0), 0.04));
+}
+
 TEST(RandomStream, CounterBasedAndUniform) {
   RandomStream a(42, 7), b(42, 7), c(42, 8), d(43, 7);
   const auto x = a.bits();
@@ -180,4 +241,19 @@ TEST(Parallel, ThreadCountsAndCoverage) {
   const Progress stop([&](double) { return ++reports < 3; });
   EXPECT_THROW(parallelForWithProgress(100, [](std::size_t, std::size_t) {}, stop), Aborted);
   EXPECT_EQ(reports, 3);
+}
+
+TEST(RadixSort, StableLikeStdStableSortForNarrowAndWideKeys) {
+  RandomStream rng(3, 4);
+  for (const std::uint64_t range : {std::uint64_t{1}, std::uint64_t{1000}, std::uint64_t{1} << 32, ~std::uint64_t{0}}) {
+    std::vector<std::uint64_t> keys(20000);
+    for (std::uint64_t& k : keys)
+      k = range == ~std::uint64_t{0} ? rng.bits() : rng.below(range);
+    std::vector<std::uint32_t> expected(keys.size());
+    for (std::size_t i = 0; i < keys.size(); ++i)
+      expected[i] = static_cast<std::uint32_t>(i);
+    std::stable_sort(expected.begin(), expected.end(), [&](std::uint32_t a, std::uint32_t b) { return keys[a] < keys[b]; });
+    EXPECT_EQ(radixSortedOrder(keys), expected) << "keys below " << range;
+  }
+  EXPECT_TRUE(radixSortedOrder({}).empty());
 }

@@ -328,6 +328,33 @@ TEST(SignedDistanceField, OpenMeshGetsTheWindingNumberSign) {
   EXPECT_FALSE(f.exactInside(Vec3(0, 0, 1.1)));  // above it
 }
 
+TEST(SignedDistanceField, SelfIntersectingMeshGetsTheWindingNumberSign) {
+  // Two interpenetrating boxes in one closed, consistently oriented mesh: inside is their union.
+  const Vec3 aLo(-1, -0.5, -0.5), aHi(0.3, 0.5, 0.5), bLo(-0.3, -0.35, -0.4), bHi(1, 0.45, 0.6);
+  const TriangleMesh both = leaven::testing::joined(shapes::box(aLo, aHi, 2), shapes::box(bLo, bHi, 2));
+  const SignedDistanceField f(both, withTolerance(2e-3));
+  EXPECT_EQ(f.stats().sign, SignMethod::WindingNumber);
+  EXPECT_EQ(f.stats().suspectTriangles, validateMesh(both).selfIntersecting.size());
+  EXPECT_GT(f.stats().suspectTriangles, 0u);
+  // (-0.15, 0, 0.54) is inside only b, nearest to a's top face (its pseudonormal says outside).
+  for (const Vec3& p : {Vec3(0, 0, 0), Vec3(0.2, 0.4, 0.45), Vec3(-0.7, 0, 0), Vec3(-0.15, 0, 0.54), Vec3(0.7, 0, 0),
+                        Vec3(0.5, 0.1, 0.55), Vec3(0, 0.8, 0), Vec3(0.6, 0.48, 0), Vec3(-0.5, 0, 0.56), Vec3(1.1, 0, 0)}) {
+    const bool inside = boxDistance(p, aLo, aHi) < 0.0 || boxDistance(p, bLo, bHi) < 0.0;
+    EXPECT_EQ(f.exactInside(p), inside) << p.transpose();
+    EXPECT_EQ(f.value(p) < 0.0, inside) << p.transpose();
+  }
+  // Random points away from every face: the field's sign is the union's.
+  std::size_t checked = 0;
+  for (const Vec3& p : randomPoints(f.domain(), 4000, 21)) {
+    const double a = boxDistance(p, aLo, aHi), b = boxDistance(p, bLo, bHi);
+    if (std::abs(f.exactSignedDistance(p)) < 0.01)
+      continue;
+    ++checked;
+    EXPECT_EQ(f.value(p) < 0.0, a < 0.0 || b < 0.0) << p.transpose();
+  }
+  EXPECT_GT(checked, 3000u);
+}
+
 TEST(SignedDistanceField, InwardWoundMeshIsStillNegativeInside) {
   TriangleMesh flipped = shapes::sphere(1.0, 3);
   for (auto& t : flipped.triangles)
