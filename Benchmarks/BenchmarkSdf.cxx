@@ -1,10 +1,13 @@
 // Benchmark of the hp-adaptive signed distance field (not a test): accuracy,
 // build time, memory and query throughput on the shared closed meshes, beside
-// a uniform cubic-Lagrange grid of the same memory and exact AABB queries; then
-// the robustness of the sign on the open and the non-manifold meshes.
+// a uniform cubic-Lagrange grid of the same memory and exact AABB queries, and
+// the smallest such grids that match the field's near-surface RMS and maximum
+// errors (--no-match skips that search); then the robustness of the sign on
+// the open and the non-manifold meshes.
 //
 //   leaven-benchmark-sdf [--meshes DIR] [--points N] [--tolerance T]
-//                        [--sign-points M] [--bound-refinement K] [--only NAME] [--sign-only]
+//                        [--sign-points M] [--bound-refinement K] [--far-field-slope S]
+//                        [--only NAME] [--sign-only] [--no-match]
 //
 // Meshes are normalised (longest bounding-box side 1). Errors are relative to
 // the bounding-box diagonal D. "box" points are uniform in the padded box (the
@@ -21,11 +24,13 @@
 #include "WindingNumber.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <map>
 #include <string>
 #include <sys/stat.h>
 #include <vector>
@@ -90,10 +95,12 @@ template <class F> double throughput(int threads, std::size_t n, const F& f) {
 }
 
 /// A uniform grid of exact signed distances, tricubic Lagrange interpolation
-/// (4 x 4 x 4 nodes around the point), over the same domain as the SDF.
+/// (4 x 4 x 4 nodes around the point), over the same domain as the SDF, with
+/// at most \p nodeBudget nodes. Given \p only, just the nodes that interpolation
+/// at those points reads are computed (the grid is the same there).
 class CubicGrid {
 public:
-  CubicGrid(const SignedDistanceField& f, std::size_t nodeBudget) {
+  CubicGrid(const SignedDistanceField& f, std::size_t nodeBudget, const std::vector<Vec3>* only = nullptr) {
     const Box3& box = f.domain();
     spacing_ = std::cbrt(box.volume() / static_cast<double>(nodeBudget));
     for (;;) {
@@ -105,9 +112,21 @@ public:
     }
     origin_ = box.center() - 0.5 * spacing_ * Vec3(count_[0] - 1, count_[1] - 1, count_[2] - 1);
     values_.resize(static_cast<std::size_t>(count_[0]) * count_[1] * count_[2]);
+    std::vector<std::uint8_t> needed(only ? values_.size() : 0);
+    if (only)
+      for (const Vec3& p : *only) {
+        int base[3];
+        stencil(p, base, nullptr);
+        for (int a = 0; a < 4; ++a)
+          for (int b = 0; b < 4; ++b)
+            for (int c = 0; c < 4; ++c)
+              needed[index(base[0] + a, base[1] + b, base[2] + c)] = 1;
+      }
     const double t0 = now();
     parallelFor(0, values_.size(), [&](std::size_t b, std::size_t e) {
       for (std::size_t i = b; i < e; ++i) {
+        if (only && !needed[i])
+          continue;
         const std::size_t k = i % count_[2], j = (i / count_[2]) % count_[1], l = i / (std::size_t(count_[1]) * count_[2]);
         values_[i] = f.exactSignedDistance(origin_ + spacing_ * Vec3(double(l), double(j), double(k)));
       }
@@ -118,30 +137,39 @@ public:
   double operator()(const Vec3& p) const {
     int base[3];
     double w[3][4];
-    for (int a = 0; a < 3; ++a) {
-      const double x = (p[a] - origin_[a]) / spacing_;
-      const int i = std::clamp(static_cast<int>(std::floor(x)), 1, count_[a] - 3);
-      const double t = x - i;
-      base[a] = i - 1;
-      w[a][0] = -t * (t - 1) * (t - 2) / 6.0;
-      w[a][1] = (t + 1) * (t - 1) * (t - 2) / 2.0;
-      w[a][2] = -(t + 1) * t * (t - 2) / 2.0;
-      w[a][3] = (t + 1) * t * (t - 1) / 6.0;
-    }
+    stencil(p, base, w);
     double v = 0.0;
     for (int a = 0; a < 4; ++a)
       for (int b = 0; b < 4; ++b) {
-        const double* row = &values_[((std::size_t(base[0] + a) * count_[1]) + base[1] + b) * count_[2] + base[2]];
+        const double* row = &values_[index(base[0] + a, base[1] + b, base[2])];
         v += w[0][a] * w[1][b] * (w[2][0] * row[0] + w[2][1] * row[1] + w[2][2] * row[2] + w[2][3] * row[3]);
       }
     return v;
   }
 
+  std::size_t nodes() const { return values_.size(); }
   std::size_t bytes() const { return values_.size() * sizeof(double); }
   int count(int a) const { return count_[a]; }
   double buildSeconds = 0.0;
 
 private:
+  std::size_t index(int l, int j, int k) const { return (std::size_t(l) * count_[1] + j) * count_[2] + k; }
+  /// The first of the 4 x 4 x 4 nodes around \p p and, unless null, their weights per axis.
+  void stencil(const Vec3& p, int base[3], double (*w)[4]) const {
+    for (int a = 0; a < 3; ++a) {
+      const double x = (p[a] - origin_[a]) / spacing_;
+      const int i = std::clamp(static_cast<int>(std::floor(x)), 1, count_[a] - 3);
+      base[a] = i - 1;
+      if (!w)
+        continue;
+      const double t = x - i;
+      w[a][0] = -t * (t - 1) * (t - 2) / 6.0;
+      w[a][1] = (t + 1) * (t - 1) * (t - 2) / 2.0;
+      w[a][2] = -(t + 1) * t * (t - 2) / 2.0;
+      w[a][3] = (t + 1) * t * (t - 1) / 6.0;
+    }
+  }
+
   Vec3 origin_;
   double spacing_ = 0.0;
   int count_[3] = {0, 0, 0};
@@ -164,14 +192,69 @@ Errors errorsOf(const std::vector<double>& approx, const std::vector<double>& ex
   return e;
 }
 
+/// The smallest uniform grid whose near-surface error (RMS, or separately max)
+/// meets the adaptive field's: bracketing by factors of 2 from \p start nodes,
+/// then geometric bisection on the node budget to within 5% (assumes the error
+/// falls as the grid is refined, as it does but for noise). Grids evaluate only
+/// the nodes the points read; each budget is built once for both criteria.
+struct Matched {
+  std::size_t nodes = 0; // 0: not reached within the cap
+  Errors errors;
+};
+std::array<Matched, 2> matchedGrids(const SignedDistanceField& f, const std::vector<Vec3>& points,
+                                    const std::vector<double>& exact, double D, const Errors& target,
+                                    std::size_t start) {
+  constexpr std::size_t cap = std::size_t(1) << 24; // 128 MiB of nodes
+  std::map<std::size_t, std::pair<std::size_t, Errors>> cache; // budget -> (nodes, errors)
+  auto at = [&](std::size_t budget) -> const std::pair<std::size_t, Errors>& {
+    auto it = cache.find(budget);
+    if (it != cache.end())
+      return it->second;
+    const CubicGrid grid(f, budget, &points);
+    std::vector<double> values(points.size());
+    withThreads(0, [&] {
+      parallelFor(0, points.size(), [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i)
+          values[i] = grid(points[i]);
+      }, 1024);
+    });
+    return cache.emplace(budget, std::make_pair(grid.nodes(), errorsOf(values, exact, D))).first->second;
+  };
+  std::array<Matched, 2> out;
+  for (int criterion = 0; criterion < 2; ++criterion) {
+    auto meets = [&](std::size_t budget) {
+      const Errors& e = at(budget).second;
+      return criterion == 0 ? e.rms <= target.rms : e.max <= target.max;
+    };
+    std::size_t lo = start, hi = start;
+    if (meets(start)) {
+      while (lo > 64 && meets(lo))
+        hi = lo, lo /= 2;
+    } else {
+      while (hi < cap && !meets(hi))
+        lo = hi, hi = std::min(cap, 2 * hi);
+      if (!meets(hi))
+        continue;
+    }
+    while (hi > lo * 1.05 && hi > lo + 1) {
+      const auto mid = static_cast<std::size_t>(std::sqrt(double(lo) * double(hi)));
+      (meets(mid) ? hi : lo) = mid;
+    }
+    out[criterion] = {at(hi).first, at(hi).second};
+  }
+  return out;
+}
+
 struct Options {
   std::string meshes = LEAVEN_SHARED_MESHES;
   std::size_t points = 1000000;
   std::size_t signPoints = 2000;
   double tolerance = 1e-3;
   double boundRefinement = 0.0;
+  double farFieldSlope = SdfOptions().farFieldSlope;
   std::string only;
   bool signOnly = false;
+  bool match = true;
 };
 
 void accuracyTable(const Options& opt) {
@@ -198,6 +281,7 @@ void accuracyTable(const Options& opt) {
     SdfOptions so;
     so.tolerance = opt.tolerance;
     so.boundRefinement = opt.boundRefinement;
+    so.farFieldSlope = opt.farFieldSlope;
     const double t0 = now();
     const SignedDistanceField f(mesh, so);
     const double build = now() - t0;
@@ -266,6 +350,20 @@ void accuracyTable(const Options& opt) {
     std::printf("%-18s %7s | %6s %3dx%3dx%3d %5s %7.2f | %9.2e %9.2e | %9.2e %9.2e | %5.1fs %7s %5s | %5.1f/%5.1f\n", "",
                 "", "grid", grid.count(0), grid.count(1), grid.count(2), "", grid.bytes() / 1048576.0, gBox.max,
                 gBox.rms, gNear.max, gNear.rms, grid.buildSeconds, "", "", g1 / 1e6, g2 / 1e6);
+    if (opt.match) {
+      const double t1 = now();
+      const auto matched = matchedGrids(f, sets[1], exact[1], D, hpNear, grid.nodes());
+      std::printf("%-18s %7s |   matched near error, grid nodes / hp coefficients:", "", "");
+      for (int c = 0; c < 2; ++c) {
+        if (matched[c].nodes == 0)
+          std::printf(" %s: > %zu nodes (not reached);", c == 0 ? "rms" : "max", std::size_t(1) << 24);
+        else
+          std::printf(" %s %.2e: %zu nodes, ratio %.1f;", c == 0 ? "rms" : "max",
+                      c == 0 ? matched[c].errors.rms : matched[c].errors.max, matched[c].nodes,
+                      matched[c].nodes / double(st.coefficients));
+      }
+      std::printf(" (%.0fs)\n", now() - t1);
+    }
     std::fflush(stdout);
   }
 }
@@ -356,14 +454,19 @@ int main(int argc, char** argv) {
       opt.tolerance = std::stod(next());
     else if (a == "--bound-refinement")
       opt.boundRefinement = std::stod(next());
+    else if (a == "--far-field-slope")
+      opt.farFieldSlope = std::stod(next());
     else if (a == "--only")
       opt.only = next();
     else if (a == "--sign-only")
       opt.signOnly = true;
+    else if (a == "--no-match")
+      opt.match = false;
     else {
       std::fprintf(stderr,
                    "usage: %s [--meshes DIR] [--points N] [--tolerance T] [--sign-points M] [--bound-refinement K] "
-                   "[--only NAME] [--sign-only]\n",
+                   "[--far-field-slope S] "
+                   "[--only NAME] [--sign-only] [--no-match]\n",
                    argv[0]);
       return a == "--help" || a == "-h" ? 0 : 2;
     }
