@@ -38,6 +38,7 @@ struct BrickState {
   std::uint64_t key;
   std::uint32_t inside;  ///< bit l: cell l entirely in the domain (no per-candidate test)
   std::uint32_t outside; ///< bit l: cell l entirely outside (never sampled)
+  std::uint32_t blocked = 0; ///< bit l: a particle covers all of cell l, so its later candidates would fail
   /// For the other (Mixed) cells: bit o of octantInside[l] / octantOutside[l]
   /// says octant o of cell l (octantOf()) is entirely in / out of the domain,
   /// so only candidates in Mixed octants need a point query.
@@ -139,10 +140,10 @@ struct CellCandidates {
     RandomStream rng(seed, streamOf(key, local));
     return static_cast<int>(std::floor(density + rng.uniform()));
   }
-  Vec3 draw(std::uint64_t key, int local, int t) const {
+  /// \pre \p cell = grid.cellBox(key, local)
+  Vec3 draw(std::uint64_t key, int local, const Box3& cell, int t) const {
     RandomStream rng(seed, streamOf(key, local));
     rng.discard(1 + 3 * static_cast<std::uint64_t>(t));
-    const Box3 cell = grid.cellBox(key, local);
     const Vec3 u(rng.uniform(), rng.uniform(), rng.uniform());
     return cell.min() + cell.sizes().cwiseProduct(u);
   }
@@ -456,7 +457,7 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
   withThreads(options.threads, [&] {
     const auto t0 = Clock::now();
     PoissonGrid grid(domain.samplingBox(), d);
-    const std::vector<BrickState> states = classifyBricks(grid, domain);
+    std::vector<BrickState> states = classifyBricks(grid, domain);
     std::vector<std::uint64_t> keys(states.size());
     for (std::size_t b = 0; b < states.size(); ++b) {
       keys[b] = states[b].key;
@@ -471,26 +472,38 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
     const auto t1 = Clock::now();
     const double d2 = d * d;
     const Progress trialProgress = progress.sub(0.05, options.maximal ? 0.5 : 0.9);
+    // A particle closer than r to a cell's centre is closer than 2r to all of
+    // the cell (half diagonal r): when it rejects a candidate, the cell is
+    // blocked and skips its later trials (it would reject them all). The
+    // relative 1e-9 keeps that strict under rounding.
+    const double blockedWithin2 = r * r * (1.0 - 1e-9);
     for (int t = 0; t < options.trials; ++t) {
       for (int local = 0; local < PoissonGrid::kPhases; ++local)
         parallelFor(0, states.size(), [&](std::size_t b0, std::size_t b1) {
           for (std::size_t b = b0; b < b1; ++b) {
-            const BrickState& s = states[b];
+            BrickState& s = states[b]; // only this thread touches brick b in this phase
             const PoissonGrid::Cell cell{static_cast<std::int32_t>(b), local};
-            if (((s.outside >> local) & 1u) || grid.occupied(cell) || t >= candidates.count(s.key, local))
+            if ((((s.outside | s.blocked) >> local) & 1u) || grid.occupied(cell) ||
+                t >= candidates.count(s.key, local))
               continue;
-            const Vec3 p = candidates.draw(s.key, local, t);
+            const Box3 cellBox = grid.cellBox(s.key, local);
+            const Vec3 p = candidates.draw(s.key, local, cellBox, t);
             if (!((s.inside >> local) & 1u)) {
-              const int o = octantOf(p, grid.cellBox(s.key, local).center());
+              const int o = octantOf(p, cellBox.center());
               if ((s.octantOutside[local] >> o) & 1u)
                 continue;
               if (!((s.octantInside[local] >> o) & 1u) && !domain.contains(p))
                 continue;
             }
-            const bool conflict =
-                grid.anyNeighbour(cell, [&](const Vec3& q, std::int32_t) { return (p - q).squaredNorm() < d2; });
+            const Vec3* blocker = nullptr;
+            const bool conflict = grid.anyNeighbour(cell, [&](const Vec3& q, std::int32_t) {
+              blocker = &q;
+              return (p - q).squaredNorm() < d2;
+            });
             if (!conflict)
               grid.place(cell, p, 0);
+            else if ((*blocker - cellBox.center()).squaredNorm() < blockedWithin2)
+              s.blocked |= 1u << local;
           }
         }, 256);
       trialProgress.report(static_cast<double>(t + 1) / options.trials);
