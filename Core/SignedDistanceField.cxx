@@ -270,7 +270,7 @@ struct FieldData {
   bool pseudoInside(const Vec3& p, const MeshDistance::Closest& c) const {
     return orientation * (p - c.point).dot(pseudo->at(distance->mesh(), c.triangle, c.point)) < 0.0;
   }
-  bool windingInside(const Vec3& p) const { return orientation * (*winding)(p) >= 0.5; }
+  bool windingInside(const Vec3& p) const { return winding->atLeastHalf(p, orientation); }
   bool inside(const Vec3& p, const MeshDistance::Closest& c) const {
     return stats.sign == SignMethod::PseudoNormal ? pseudoInside(p, c) : windingInside(p);
   }

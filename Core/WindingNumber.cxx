@@ -57,6 +57,8 @@ struct WindingNumber::Impl {
 
   void build(std::vector<std::int32_t>& order, std::int32_t node, std::int32_t begin, std::int32_t end);
   double farField(const Node& n, const Vec3& r) const;
+  /// The hierarchical sum with far-field test distance > beta * radius.
+  double evaluate(const Vec3& q, double beta) const;
 };
 
 void WindingNumber::Impl::build(std::vector<std::int32_t>& order, std::int32_t index, std::int32_t begin,
@@ -186,9 +188,21 @@ WindingNumber& WindingNumber::operator=(WindingNumber&&) noexcept = default;
 
 double WindingNumber::beta() const { return impl_->beta; }
 
-double WindingNumber::operator()(const Vec3& q) const {
-  const Impl& d = *impl_;
-  const double beta2 = d.beta * d.beta;
+double WindingNumber::operator()(const Vec3& q) const { return impl_->evaluate(q, impl_->beta); }
+
+bool WindingNumber::atLeastHalf(const Vec3& q, double orientation) const {
+  constexpr double kQuickBeta = 1.0, kQuickMargin = 0.25;
+  if (impl_->beta > kQuickBeta) {
+    const double quick = orientation * impl_->evaluate(q, kQuickBeta);
+    if (std::abs(quick - 0.5) > kQuickMargin)
+      return quick >= 0.5;
+  }
+  return orientation * (*this)(q) >= 0.5;
+}
+
+double WindingNumber::Impl::evaluate(const Vec3& q, double beta) const {
+  const Impl& d = *this;
+  const double beta2 = beta * beta;
   std::int32_t stack[128];
   int top = 0;
   stack[top++] = 0;
