@@ -1073,6 +1073,10 @@ bool SignedDistanceField::exactInside(const Vec3& p) const {
   return d.pseudoInside(p, d.distance->closest(p));
 }
 
+bool SignedDistanceField::exactInside(const Vec3& p, const MeshDistance::Closest& c) const {
+  return p.allFinite() && impl_->inside(p, c);
+}
+
 const Box3& SignedDistanceField::domain() const { return impl_->domain; }
 const Box3& SignedDistanceField::meshBounds() const { return impl_->bounds; }
 const SdfStats& SignedDistanceField::stats() const { return impl_->stats; }

@@ -124,6 +124,8 @@ public:
 
   double exactSignedDistance(const Vec3& p) const;
   bool exactInside(const Vec3& p) const;
+  /// exactInside() when p's closest point \p c (exact().closest(p)) is known.
+  bool exactInside(const Vec3& p, const MeshDistance::Closest& c) const;
 
   const Box3& domain() const;       ///< padded box the octree covers
   const Box3& meshBounds() const;   ///< the mesh's own bounding box

@@ -86,7 +86,8 @@ std::vector<BrickState> classifyBricks(const PoissonGrid& grid, const VolumeDoma
       const std::int64_t I = static_cast<std::int64_t>(b) % nb[0], J = (static_cast<std::int64_t>(b) / nb[0]) % nb[1],
                          K = static_cast<std::int64_t>(b) / (nb[0] * nb[1]);
       const std::int64_t bi0 = blo[0] + I * kBlock, bj0 = blo[1] + J * kBlock, bk0 = blo[2] + K * kBlock;
-      const VolumeDomain::Region blockRegion = domain.classify(brickBox(bi0, bj0, bk0, kBlock));
+      VolumeDomain::SideMemo memo; // the boxes below are nested: sides carry over
+      const VolumeDomain::Region blockRegion = domain.classify(brickBox(bi0, bj0, bk0, kBlock), memo);
       if (blockRegion == VolumeDomain::Region::Outside)
         continue;
       for (std::int64_t bk = bk0; bk < std::min(bk0 + kBlock, blo[2] + bcount[2]); ++bk)
@@ -95,21 +96,21 @@ std::vector<BrickState> classifyBricks(const PoissonGrid& grid, const VolumeDoma
             const std::uint64_t key = PoissonGrid::brickKeyOf({3 * bi, 3 * bj, 3 * bk});
             VolumeDomain::Region region = blockRegion;
             if (region == VolumeDomain::Region::Mixed)
-              region = domain.classify(brickBox(bi, bj, bk, 1));
+              region = domain.classify(brickBox(bi, bj, bk, 1), memo);
             if (region == VolumeDomain::Region::Outside)
               continue;
             BrickState state{key, region == VolumeDomain::Region::Inside ? kAllCells : 0u, 0u};
             if (region == VolumeDomain::Region::Mixed)
               for (int l = 0; l < PoissonGrid::kPhases; ++l) {
                 const Box3 cellBox = grid.cellBox(key, l);
-                const VolumeDomain::Region cell = domain.classify(cellBox);
+                const VolumeDomain::Region cell = domain.classify(cellBox, memo);
                 if (cell == VolumeDomain::Region::Inside)
                   state.inside |= 1u << l;
                 else if (cell == VolumeDomain::Region::Outside)
                   state.outside |= 1u << l;
                 else
                   for (int o = 0; o < 8; ++o) {
-                    const VolumeDomain::Region part = domain.classify(octantBox(cellBox, o));
+                    const VolumeDomain::Region part = domain.classify(octantBox(cellBox, o), memo);
                     if (part == VolumeDomain::Region::Inside)
                       state.octantInside[l] |= static_cast<std::uint8_t>(1u << o);
                     else if (part == VolumeDomain::Region::Outside)
@@ -169,7 +170,7 @@ enum class Known {
 /// as covered (a hole inside would be a sliver between balls, deeper than 2r
 /// by a fraction of order (leaf / 2r)^2 only).
 bool findGap(const Box3& box, int depth, const NearSample* near, int count, double reach, const VolumeDomain& domain,
-             Known known, Vec3& gap) {
+             VolumeDomain::SideMemo& memo, Known known, Vec3& gap) {
   const double r2 = reach * reach;
   const Vec3 centre = box.center();
   const double half = 0.5 * box.sizes().norm();
@@ -187,7 +188,7 @@ bool findGap(const Box3& box, int depth, const NearSample* near, int count, doub
     relevant[kept++] = near[i];
   }
   if (known == Known::Unknown) {
-    const VolumeDomain::Region region = domain.classify(box);
+    const VolumeDomain::Region region = domain.classify(box, memo);
     if (region == VolumeDomain::Region::Outside)
       return false;
     known = region == VolumeDomain::Region::Inside ? Known::Inside : Known::Mixed;
@@ -202,7 +203,7 @@ bool findGap(const Box3& box, int depth, const NearSample* near, int count, doub
       bool covered = false;
       for (int i = 0; i < kept && !covered; ++i)
         covered = (x - relevant[i].p).squaredNorm() < r2;
-      if (!covered && (!mixed || domain.contains(x))) {
+      if (!covered && (!mixed || domain.contains(x, memo))) {
         gap = x;
         return true;
       }
@@ -212,7 +213,7 @@ bool findGap(const Box3& box, int depth, const NearSample* near, int count, doub
   for (int k = 0; k < 8; ++k) {
     const Vec3 corner = box.corner(static_cast<Box3::CornerType>(k));
     if (findGap(Box3(centre.cwiseMin(corner), centre.cwiseMax(corner)), depth - 1, relevant.data(), kept, reach, domain,
-                mixed ? Known::Unknown : Known::Inside, gap))
+                memo, mixed ? Known::Unknown : Known::Inside, gap))
       return true;
   }
   return false;
@@ -480,6 +481,7 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
     for (int t = 0; t < options.trials; ++t) {
       for (int local = 0; local < PoissonGrid::kPhases; ++local)
         parallelFor(0, states.size(), [&](std::size_t b0, std::size_t b1) {
+          VolumeDomain::SideMemo memo;
           for (std::size_t b = b0; b < b1; ++b) {
             BrickState& s = states[b]; // only this thread touches brick b in this phase
             const PoissonGrid::Cell cell{static_cast<std::int32_t>(b), local};
@@ -492,7 +494,7 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
               const int o = octantOf(p, cellBox.center());
               if ((s.octantOutside[local] >> o) & 1u)
                 continue;
-              if (!((s.octantInside[local] >> o) & 1u) && !domain.contains(p))
+              if (!((s.octantInside[local] >> o) & 1u) && !domain.contains(p, memo))
                 continue;
             }
             const Vec3* blocker = nullptr;
@@ -528,6 +530,7 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
         std::vector<char> hasGap(pending.size(), 0);
         parallelFor(0, pending.size(), [&](std::size_t i0, std::size_t i1) {
           std::array<NearSample, kMaximumNear> near;
+          VolumeDomain::SideMemo memo;
           for (std::size_t i = i0; i < i1; ++i) {
             const PoissonGrid::Cell& c = pending[i];
             if (grid.occupied(c))
@@ -541,14 +544,14 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
             const BrickState& s = states[c.brick];
             const Box3 cellBox = grid.cellBox(c);
             if ((s.inside >> c.local) & 1u) {
-              hasGap[i] = findGap(cellBox, kDepth, near.data(), n, d, domain, Known::Inside, gaps[i]);
+              hasGap[i] = findGap(cellBox, kDepth, near.data(), n, d, domain, memo, Known::Inside, gaps[i]);
               continue;
             }
             for (int o = 0; o < 8 && !hasGap[i]; ++o) {
               if ((s.octantOutside[c.local] >> o) & 1u)
                 continue;
               const Known known = ((s.octantInside[c.local] >> o) & 1u) ? Known::Inside : Known::Mixed;
-              hasGap[i] = findGap(octantBox(cellBox, o), kDepth - 1, near.data(), n, d, domain, known, gaps[i]);
+              hasGap[i] = findGap(octantBox(cellBox, o), kDepth - 1, near.data(), n, d, domain, memo, known, gaps[i]);
             }
           }
         }, 256);

@@ -98,9 +98,29 @@ struct VolumeDomain::Impl {
     return !s.lipschitz || intersects(s.box, box) ? Verdict::Undecided : Verdict::Pass;
   }
 
+  /// The robust side of p, through \p memo when the surface is closed (its
+  /// side is then constant in surface-free balls): \p clear is the radius of
+  /// a ball around p the surface does not enter, \p c p's closest point if known.
+  bool sideOf(const SurfaceConstraint& s, const Vec3& p, double clear, const MeshDistance::Closest* c,
+              SideMemo* memo) const {
+    using Entry = SideMemo::Entry;
+    const bool useMemo = memo && s.lipschitz;
+    if (useMemo)
+      for (const Entry& e : memo->entries_)
+        if (e.field == s.field && (p - e.centre).squaredNorm() < e.radius2)
+          return e.inside;
+    const bool inside = c ? s.field->exactInside(p, *c) : s.field->exactInside(p);
+    if (useMemo && clear > 0.0) {
+      const double r = clear * (1.0 - kTouchSlack); // a hair inside: rounding of the distance
+      memo->entries_[memo->next_] = Entry{s.field, p, r * r, inside};
+      memo->next_ = (memo->next_ + 1) % static_cast<int>(memo->entries_.size());
+    }
+    return inside;
+  }
+
   /// Decision from the SDF at the box centre, its error bound and the box's
   /// half diagonal (the signed distance of a closed mesh is 1-Lipschitz).
-  Verdict fieldVerdict(const SurfaceConstraint& s, const Vec3& centre, double halfDiagonal) const {
+  Verdict fieldVerdict(const SurfaceConstraint& s, const Vec3& centre, double halfDiagonal, SideMemo* memo) const {
     double e = 0.0;
     const double v = s.field->valueAndBound(centre, e); // e may be +infinity: undecided
     const double slack = e + halfDiagonal;
@@ -114,7 +134,11 @@ struct VolumeDomain::Impl {
     if (std::abs(v - threshold) + e < halfDiagonal)
       return Verdict::Undecided;
     exactQueries.fetch_add(1, std::memory_order_relaxed);
-    const double d = s.field->exactSignedDistance(centre);
+    const MeshDistance::Closest c = s.field->exact().closest(centre);
+    const double u = std::sqrt(c.squaredDistance);
+    if (!signOnly && u + halfDiagonal < t)
+      return Verdict::Fail; // all of the box is closer than the clearance, on either side
+    const double d = sideOf(s, centre, u, &c, memo) ? -u : u;
     return verdict(s.wantInside, d - halfDiagonal, d + halfDiagonal);
   }
 
@@ -123,7 +147,7 @@ struct VolumeDomain::Impl {
   /// which a bounded sphere query tells more cheaply than a closest point;
   /// otherwise the side decides: from the field where its bound keeps the
   /// value clear of zero, else from the robust sign.
-  bool exactPass(const SurfaceConstraint& s, const Vec3& p) const {
+  bool exactPass(const SurfaceConstraint& s, const Vec3& p, SideMemo* memo) const {
     exactQueries.fetch_add(1, std::memory_order_relaxed);
     if (signOnly)
       return s.field->exactInside(p) == s.wantInside;
@@ -131,7 +155,7 @@ struct VolumeDomain::Impl {
       return false;
     double e = 0.0;
     const double v = s.field->valueAndBound(p, e);
-    const bool inside = std::abs(v) > e ? v < 0.0 : s.field->exactInside(p);
+    const bool inside = std::abs(v) > e ? v < 0.0 : sideOf(s, p, t, nullptr, memo); // no triangle within t of p
     return inside == s.wantInside;
   }
 };
@@ -182,8 +206,9 @@ VolumeDomain::ConstraintMask VolumeDomain::allConstraints() const {
 }
 
 bool VolumeDomain::contains(const Vec3& p) const { return contains(p, allConstraints()); }
+bool VolumeDomain::contains(const Vec3& p, SideMemo& memo) const { return contains(p, allConstraints(), &memo); }
 
-bool VolumeDomain::contains(const Vec3& p, ConstraintMask pending) const {
+bool VolumeDomain::contains(const Vec3& p, ConstraintMask pending, SideMemo* memo) const {
   const Impl& d = *impl_;
   if ((pending & kWalls) && !containsPoint(d.wallPass, p))
     return false;
@@ -203,14 +228,14 @@ bool VolumeDomain::contains(const Vec3& p, ConstraintMask pending) const {
     const Mask bit = Mask(1) << (kFirstMeshBit + i);
     if (!(pending & bit))
       continue;
-    const Verdict v = d.fieldVerdict(d.surfaces[i], p, 0.0);
+    const Verdict v = d.fieldVerdict(d.surfaces[i], p, 0.0, memo);
     if (v == Verdict::Fail)
       return false;
     if (v == Verdict::Pass)
       pending &= ~bit;
   }
   for (std::size_t i = 0; i < d.surfaces.size(); ++i)
-    if ((pending & (Mask(1) << (kFirstMeshBit + i))) && !d.exactPass(d.surfaces[i], p))
+    if ((pending & (Mask(1) << (kFirstMeshBit + i))) && !d.exactPass(d.surfaces[i], p, memo))
       return false;
   return true;
 }
@@ -220,7 +245,12 @@ VolumeDomain::Region VolumeDomain::classify(const Box3& box) const {
   return classify(box, pending);
 }
 
-VolumeDomain::Region VolumeDomain::classify(const Box3& box, ConstraintMask& pending) const {
+VolumeDomain::Region VolumeDomain::classify(const Box3& box, SideMemo& memo) const {
+  ConstraintMask pending = allConstraints();
+  return classify(box, pending, &memo);
+}
+
+VolumeDomain::Region VolumeDomain::classify(const Box3& box, ConstraintMask& pending, SideMemo* memo) const {
   const Impl& d = *impl_;
   if (pending & kWalls) {
     if (containsBox(d.wallPass, box))
@@ -244,7 +274,7 @@ VolumeDomain::Region VolumeDomain::classify(const Box3& box, ConstraintMask& pen
     const Mask bit = Mask(1) << (kFirstMeshBit + i);
     if (!(pending & bit))
       continue;
-    const Verdict v = d.fieldVerdict(d.surfaces[i], centre, halfDiagonal);
+    const Verdict v = d.fieldVerdict(d.surfaces[i], centre, halfDiagonal, memo);
     if (v == Verdict::Fail)
       return Region::Outside;
     if (v == Verdict::Pass)

@@ -10,6 +10,7 @@
 
 #include "SignedDistanceField.h"
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -39,8 +40,28 @@ public:
   /// padding, a null obstacle, or more than 62 obstacles.
   VolumeDomain(const SignedDistanceField& field, const VolumeDomainOptions& options);
 
+  /// Sides already computed by one caller, for its next nearby queries. A
+  /// closed surface's side is constant in any ball the surface does not
+  /// enter, so a point in such a ball around a point of known side takes that
+  /// side without a robust-sign evaluation (a winding number, or a closest
+  /// point). The answers are the same with or without a memo. Not shared
+  /// between threads: one per task, kept over coherent (nearby) queries.
+  class SideMemo {
+  private:
+    friend class VolumeDomain;
+    struct Entry {
+      const SignedDistanceField* field = nullptr;
+      Vec3 centre = Vec3::Zero();
+      double radius2 = -1.0; ///< squared radius of the surface-free ball
+      bool inside = false;
+    };
+    std::array<Entry, 8> entries_{}; // a ring, most recent at next_ - 1
+    int next_ = 0;
+  };
+
   /// Exact decision for one point.
   bool contains(const Vec3& p) const;
+  bool contains(const Vec3& p, SideMemo& memo) const;
 
   enum class Region { Inside, Outside, Mixed };
   /// Conservative classification of a box: Inside means every point of it
@@ -49,6 +70,7 @@ public:
   /// of a closed mesh is 1-Lipschitz) and, when that cannot decide but the
   /// exact value could, one exact query at the centre.
   Region classify(const Box3& box) const;
+  Region classify(const Box3& box, SideMemo& memo) const;
 
   /// The box cells are laid over: the mesh bounds (normal) or the padded box (invert).
   const Box3& samplingBox() const;
@@ -72,9 +94,9 @@ public:
   ConstraintMask allConstraints() const;
   /// classify() for the constraints in \p pending only; on return \p pending
   /// holds those the box is Mixed for (empty when Inside; unspecified when Outside).
-  Region classify(const Box3& box, ConstraintMask& pending) const;
+  Region classify(const Box3& box, ConstraintMask& pending, SideMemo* memo = nullptr) const;
   /// contains() for the constraints in \p pending only.
-  bool contains(const Vec3& p, ConstraintMask pending) const;
+  bool contains(const Vec3& p, ConstraintMask pending, SideMemo* memo = nullptr) const;
   ///@}
 
   /// The clearance actually enforced, in the prepared frame:
