@@ -137,6 +137,29 @@ TEST(VolumeDomain, ClassifyIsConservative) {
   }
 }
 
+TEST(VolumeDomain, SideMemoChangesNoAnswer) {
+  // Winding-number signs (the expensive robust sign a memo saves) and a random
+  // walk near the tube's surface, so the memo's balls are hit often.
+  leaven::SdfOptions so;
+  so.tolerance = 2e-2;
+  so.sign = leaven::SignChoice::WindingNumber;
+  const SignedDistanceField field(leaven::shapes::torus(0.6, 0.22, 40, 20), so);
+  const auto obstacle = makeField(leaven::shapes::sphere(0.2, 2, Vec3(0.6, 0.1, 0.0)));
+  leaven::RandomStream rng(13, 0);
+  for (const auto& o : variants(obstacle)) {
+    const VolumeDomain domain(field, o);
+    VolumeDomain::SideMemo memo;
+    Vec3 p(0.6, 0.0, 0.0);
+    for (int n = 0; n < 3000; ++n) {
+      p += 0.03 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+      p = p.cwiseMax(domain.samplingBox().min()).cwiseMin(domain.samplingBox().max());
+      ASSERT_EQ(domain.contains(p, memo), exactRule(field, o, p)) << p.transpose();
+      const Box3 box(p - Vec3::Constant(0.02), p + Vec3::Constant(0.02 + 0.01 * (n % 3)));
+      ASSERT_EQ(domain.classify(box, memo), domain.classify(box)) << p.transpose();
+    }
+  }
+}
+
 TEST(VolumeDomain, SamplingBoxClearanceVolumeAndCounters) {
   const Vec3 lo(-0.5, -0.25, 0.0), hi(0.5, 0.25, 2.0);
   const auto field = makeField(leaven::shapes::box(lo, hi));
