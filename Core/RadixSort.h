@@ -13,22 +13,23 @@ namespace leaven {
 
 namespace detail {
 
-/// Stable LSD passes of 11 bits over bits [first, last) of \p values.
-inline void radixPasses(std::vector<std::uint64_t>& values, int first, int last) {
-  constexpr int kBits = 11;
-  constexpr std::size_t kBuckets = std::size_t{1} << kBits;
-  std::vector<std::uint64_t> next(values.size());
-  std::vector<std::size_t> count(kBuckets);
-  for (int shift = first; shift < last; shift += kBits) {
+constexpr int kRadixBits = 11;
+
+/// Stable LSD passes over \p items for the digits of keys below 2^keyBits;
+/// digitOf(item, shift) is the item's key >> shift, masked to kRadixBits.
+template <class T, class Digit> void radixPasses(std::vector<T>& items, int keyBits, const Digit& digitOf) {
+  std::vector<T> next(items.size());
+  std::vector<std::size_t> count(std::size_t{1} << kRadixBits);
+  for (int shift = 0; shift < keyBits; shift += kRadixBits) {
     std::fill(count.begin(), count.end(), 0);
-    for (std::uint64_t v : values)
-      ++count[(v >> shift) & (kBuckets - 1)];
+    for (const T& item : items)
+      ++count[digitOf(item, shift)];
     std::size_t sum = 0;
     for (std::size_t& c : count)
       sum += std::exchange(c, sum);
-    for (std::uint64_t v : values)
-      next[count[(v >> shift) & (kBuckets - 1)]++] = v;
-    values.swap(next);
+    for (const T& item : items)
+      next[count[digitOf(item, shift)]++] = item;
+    items.swap(next);
   }
 }
 
@@ -38,6 +39,7 @@ inline int bitWidth(std::uint64_t x) { return x ? 64 - __builtin_clzll(x) : 0; }
 
 /// order[i] = index of the i-th smallest key. \pre keys.size() < 2^32.
 inline std::vector<std::uint32_t> radixSortedOrder(const std::vector<std::uint64_t>& keys) {
+  constexpr std::uint64_t kDigitMask = (std::uint64_t{1} << detail::kRadixBits) - 1;
   const std::size_t n = keys.size();
   const std::uint64_t largest = n ? *std::max_element(keys.begin(), keys.end()) : 0;
   const int keyBits = detail::bitWidth(largest);
@@ -49,31 +51,16 @@ inline std::vector<std::uint32_t> radixSortedOrder(const std::vector<std::uint64
     std::vector<std::uint64_t> packed(n);
     for (std::size_t i = 0; i < n; ++i)
       packed[i] = keys[i] << 32 | i;
-    detail::radixPasses(packed, 32, 32 + keyBits);
+    detail::radixPasses(packed, keyBits,
+                        [](std::uint64_t v, int shift) { return (v >> (32 + shift)) & kDigitMask; });
     for (std::size_t i = 0; i < n; ++i)
       order[i] = static_cast<std::uint32_t>(packed[i]);
     return order;
   }
-  // Wide keys: sort (key, index) through the permutation.
-  constexpr int kBits = 11;
-  constexpr std::size_t kBuckets = std::size_t{1} << kBits;
-  std::vector<std::uint32_t> next(n);
+  // Wide keys: sort the indices, reading each key through them.
   for (std::size_t i = 0; i < n; ++i)
     order[i] = static_cast<std::uint32_t>(i);
-  std::vector<std::size_t> count(kBuckets);
-  for (int shift = 0; shift < keyBits; shift += kBits) {
-    std::fill(count.begin(), count.end(), 0);
-    for (std::size_t i = 0; i < n; ++i)
-      ++count[(keys[i] >> shift) & (kBuckets - 1)];
-    std::size_t sum = 0;
-    for (std::size_t& c : count)
-      sum += std::exchange(c, sum);
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t idx = order[i];
-      next[count[(keys[idx] >> shift) & (kBuckets - 1)]++] = idx;
-    }
-    order.swap(next);
-  }
+  detail::radixPasses(order, keyBits, [&](std::uint32_t i, int shift) { return (keys[i] >> shift) & kDigitMask; });
   return order;
 }
 
