@@ -2,6 +2,7 @@
 
 #include "Parallel.h"
 #include "SignedDistanceField.h"
+#include "VolumeDomain.h"
 #include "vtkLeavenFieldCache.h"
 #include "vtkLeavenMeshConversion.h"
 
@@ -35,6 +36,11 @@ vtkLeavenVolumeAlgorithm::vtkLeavenVolumeAlgorithm()
   : FieldCaches(new Caches)
 {
   this->SetNumberOfInputPorts(2);
+  const leaven::VolumeDomainOptions domain;
+  this->Radius = domain.radius;
+  this->SurfaceClearance = domain.surfaceClearance;
+  this->Invert = domain.invert;
+  this->BoxPadding = domain.boxPadding;
   const leaven::SdfOptions sdf;
   this->SdfTolerance = sdf.tolerance;
   this->SdfMaximumDepth = sdf.maximumDepth;
@@ -199,6 +205,9 @@ void vtkLeavenVolumeAlgorithm::AddFieldOptionFields(
   vtkFieldData* fd, const leaven::filters::VolumeFields& fields)
 {
   namespace lf = leaven::filters;
+  lf::AddField(fd, "SurfaceClearance", this->SurfaceClearance);
+  lf::AddField(fd, "Invert", static_cast<long long>(this->Invert ? 1 : 0));
+  lf::AddField(fd, "BoxPadding", this->BoxPadding);
   lf::AddField(fd, "SdfTolerance", this->SdfTolerance);
   lf::AddField(fd, "SdfMaximumDepth", static_cast<long long>(this->SdfMaximumDepth));
   lf::AddField(fd, "SdfMaximumDegree", static_cast<long long>(this->SdfMaximumDegree));
@@ -226,6 +235,10 @@ void vtkLeavenVolumeAlgorithm::AddFieldResultFields(
 void vtkLeavenVolumeAlgorithm::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
+  os << indent << "Radius: " << this->Radius << "\n";
+  os << indent << "SurfaceClearance: " << this->SurfaceClearance << "\n";
+  os << indent << "Invert: " << (this->Invert ? "On" : "Off") << "\n";
+  os << indent << "BoxPadding: " << this->BoxPadding << "\n";
   os << indent << "SdfTolerance: " << this->SdfTolerance << "\n";
   os << indent << "SdfMaximumDepth: " << this->SdfMaximumDepth << "\n";
   os << indent << "SdfMaximumDegree: " << this->SdfMaximumDegree << "\n";

@@ -6,7 +6,8 @@
  * (port 0) with particles, keeping clear of obstacles (port 1, optional and
  * repeatable: closed meshes in the input's own coordinates, mapped through the
  * same preparation). This class holds what they share: the obstacle input and
- * its methods, the signed distance field options (SdfTolerance,
+ * its methods, the volume domain (Radius, SurfaceClearance, Invert,
+ * BoxPadding), the signed distance field options (SdfTolerance,
  * SdfMaximumDepth, SdfMaximumDegree), MaximumParticles and NumberOfThreads,
  * and the fields of the mesh and of every obstacle, cached between runs
  * (leaven::filters::FieldCache; GetSdfBuilds() counts the builds).
@@ -46,6 +47,43 @@ class LEAVENFILTERS_EXPORT vtkLeavenVolumeAlgorithm : public vtkLeavenMeshAlgori
 public:
   vtkTypeMacro(vtkLeavenVolumeAlgorithm, vtkLeavenMeshAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /**
+   * Particle radius r in the prepared frame; no two particle centres are
+   * closer than 2r. Clamped to a tiny positive minimum. Default 0.02.
+   */
+  vtkSetClampMacro(Radius, double, 1e-9, VTK_DOUBLE_MAX);
+  vtkGetMacro(Radius, double);
+  ///@}
+
+  ///@{
+  /**
+   * Minimum clearance of a particle centre from the surface (and from the
+   * obstacles), in units of r. 1 (default): no particle sphere pokes through;
+   * 0: centres inside.
+   */
+  vtkSetClampMacro(SurfaceClearance, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(SurfaceClearance, double);
+  ///@}
+
+  ///@{
+  /**
+   * Sample between the mesh and its bounding box grown by BoxPadding * r
+   * instead of inside the mesh. Default off.
+   */
+  vtkSetMacro(Invert, vtkTypeBool);
+  vtkGetMacro(Invert, vtkTypeBool);
+  vtkBooleanMacro(Invert, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
+   * Invert: growth of the bounding box on each side, in units of r. Default 1.
+   */
+  vtkSetClampMacro(BoxPadding, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(BoxPadding, double);
+  ///@}
 
   ///@{
   /**
@@ -115,8 +153,8 @@ public:
   static vtkIdType GetProcessSdfBuildCount();
 
 protected:
-  /// Two input ports and the field options' defaults; the subclass sets
-  /// MaximumParticles and NumberOfThreads from its core options' defaults.
+  /// Two input ports and the domain's and field options' defaults; the
+  /// subclass sets MaximumParticles and NumberOfThreads from its core options' defaults.
   vtkLeavenVolumeAlgorithm();
   ~vtkLeavenVolumeAlgorithm() override;
 
@@ -131,6 +169,17 @@ protected:
   /// The core field options these properties stand for.
   leaven::SdfOptions MakeSdfOptions();
 
+  /// Radius, SurfaceClearance, Invert and BoxPadding into a sampler's core
+  /// options (they carry the leaven::VolumeDomainOptions fields).
+  template <class Options>
+  void CopyDomainOptions(Options& options) const
+  {
+    options.radius = this->Radius;
+    options.surfaceClearance = this->SurfaceClearance;
+    options.invert = this->Invert != 0;
+    options.boxPadding = this->BoxPadding;
+  }
+
   /**
    * The subclass's work: sample the mesh's field (obstacles and frame map in
    * \p fields) into \p output, reporting on \p progress. Runs inside
@@ -139,12 +188,17 @@ protected:
   virtual int Sample(const leaven::filters::VolumeFields& fields, vtkPolyData* output,
     const leaven::Progress& progress) = 0;
 
-  /// Field data: SdfTolerance ... NumberOfThreads, ThreadsUsed, Obstacles.
+  /// Field data: SurfaceClearance, Invert, BoxPadding, SdfTolerance ...
+  /// NumberOfThreads, ThreadsUsed, Obstacles.
   void AddFieldOptionFields(vtkFieldData* fd, const leaven::filters::VolumeFields& fields);
   /// Field data: SdfRebuilt, SdfBuilds, SdfLeaves, SdfCoefficients, SecondsSdf.
   void AddFieldResultFields(vtkFieldData* fd, const leaven::filters::VolumeFields& fields);
 #endif
 
+  double Radius;
+  double SurfaceClearance;
+  vtkTypeBool Invert;
+  double BoxPadding;
   double SdfTolerance;
   int SdfMaximumDepth;
   int SdfMaximumDegree;

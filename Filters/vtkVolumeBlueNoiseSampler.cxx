@@ -16,13 +16,9 @@ vtkStandardNewMacro(vtkVolumeBlueNoiseSampler);
 vtkVolumeBlueNoiseSampler::vtkVolumeBlueNoiseSampler()
 {
   const leaven::VolumeBlueNoiseOptions defaults;
-  this->Radius = defaults.radius;
   this->Density = defaults.density;
   this->Trials = defaults.trials;
   this->Seed = static_cast<int>(defaults.seed);
-  this->SurfaceClearance = defaults.surfaceClearance;
-  this->Invert = defaults.invert;
-  this->BoxPadding = defaults.boxPadding;
   this->Maximal = defaults.maximal;
   this->Relax = defaults.relax;
   this->RelaxIterations = defaults.relaxIterations;
@@ -40,13 +36,10 @@ vtkVolumeBlueNoiseSampler::~vtkVolumeBlueNoiseSampler() = default;
 leaven::VolumeBlueNoiseOptions vtkVolumeBlueNoiseSampler::MakeOptions()
 {
   leaven::VolumeBlueNoiseOptions options;
-  options.radius = this->Radius;
+  this->CopyDomainOptions(options);
   options.density = this->Density;
   options.trials = this->Trials;
   options.seed = static_cast<std::uint64_t>(this->Seed);
-  options.surfaceClearance = this->SurfaceClearance;
-  options.invert = this->Invert != 0;
-  options.boxPadding = this->BoxPadding;
   options.maximal = this->Maximal != 0;
   options.relax = this->Relax != 0;
   options.relaxIterations = this->RelaxIterations;
@@ -82,9 +75,6 @@ int vtkVolumeBlueNoiseSampler::Sample(const leaven::filters::VolumeFields& field
   lf::AddField(fd, "Density", options.density);
   lf::AddField(fd, "Trials", static_cast<long long>(options.trials));
   lf::AddField(fd, "Seed", static_cast<long long>(options.seed));
-  lf::AddField(fd, "SurfaceClearance", options.surfaceClearance);
-  lf::AddField(fd, "Invert", static_cast<long long>(options.invert ? 1 : 0));
-  lf::AddField(fd, "BoxPadding", options.boxPadding);
   lf::AddField(fd, "Maximal", static_cast<long long>(options.maximal ? 1 : 0));
   lf::AddField(fd, "Relax", static_cast<long long>(options.relax ? 1 : 0));
   lf::AddField(fd, "RelaxIterations", static_cast<long long>(options.relaxIterations));
@@ -126,13 +116,9 @@ int vtkVolumeBlueNoiseSampler::Sample(const leaven::filters::VolumeFields& field
 void vtkVolumeBlueNoiseSampler::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Radius: " << this->Radius << "\n";
   os << indent << "Density: " << this->Density << "\n";
   os << indent << "Trials: " << this->Trials << "\n";
   os << indent << "Seed: " << this->Seed << "\n";
-  os << indent << "SurfaceClearance: " << this->SurfaceClearance << "\n";
-  os << indent << "Invert: " << (this->Invert ? "On" : "Off") << "\n";
-  os << indent << "BoxPadding: " << this->BoxPadding << "\n";
   os << indent << "Maximal: " << (this->Maximal ? "On" : "Off") << "\n";
   os << indent << "Relax: " << (this->Relax ? "On" : "Off") << "\n";
   os << indent << "RelaxIterations: " << this->RelaxIterations << "\n";

@@ -69,15 +69,6 @@ public:
 
   ///@{
   /**
-   * Particle radius r in the prepared frame; no two particle centres are
-   * closer than 2r. Clamped to a tiny positive minimum. Default 0.02.
-   */
-  vtkSetClampMacro(Radius, double, 1e-9, VTK_DOUBLE_MAX);
-  vtkGetMacro(Radius, double);
-  ///@}
-
-  ///@{
-  /**
    * rho_V: candidates per cell (of side 2r / sqrt(3)), drawn lazily. The
    * paper recommends rho_V = Trials. Default 10.
    */
@@ -101,34 +92,6 @@ public:
    */
   vtkSetClampMacro(Seed, int, 0, VTK_INT_MAX);
   vtkGetMacro(Seed, int);
-  ///@}
-
-  ///@{
-  /**
-   * Minimum clearance of a particle centre from the surface (and from the
-   * obstacles), in units of r. 1 (default): no particle sphere pokes through;
-   * 0: centres inside.
-   */
-  vtkSetClampMacro(SurfaceClearance, double, 0.0, VTK_DOUBLE_MAX);
-  vtkGetMacro(SurfaceClearance, double);
-  ///@}
-
-  ///@{
-  /**
-   * Sample between the mesh and its bounding box grown by BoxPadding * r
-   * instead of inside the mesh. Default off.
-   */
-  vtkSetMacro(Invert, vtkTypeBool);
-  vtkGetMacro(Invert, vtkTypeBool);
-  vtkBooleanMacro(Invert, vtkTypeBool);
-  ///@}
-
-  ///@{
-  /**
-   * Invert: growth of the bounding box on each side, in units of r. Default 1.
-   */
-  vtkSetClampMacro(BoxPadding, double, 0.0, VTK_DOUBLE_MAX);
-  vtkGetMacro(BoxPadding, double);
   ///@}
 
   ///@{
@@ -184,13 +147,9 @@ protected:
     const leaven::Progress& progress) override;
 #endif
 
-  double Radius;
   double Density;
   int Trials;
   int Seed;
-  double SurfaceClearance;
-  vtkTypeBool Invert;
-  double BoxPadding;
   vtkTypeBool Maximal;
   vtkTypeBool Relax;
   int RelaxIterations;

@@ -28,11 +28,7 @@ vtkStandardNewMacro(vtkVolumeGridSampler);
 vtkVolumeGridSampler::vtkVolumeGridSampler()
 {
   const leaven::VolumeGridOptions defaults;
-  this->Radius = defaults.radius;
   this->Lattice = static_cast<int>(defaults.lattice);
-  this->SurfaceClearance = defaults.surfaceClearance;
-  this->Invert = defaults.invert;
-  this->BoxPadding = defaults.boxPadding;
   this->LatticeOrigin = static_cast<int>(defaults.origin);
   this->MaximumParticles = static_cast<vtkIdType>(defaults.maximumParticles);
   this->NumberOfThreads = defaults.threads;
@@ -58,11 +54,8 @@ const char* vtkVolumeGridSampler::GetLatticeOriginAsString() const
 leaven::VolumeGridOptions vtkVolumeGridSampler::MakeOptions()
 {
   leaven::VolumeGridOptions options;
-  options.radius = this->Radius;
+  this->CopyDomainOptions(options);
   options.lattice = static_cast<leaven::Lattice>(this->Lattice);
-  options.surfaceClearance = this->SurfaceClearance;
-  options.invert = this->Invert != 0;
-  options.boxPadding = this->BoxPadding;
   options.origin = static_cast<leaven::LatticeOrigin>(this->LatticeOrigin);
   options.maximumParticles = static_cast<std::uint64_t>(this->MaximumParticles);
   options.threads = this->NumberOfThreads;
@@ -106,9 +99,6 @@ int vtkVolumeGridSampler::Sample(const leaven::filters::VolumeFields& fields, vt
   lf::AddField(fd, "Radius", options.radius);
   lf::AddField(fd, "OutputRadius", samples.radius);
   lf::AddField(fd, "Lattice", std::string(this->GetLatticeAsString()));
-  lf::AddField(fd, "SurfaceClearance", options.surfaceClearance);
-  lf::AddField(fd, "Invert", static_cast<long long>(options.invert ? 1 : 0));
-  lf::AddField(fd, "BoxPadding", options.boxPadding);
   lf::AddField(fd, "LatticeOrigin", std::string(this->GetLatticeOriginAsString()));
   this->AddFieldOptionFields(fd, fields);
   lf::AddField(fd, "Particles", static_cast<long long>(stats.count));
@@ -146,10 +136,6 @@ int vtkVolumeGridSampler::Sample(const leaven::filters::VolumeFields& fields, vt
 void vtkVolumeGridSampler::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Radius: " << this->Radius << "\n";
   os << indent << "Lattice: " << this->GetLatticeAsString() << "\n";
-  os << indent << "SurfaceClearance: " << this->SurfaceClearance << "\n";
-  os << indent << "Invert: " << (this->Invert ? "On" : "Off") << "\n";
-  os << indent << "BoxPadding: " << this->BoxPadding << "\n";
   os << indent << "LatticeOrigin: " << this->GetLatticeOriginAsString() << "\n";
 }

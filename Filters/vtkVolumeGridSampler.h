@@ -83,15 +83,6 @@ public:
 
   ///@{
   /**
-   * Particle radius r in the prepared frame. Clamped to a tiny positive
-   * minimum. Default 0.02.
-   */
-  vtkSetClampMacro(Radius, double, 1e-9, VTK_DOUBLE_MAX);
-  vtkGetMacro(Radius, double);
-  ///@}
-
-  ///@{
-  /**
    * The lattice. Default SIMPLE_CUBIC.
    */
   vtkSetClampMacro(Lattice, int, SIMPLE_CUBIC, HEXAGONAL_CLOSE_PACKED);
@@ -101,33 +92,6 @@ public:
   void SetLatticeToFaceCenteredCubic() { this->SetLattice(FACE_CENTERED_CUBIC); }
   void SetLatticeToHexagonalClosePacked() { this->SetLattice(HEXAGONAL_CLOSE_PACKED); }
   const char* GetLatticeAsString() const;
-  ///@}
-
-  ///@{
-  /**
-   * Minimum clearance of a particle centre from the surface, in units of r.
-   * 1 (default): no particle sphere pokes through; 0: centres inside.
-   */
-  vtkSetClampMacro(SurfaceClearance, double, 0.0, VTK_DOUBLE_MAX);
-  vtkGetMacro(SurfaceClearance, double);
-  ///@}
-
-  ///@{
-  /**
-   * Sample between the mesh and its bounding box grown by BoxPadding * r
-   * instead of inside the mesh. Default off.
-   */
-  vtkSetMacro(Invert, vtkTypeBool);
-  vtkGetMacro(Invert, vtkTypeBool);
-  vtkBooleanMacro(Invert, vtkTypeBool);
-  ///@}
-
-  ///@{
-  /**
-   * Invert: growth of the bounding box on each side, in units of r. Default 1.
-   */
-  vtkSetClampMacro(BoxPadding, double, 0.0, VTK_DOUBLE_MAX);
-  vtkGetMacro(BoxPadding, double);
   ///@}
 
   ///@{
@@ -156,11 +120,7 @@ protected:
     const leaven::Progress& progress) override;
 #endif
 
-  double Radius;
   int Lattice;
-  double SurfaceClearance;
-  vtkTypeBool Invert;
-  double BoxPadding;
   int LatticeOrigin;
 
 private:
