@@ -55,28 +55,27 @@ inline void split(int axis, int i, int j, int k, int& n, int& u, int& v) {
   }
 }
 
-/// T[u][v] = sum_n c(n; u, v) f[n]: the trace (f = end values) or normal derivative trace.
-void trace(const double* c, int p, int axis, const double* f, double* T, int S) {
+/// Calls term(m, n, u, v) for every coefficient m = (i, j, k) of total degree
+/// <= p, in storage order, with n its index along \p axis and (u, v) the others.
+template <class Term> void forEachTerm(int p, int axis, const Term& term) {
   int m = 0;
   for (int i = 0; i <= p; ++i)
     for (int j = 0; j <= p - i; ++j)
       for (int k = 0; k <= p - i - j; ++k, ++m) {
         int n, u, v;
         split(axis, i, j, k, n, u, v);
-        T[u * S + v] += c[m] * f[n];
+        term(m, n, u, v);
       }
+}
+
+/// T[u][v] = sum_n c(n; u, v) f[n]: the trace (f = end values) or normal derivative trace.
+void trace(const double* c, int p, int axis, const double* f, double* T, int S) {
+  forEachTerm(p, axis, [&](int m, int n, int u, int v) { T[u * S + v] += c[m] * f[n]; });
 }
 
 /// y += w * trace^T J.
 void traceTranspose(const double* J, int p, int axis, const double* f, double w, double* y, int S) {
-  int m = 0;
-  for (int i = 0; i <= p; ++i)
-    for (int j = 0; j <= p - i; ++j)
-      for (int k = 0; k <= p - i - j; ++k, ++m) {
-        int n, u, v;
-        split(axis, i, j, k, n, u, v);
-        y[m] += w * f[n] * J[u * S + v];
-      }
+  forEachTerm(p, axis, [&](int m, int n, int u, int v) { y[m] += w * f[n] * J[u * S + v]; });
 }
 
 /// Re-expands a degree-p face expansion T of the larger face on the smaller
@@ -450,26 +449,21 @@ ContinuityResult enforceContinuity(Octree& tree, const std::vector<LeafCell>& ce
           const Pair& q = sys.pairs[entry >> 1];
           const bool bigSide = entry & 1;
           const int side = bigSide ? 1 - q.sSide : q.sSide;
-          int m = 0;
-          for (int i = 0; i <= p; ++i)
-            for (int j = 0; j <= p - i; ++j)
-              for (int k = 0; k <= p - i - j; ++k, ++m) {
-                int nn, u, v;
-                split(q.axis, i, j, k, nn, u, v);
-                double spread = 1.0; // squared norm of the re-expansion of one face mode
-                if (bigSide && q.ru >= 0) {
-                  double su = 0.0, sv = 0.0;
-                  for (int a = 0; a <= u; ++a)
-                    su += sys.R(q.ru)[u * kS + a] * sys.R(q.ru)[u * kS + a];
-                  for (int b = 0; b <= v; ++b)
-                    sv += sys.R(q.rv)[v * kS + b] * sys.R(q.rv)[v * kS + b];
-                  spread = su * sv;
-                }
-                const double rho2 = bigSide ? q.rho * q.rho : 1.0;
-                d[m] += q.weight * spread *
-                        (e.value[side][nn] * e.value[side][nn] +
-                         sys.gamma * rho2 * e.derivative[side][nn] * e.derivative[side][nn]);
-              }
+          forEachTerm(p, q.axis, [&](int m, int nn, int u, int v) {
+            double spread = 1.0; // squared norm of the re-expansion of one face mode
+            if (bigSide && q.ru >= 0) {
+              double su = 0.0, sv = 0.0;
+              for (int a = 0; a <= u; ++a)
+                su += sys.R(q.ru)[u * kS + a] * sys.R(q.ru)[u * kS + a];
+              for (int b = 0; b <= v; ++b)
+                sv += sys.R(q.rv)[v * kS + b] * sys.R(q.rv)[v * kS + b];
+              spread = su * sv;
+            }
+            const double rho2 = bigSide ? q.rho * q.rho : 1.0;
+            d[m] += q.weight * spread *
+                    (e.value[side][nn] * e.value[side][nn] +
+                     sys.gamma * rho2 * e.derivative[side][nn] * e.derivative[side][nn]);
+          });
         }
       }
     }, 16);
