@@ -6,7 +6,7 @@
 
 #include "vtkVolumeBlueNoiseSampler.h"
 
-#include "LeavenTestUtilities.h"
+#include "LeavenVolumeTestChecks.h"
 
 #include "vtkCallbackCommand.h"
 #include "vtkCellArray.h"
@@ -122,18 +122,6 @@ private:
   vtkNew<vtkStaticCellLocator> Locator;
   std::vector<std::array<double, 4>> Planes;
 };
-
-int Update(vtkVolumeBlueNoiseSampler* sampler)
-{
-  return sampler->GetExecutive()->Update();
-}
-
-vtkSmartPointer<vtkPolyData> Copy(vtkVolumeBlueNoiseSampler* sampler)
-{
-  auto out = vtkSmartPointer<vtkPolyData>::New();
-  out->DeepCopy(sampler->GetOutput());
-  return out;
-}
 
 bool SamePoints(vtkPolyData* a, vtkPolyData* b)
 {
@@ -463,42 +451,8 @@ void TestObstacles()
 // --- thin objects and bad parameters ------------------------------------------
 void TestThinAndBad()
 {
-  vtkNew<vtkCubeSource> sheet;
-  sheet->SetXLength(1.0);
-  sheet->SetYLength(1.0);
-  sheet->SetZLength(0.01);
   vtkNew<vtkVolumeBlueNoiseSampler> sampler;
-  MessageCounter messages(sampler);
-  sampler->SetInputConnection(sheet->GetOutputPort());
-  CHECK(Update(sampler) == 1, "a sheet thinner than 2r is not an error");
-  CHECK(sampler->GetOutput()->GetNumberOfPoints() == 0, "a sheet thinner than 2r holds no particle");
-  CHECK(messages.Warnings == 1 && messages.Errors == 0, "one warning expected, got " << messages.Warnings);
-  CHECK(messages.Last.find("thinner") != std::string::npos, "warning text: " << messages.Last);
-
-  messages.Reset();
-  sampler->SetScale(1.0, -1.0, 1.0);
-  CHECK(Update(sampler) == 0, "a negative scale is an error");
-  CHECK(messages.Errors == 1, "one error expected, got " << messages.Errors);
-
-  messages.Reset();
-  sampler->SetScale(1.0, 1.0, 1.0);
-  sampler->SetSurfaceClearance(0.0);
-  sampler->SetRadius(0.001);
-  sampler->SetMaximumParticles(1000);
-  CHECK(Update(sampler) == 0, "too many particles is an error");
-  CHECK(messages.Errors == 1 && messages.Last.find("limit") != std::string::npos,
-    "the error names the limit: " << messages.Last);
-  CHECK(sampler->GetOutput()->GetNumberOfPoints() == 0, "no output after an error");
-
-  // An input without triangles: a warning and an empty output.
-  messages.Reset();
-  vtkNew<vtkPolyData> empty;
-  vtkNew<vtkVolumeBlueNoiseSampler> other;
-  MessageCounter otherMessages(other);
-  other->SetInputData(empty);
-  CHECK(Update(other) == 1, "an input without triangles is not an error");
-  CHECK(other->GetOutput()->GetNumberOfPoints() == 0 && otherMessages.Warnings == 1 && otherMessages.Errors == 0,
-    "an input without triangles gives a warning and no particle");
+  CheckThinAndBad(sampler);
 }
 
 } // namespace

@@ -6,7 +6,7 @@
 
 #include "vtkVolumeGridSampler.h"
 
-#include "LeavenTestUtilities.h"
+#include "LeavenVolumeTestChecks.h"
 
 #include "vtkCallbackCommand.h"
 #include "vtkCommand.h"
@@ -33,18 +33,6 @@
 
 namespace
 {
-
-int Update(vtkVolumeGridSampler* sampler)
-{
-  return sampler->GetExecutive()->Update();
-}
-
-vtkSmartPointer<vtkPolyData> Copy(vtkVolumeGridSampler* sampler)
-{
-  auto out = vtkSmartPointer<vtkPolyData>::New();
-  out->DeepCopy(sampler->GetOutput());
-  return out;
-}
 
 // --- a cube whose side is a multiple of 2r is filled exactly ----------------
 void TestCubeCount()
@@ -281,32 +269,8 @@ void TestInvertObstaclesFrames()
 // --- thin objects and bad parameters ------------------------------------------
 void TestThinAndBad()
 {
-  vtkNew<vtkCubeSource> sheet;
-  sheet->SetXLength(1.0);
-  sheet->SetYLength(1.0);
-  sheet->SetZLength(0.01);
   vtkNew<vtkVolumeGridSampler> sampler;
-  MessageCounter messages(sampler);
-  sampler->SetInputConnection(sheet->GetOutputPort());
-  CHECK(Update(sampler) == 1, "a sheet thinner than 2r is not an error");
-  CHECK(sampler->GetOutput()->GetNumberOfPoints() == 0, "a sheet thinner than 2r holds no particle");
-  CHECK(messages.Warnings == 1 && messages.Errors == 0, "one warning expected, got " << messages.Warnings);
-  CHECK(messages.Last.find("thinner") != std::string::npos, "warning text: " << messages.Last);
-
-  messages.Reset();
-  sampler->SetScale(1.0, -1.0, 1.0);
-  CHECK(Update(sampler) == 0, "a negative scale is an error");
-  CHECK(messages.Errors == 1, "one error expected, got " << messages.Errors);
-
-  messages.Reset();
-  sampler->SetScale(1.0, 1.0, 1.0);
-  sampler->SetSurfaceClearance(0.0);
-  sampler->SetRadius(0.001);
-  sampler->SetMaximumParticles(1000);
-  CHECK(Update(sampler) == 0, "too many particles is an error");
-  CHECK(messages.Errors == 1 && messages.Last.find("limit") != std::string::npos,
-    "the error names the limit: " << messages.Last);
-  CHECK(sampler->GetOutput()->GetNumberOfPoints() == 0, "no output after an error");
+  CheckThinAndBad(sampler);
 }
 
 } // namespace
