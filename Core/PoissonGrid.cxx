@@ -11,11 +11,7 @@ namespace leaven {
 namespace {
 constexpr std::uint64_t kAxisMask = (1ULL << PoissonGrid::kBitsPerAxis) - 1;
 
-std::uint64_t packBrick(std::int64_t bi, std::int64_t bj, std::int64_t bk) {
-  return (static_cast<std::uint64_t>(bk) << (2 * PoissonGrid::kBitsPerAxis)) |
-         (static_cast<std::uint64_t>(bj) << PoissonGrid::kBitsPerAxis) | static_cast<std::uint64_t>(bi);
-}
-std::array<std::int64_t, 3> unpackBrick(std::uint64_t key) {
+std::array<std::int64_t, 3> unpackBrickKey(std::uint64_t key) {
   return {static_cast<std::int64_t>(key & kAxisMask),
           static_cast<std::int64_t>((key >> PoissonGrid::kBitsPerAxis) & kAxisMask),
           static_cast<std::int64_t>(key >> (2 * PoissonGrid::kBitsPerAxis))};
@@ -44,7 +40,7 @@ PoissonGrid::PoissonGrid(const Box3& bounds, double minimumDistance)
 
 std::uint64_t PoissonGrid::brickKeyOfSortKey(std::uint64_t sortKey) const {
   const std::uint64_t brick = sortKey / kPhases;
-  return packBrick(static_cast<std::int64_t>(brick % brickCounts_[0]),
+  return packBrickKey(static_cast<std::int64_t>(brick % brickCounts_[0]),
                    static_cast<std::int64_t>((brick / brickCounts_[0]) % brickCounts_[1]),
                    static_cast<std::int64_t>(brick / (brickCounts_[0] * brickCounts_[1])));
 }
@@ -55,8 +51,16 @@ std::array<std::int64_t, 3> PoissonGrid::cellCoordinates(const Vec3& p) const {
           static_cast<std::int64_t>(std::floor((p.z() - origin_.z()) / cellSize_))};
 }
 
+std::array<std::int64_t, 3> PoissonGrid::brickCoordinates(const Vec3& p) const {
+  const auto c = cellCoordinates(p);
+  std::array<std::int64_t, 3> b;
+  for (int a = 0; a < 3; ++a)
+    b[a] = std::clamp<std::int64_t>(c[a], 0, 3 * static_cast<std::int64_t>(brickCounts_[a]) - 1) / 3;
+  return b;
+}
+
 std::uint64_t PoissonGrid::brickKeyOf(const std::array<std::int64_t, 3>& c) {
-  return packBrick(c[0] / 3, c[1] / 3, c[2] / 3);
+  return packBrickKey(c[0] / 3, c[1] / 3, c[2] / 3);
 }
 
 int PoissonGrid::localOf(const std::array<std::int64_t, 3>& c) {
@@ -64,7 +68,7 @@ int PoissonGrid::localOf(const std::array<std::int64_t, 3>& c) {
 }
 
 Box3 PoissonGrid::cellBox(std::uint64_t brickKey, int local) const {
-  const auto b = unpackBrick(brickKey);
+  const auto b = unpackBrickKey(brickKey);
   const Vec3 cell(static_cast<double>(3 * b[0] + local % 3), static_cast<double>(3 * b[1] + (local / 3) % 3),
                   static_cast<double>(3 * b[2] + local / 9));
   const Vec3 lo = origin_ + cellSize_ * cell;
@@ -77,7 +81,7 @@ std::int32_t PoissonGrid::findBrick(std::uint64_t key) const {
 }
 
 PoissonGrid::BrickNeighbours PoissonGrid::neighbourBricks(std::uint64_t key) const {
-  const auto b = unpackBrick(key);
+  const auto b = unpackBrickKey(key);
   BrickNeighbours nb;
   int n = 0;
   for (int dk = -1; dk <= 1; ++dk)
@@ -85,7 +89,7 @@ PoissonGrid::BrickNeighbours PoissonGrid::neighbourBricks(std::uint64_t key) con
       for (int di = -1; di <= 1; ++di)
         nb[n++] = (b[0] + di < 0 || b[1] + dj < 0 || b[2] + dk < 0)
                       ? -1
-                      : findBrick(packBrick(b[0] + di, b[1] + dj, b[2] + dk));
+                      : findBrick(packBrickKey(b[0] + di, b[1] + dj, b[2] + dk));
   return nb;
 }
 
@@ -121,7 +125,7 @@ void PoissonGrid::setBricks(std::vector<std::uint64_t> keys) {
         for (int di = -1; di <= 1; ++di, ++slot) {
           const std::int64_t delta = di + dj * (std::int64_t{1} << kBitsPerAxis) + dk * (std::int64_t{1} << (2 * kBitsPerAxis));
           auto valid = [&](std::size_t b) {
-            const auto c = unpackBrick(keys_[b]);
+            const auto c = unpackBrickKey(keys_[b]);
             return c[0] + di >= 0 && c[1] + dj >= 0 && c[2] + dk >= 0;
           };
           auto target = [&](std::size_t b) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(keys_[b]) + delta); };

@@ -20,6 +20,7 @@
 #include "Geometry.h"
 #include "Parallel.h"
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <memory>
@@ -94,11 +95,40 @@ public:
   /// whether it did. The brick-key overload also serves cells of bricks that
   /// do not exist.
   template <class F> bool anyNeighbour(const Cell& c, const F& f) const {
-    return anyNeighbourOf(neighbours_[c.brick], c.local, f);
+    return firstNeighbourOf(neighbours_[c.brick], c.local, f).brick >= 0;
   }
   template <class F> bool anyNeighbour(std::uint64_t brickKey, int local, const F& f) const {
     const std::int32_t b = findBrick(brickKey);
-    return b >= 0 ? anyNeighbourOf(neighbours_[b], local, f) : anyNeighbourOf(neighbourBricks(brickKey), local, f);
+    return (b >= 0 ? firstNeighbourOf(neighbours_[b], local, f) : firstNeighbourOf(neighbourBricks(brickKey), local, f))
+               .brick >= 0;
+  }
+  /// The cell of the first sample found for which f returns true, or brick -1.
+  template <class F> Cell firstNeighbour(const Cell& c, const F& f) const {
+    return firstNeighbourOf(neighbours_[c.brick], c.local, f);
+  }
+
+  /// Calls f(position, tag) for every sample of the bricks that meet \p box
+  /// (a superset of the samples inside it). The rows of bricks (j, k) of the
+  /// box come in increasing key order, so each is found by galloping from the
+  /// one before: O(rows x log(bricks between rows) + bricks met + samples).
+  template <class F> void forEachSampleNear(const Box3& box, const F& f) const {
+    const auto lo = brickCoordinates(box.min()), hi = brickCoordinates(box.max());
+    auto it = keys_.begin();
+    for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
+      for (std::int64_t j = lo[1]; j <= hi[1]; ++j) {
+        // The bricks of one row have consecutive keys.
+        it = gallop(it, packBrickKey(lo[0], j, k));
+        const std::uint64_t last = packBrickKey(hi[0], j, k);
+        for (; it != keys_.end() && *it <= last; ++it) {
+          const std::size_t b = static_cast<std::size_t>(it - keys_.begin());
+          std::uint32_t bits = occupancy_[b].load(std::memory_order_relaxed);
+          while (bits) {
+            const int l = __builtin_ctz(bits);
+            bits &= bits - 1;
+            f(positions_[b][l], tags_[b][l]);
+          }
+        }
+      }
   }
 
   /// Samples in brick-key and local order (the fixed output order).
@@ -119,8 +149,26 @@ private:
   static const std::array<std::uint8_t, 27>& slotOrder();
 
   BrickNeighbours neighbourBricks(std::uint64_t key) const;
+  /// The first key >= \p key at or after \p from (exponential, then binary search).
+  std::vector<std::uint64_t>::const_iterator gallop(std::vector<std::uint64_t>::const_iterator from,
+                                                    std::uint64_t key) const {
+    std::size_t step = 1;
+    auto lo = from;
+    while (static_cast<std::size_t>(keys_.end() - lo) > step && lo[step] < key) {
+      lo += step;
+      step *= 2;
+    }
+    const auto hi = static_cast<std::size_t>(keys_.end() - lo) > step ? lo + step + 1 : keys_.end();
+    return std::lower_bound(lo, hi, key);
+  }
+  /// Brick coordinates of a point, clamped to the grid's box.
+  std::array<std::int64_t, 3> brickCoordinates(const Vec3& p) const;
+  static std::uint64_t packBrickKey(std::int64_t bi, std::int64_t bj, std::int64_t bk) {
+    return (static_cast<std::uint64_t>(bk) << (2 * kBitsPerAxis)) | (static_cast<std::uint64_t>(bj) << kBitsPerAxis) |
+           static_cast<std::uint64_t>(bi);
+  }
 
-  template <class F> bool anyNeighbourOf(const BrickNeighbours& nb, int local, const F& f) const {
+  template <class F> Cell firstNeighbourOf(const BrickNeighbours& nb, int local, const F& f) const {
     const auto& masks = stencilMasks()[local];
     for (std::uint8_t slot : slotOrder()) {
       const std::int32_t b = nb[slot];
@@ -131,10 +179,10 @@ private:
         const int l = __builtin_ctz(bits);
         bits &= bits - 1;
         if (f(positions_[b][l], tags_[b][l]))
-          return true;
+          return {b, l};
       }
     }
-    return false;
+    return {-1, 0};
   }
 
   Vec3 origin_;

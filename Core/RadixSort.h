@@ -37,8 +37,10 @@ inline int bitWidth(std::uint64_t x) { return x ? 64 - __builtin_clzll(x) : 0; }
 
 } // namespace detail
 
-/// order[i] = index of the i-th smallest key. \pre keys.size() < 2^32.
-inline std::vector<std::uint32_t> radixSortedOrder(const std::vector<std::uint64_t>& keys) {
+/// order[i] = index of the i-th smallest key; when \p sortedKeys is given it
+/// receives keys[order[i]] (read without gathering). \pre keys.size() < 2^32.
+inline std::vector<std::uint32_t> radixSortedOrder(const std::vector<std::uint64_t>& keys,
+                                                   std::vector<std::uint64_t>* sortedKeys = nullptr) {
   constexpr std::uint64_t kDigitMask = (std::uint64_t{1} << detail::kRadixBits) - 1;
   const std::size_t n = keys.size();
   const std::uint64_t largest = n ? *std::max_element(keys.begin(), keys.end()) : 0;
@@ -55,12 +57,22 @@ inline std::vector<std::uint32_t> radixSortedOrder(const std::vector<std::uint64
                         [](std::uint64_t v, int shift) { return (v >> (32 + shift)) & kDigitMask; });
     for (std::size_t i = 0; i < n; ++i)
       order[i] = static_cast<std::uint32_t>(packed[i]);
+    if (sortedKeys) {
+      sortedKeys->resize(n);
+      for (std::size_t i = 0; i < n; ++i)
+        (*sortedKeys)[i] = packed[i] >> 32;
+    }
     return order;
   }
   // Wide keys: sort the indices, reading each key through them.
   for (std::size_t i = 0; i < n; ++i)
     order[i] = static_cast<std::uint32_t>(i);
   detail::radixPasses(order, keyBits, [&](std::uint32_t i, int shift) { return (keys[i] >> shift) & kDigitMask; });
+  if (sortedKeys) {
+    sortedKeys->resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      (*sortedKeys)[i] = keys[order[i]];
+  }
   return order;
 }
 

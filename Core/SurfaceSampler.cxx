@@ -66,16 +66,19 @@ struct Candidate {
   std::int32_t triangle;
 };
 
-/// A non-empty cell of the grid with its run of candidates.
+/// A non-empty cell of the grid with its run of candidates, and the sample
+/// that rejected its last candidate: it is tested first for the next one,
+/// and is most often in the way again (a saved neighbourhood scan).
 struct CandidateCell {
   PoissonGrid::Cell cell;
+  PoissonGrid::Cell rejectedBy{-1, 0};
   std::size_t begin, end;
 };
 
 struct CellKey {
   std::uint64_t brick;
   std::uint32_t local;
-  std::uint64_t order; // candidate index (ties) or triangle id
+  std::uint64_t order; // ties: index of the point in its list
   bool operator<(const CellKey& o) const {
     return brick != o.brick ? brick < o.brick : local != o.local ? local < o.local : order < o.order;
   }
@@ -94,7 +97,10 @@ void validate(const SurfaceOptions& o) {
 /// \p expected of them, spread over the triangles in proportion to their area
 /// (stochastic rounding of each triangle's share), uniform on each triangle.
 /// Triangle t draws from its own stream, so the set depends only on the seed.
-/// Returns the candidates sorted by cell, in random order within a cell.
+/// Returns the candidates sorted by cell, in random order within a cell, and
+/// their cell keys in \p cellKeys. A candidate is a pure function of its
+/// index, so it is computed twice (for its key, then in its sorted place)
+/// rather than stored and gathered.
 std::vector<Candidate> generateCandidates(const TriangleMesh& mesh, const std::vector<double>& areas, double area,
                                           double expected, std::uint64_t seed, const PoissonGrid& grid,
                                           std::vector<std::uint64_t>& cellKeys) {
@@ -105,174 +111,200 @@ std::vector<Candidate> generateCandidates(const TriangleMesh& mesh, const std::v
     offset[t + 1] = offset[t] + static_cast<std::size_t>(std::floor(expected * areas[t] / area + rng.uniform()));
   }
   const std::size_t count = offset[nt];
-  std::vector<Candidate> raw(count);
+  std::vector<std::int32_t> owner(count);
+  // Candidate j of triangle t: draws 2j + 2 and 2j + 3 of the triangle's stream (draw 1 rounded its count).
+  auto candidate = [&](std::int32_t t, std::size_t j) {
+    RandomStream rng(seed, static_cast<std::uint64_t>(t));
+    rng.discard(1 + 2 * j);
+    const double s = std::sqrt(rng.uniform());
+    const double u = 1.0 - s, v = rng.uniform() * s, w = 1.0 - u - v;
+    return Candidate{u * mesh.corner(t, 0) + v * mesh.corner(t, 1) + w * mesh.corner(t, 2), t};
+  };
   std::vector<std::uint64_t> keys(count);
   parallelFor(0, nt, [&](std::size_t t0, std::size_t t1) {
-    for (std::size_t t = t0; t < t1; ++t) {
-      RandomStream rng(seed, t);
-      rng.discard(1);
+    for (std::size_t t = t0; t < t1; ++t)
       for (std::size_t i = offset[t]; i < offset[t + 1]; ++i) {
-        const double s = std::sqrt(rng.uniform());
-        const double u = 1.0 - s, v = rng.uniform() * s, w = 1.0 - u - v;
-        raw[i] = {u * mesh.corner(t, 0) + v * mesh.corner(t, 1) + w * mesh.corner(t, 2), static_cast<std::int32_t>(t)};
-        keys[i] = grid.cellSortKey(grid.cellCoordinates(raw[i].p));
+        owner[i] = static_cast<std::int32_t>(t);
+        keys[i] = grid.cellSortKey(grid.cellCoordinates(candidate(owner[i], i - offset[t]).p));
       }
-    }
   }, 64);
 
-  std::vector<std::uint32_t> order = radixSortedOrder(keys);
+  std::vector<std::uint32_t> order = radixSortedOrder(keys, &cellKeys);
+  std::vector<std::uint64_t>().swap(keys);
   // Within a cell the radix sort keeps triangle order: shuffle each run with the cell's own stream.
   for (std::size_t i = 0; i < count;) {
     std::size_t j = i + 1;
-    while (j < count && keys[order[j]] == keys[order[i]])
+    while (j < count && cellKeys[j] == cellKeys[i])
       ++j;
     if (j - i > 1) {
-      RandomStream rng(seed ^ 0xC2B2AE3D27D4EB4FULL, keys[order[i]]);
+      RandomStream rng(seed ^ 0xC2B2AE3D27D4EB4FULL, cellKeys[i]);
       for (std::size_t k = i; k + 1 < j; ++k)
         std::swap(order[k], order[k + rng.below(j - k)]);
     }
     i = j;
   }
   std::vector<Candidate> sorted(count);
-  cellKeys.resize(count);
   parallelFor(0, count, [&](std::size_t i0, std::size_t i1) {
     for (std::size_t i = i0; i < i1; ++i) {
-      sorted[i] = raw[order[i]];
-      cellKeys[i] = keys[order[i]];
+      const std::int32_t t = owner[order[i]];
+      sorted[i] = candidate(t, order[i] - offset[static_cast<std::size_t>(t)]);
     }
   }, 4096);
   return sorted;
-}
-
-/// Whether triangle (a, b, c) with unit normal n meets the cube of half side
-/// \p half around \p centre: the separating-axis test of Akenine-Moeller
-/// (the box axes are left out: callers only ask for cells in the triangle's box).
-bool triangleMeetsCube(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n, const Vec3& centre, double half) {
-  const Vec3 v[3] = {a - centre, b - centre, c - centre};
-  if (std::abs(n.dot(v[0])) > half * n.cwiseAbs().sum())
-    return false;
-  for (int e = 0; e < 3; ++e) {
-    const Vec3 edge = v[(e + 1) % 3] - v[e];
-    for (int axis = 0; axis < 3; ++axis) {
-      Vec3 unit = Vec3::Zero();
-      unit[axis] = 1.0;
-      const Vec3 l = unit.cross(edge);
-      const double p0 = l.dot(v[0]), p1 = l.dot(v[1]), p2 = l.dot(v[2]);
-      const double r = half * l.cwiseAbs().sum();
-      if (std::min({p0, p1, p2}) > r || std::max({p0, p1, p2}) < -r)
-        return false;
-    }
-  }
-  return true;
-}
-
-/// Sutherland-Hodgman clip of a convex polygon to an axis-aligned box.
-int clipToBox(std::array<Vec3, 12>& poly, int n, const Box3& box) {
-  std::array<Vec3, 12> next;
-  for (int axis = 0; axis < 3 && n > 0; ++axis)
-    for (int side = 0; side < 2 && n > 0; ++side) {
-      const double bound = side ? box.max()[axis] : box.min()[axis];
-      auto inside = [&](const Vec3& p) { return side ? p[axis] <= bound : p[axis] >= bound; };
-      int m = 0;
-      for (int i = 0; i < n; ++i) {
-        const Vec3& a = poly[i];
-        const Vec3& b = poly[(i + 1) % n];
-        const bool ia = inside(a), ib = inside(b);
-        if (ia)
-          next[m++] = a;
-        if (ia != ib) {
-          const double t = (bound - a[axis]) / (b[axis] - a[axis]);
-          Vec3 x = a + t * (b - a);
-          x[axis] = bound;
-          next[m++] = x;
-        }
-      }
-      n = m;
-      poly.swap(next);
-    }
-  return n;
 }
 
 struct NearSample {
   Vec3 p;
   std::int32_t triangle;
 };
-constexpr int kMaximumNear = 128; // > the 116 cells of a conflict stencil
 
-/// Collects, in \p gaps, points of triangle (a, b, c) on mesh triangle \p tri
-/// that none of the \p count samples in \p near covers. A sub-triangle is
-/// covered when one sample is closer than d to its three corners (exact for
-/// the Euclidean norm: balls are convex); otherwise it is split in four, down
-/// to leaves of diameter \p leaf. A leaf whose corners and centre are each
-/// covered is taken as covered: a hole inside it would be a sliver between
-/// balls, deeper than d by a fraction of order (leaf / d)^2 only.
-void findGaps(const Vec3& a, const Vec3& b, const Vec3& c, std::int32_t tri, const NearSample* near, int count,
-              const SurfaceMetric& metric, double d, double leaf, std::vector<Vec3>& gaps) {
-  const double diam = std::sqrt(std::max({(a - b).squaredNorm(), (b - c).squaredNorm(), (c - a).squaredNorm()}));
-  const Vec3 centre = (a + b + c) / 3.0;
-  // Only samples within d + diam of the centre can cover any part of it.
-  std::array<NearSample, kMaximumNear> relevant;
-  int kept = 0;
-  const double reach2 = (d + diam) * (d + diam);
-  for (int i = 0; i < count; ++i) {
-    const NearSample& s = near[i];
-    if ((s.p - centre).squaredNorm() >= reach2)
-      continue;
-    if (metric.closer(a, tri, s.p, s.triangle) && metric.closer(b, tri, s.p, s.triangle) &&
-        metric.closer(c, tri, s.p, s.triangle))
-      return;
-    relevant[kept++] = s;
+/// Finds points of one mesh triangle that no nearby sample covers, by
+/// recursive subdivision. A sub-triangle is covered when one sample is closer
+/// than d to its three corners (exact for the Euclidean norm: balls are
+/// convex); otherwise it is split in four, down to leaves of diameter `leaf`.
+/// Each level keeps, at the end of the sample list, only the samples that can
+/// reach it, so the lists shrink as the triangles do. A leaf whose corners and
+/// centre are each covered is taken as covered: a hole inside it would be a
+/// sliver between balls, deeper than d by a fraction of order (leaf / d)^2.
+///
+/// Only a few gap points per region are needed for darts: below diameter
+/// `settle` a sub-triangle stops at its first gap point (a dart there covers
+/// all of it), and children are visited in an order drawn from the seed so
+/// that point is not always in the same corner. What stays uncovered is found
+/// again in the next round.
+class GapSearch {
+public:
+  GapSearch(const SurfaceMetric& metric, double d, double leaf, double settle, std::uint64_t seed)
+      : metric_(metric), d_(d), leaf2_(leaf * leaf), settle2_(settle * settle), seed_(seed) {}
+
+  /// The gap points of triangle (a, b, c) of mesh triangle \p tri, given the
+  /// samples that may cover it; appended to \p gaps.
+  void run(const Vec3& a, const Vec3& b, const Vec3& c, std::int32_t tri, std::vector<NearSample>& near,
+           std::vector<Vec3>& gaps) {
+    tri_ = tri;
+    near_ = &near;
+    gaps_ = &gaps;
+    const std::size_t count = near.size();
+    search(a, b, c, 0, count, mix64(seed_ ^ static_cast<std::uint64_t>(tri)));
   }
-  if (diam <= leaf) {
-    for (const Vec3* x : {&centre, &a, &b, &c}) {
-      bool covered = false;
-      for (int i = 0; i < kept && !covered; ++i)
-        covered = metric.closer(*x, tri, relevant[i].p, relevant[i].triangle);
-      if (!covered) {
-        gaps.push_back(*x);
-        return;
+
+private:
+  /// Whether it found a gap in (a, b, c), given the samples near[begin, begin + count).
+  bool search(const Vec3& a, const Vec3& b, const Vec3& c, std::size_t begin, std::size_t count, std::uint64_t path) {
+    std::vector<NearSample>& near = *near_;
+    const Vec3 centre = (a + b + c) / 3.0;
+    // Every point of the triangle is within `spread` of its centre (convexity).
+    const double spread2 =
+        std::max({(a - centre).squaredNorm(), (b - centre).squaredNorm(), (c - centre).squaredNorm()});
+    const double reach = d_ + std::sqrt(spread2);
+    const std::size_t start = near.size();
+    for (std::size_t i = begin; i < begin + count; ++i) {
+      const NearSample s = near[i]; // a copy: push_back below may move the buffer
+      if ((s.p - centre).squaredNorm() >= reach * reach)
+        continue;
+      if (metric_.closer(a, tri_, s.p, s.triangle) && metric_.closer(b, tri_, s.p, s.triangle) &&
+          metric_.closer(c, tri_, s.p, s.triangle)) {
+        near.resize(start);
+        return false;
+      }
+      near.push_back(s);
+    }
+    const std::size_t kept = near.size() - start;
+    const double diam2 = std::max({(a - b).squaredNorm(), (b - c).squaredNorm(), (c - a).squaredNorm()});
+    bool found = false;
+    if (kept == 0 && diam2 <= d_ * d_) {
+      gaps_->push_back(centre); // wholly uncovered
+      found = true;
+    } else if (diam2 <= leaf2_) {
+      for (const Vec3* x : {&centre, &a, &b, &c}) {
+        bool covered = false;
+        for (std::size_t i = start; i < start + kept && !covered; ++i)
+          covered = metric_.closer(*x, tri_, near[i].p, near[i].triangle);
+        if (!covered) {
+          gaps_->push_back(*x);
+          found = true;
+          break;
+        }
+      }
+    } else {
+      const Vec3 ab = 0.5 * (a + b), bc = 0.5 * (b + c), ca = 0.5 * (c + a);
+      const std::array<std::array<const Vec3*, 3>, 4> children{
+          {{&a, &ab, &ca}, {&ab, &b, &bc}, {&ca, &bc, &c}, {&ab, &bc, &ca}}};
+      const bool settle = diam2 <= settle2_;
+      const int first = static_cast<int>(mix64(path) & 3);
+      for (int k = 0; k < 4 && !(found && settle); ++k) {
+        const int child = (first + k) & 3;
+        const auto& t = children[child];
+        found |= search(*t[0], *t[1], *t[2], start, kept, path * 4 + static_cast<std::uint64_t>(child) + 1);
       }
     }
-    return;
+    near.resize(start);
+    return found;
   }
-  const Vec3 ab = 0.5 * (a + b), bc = 0.5 * (b + c), ca = 0.5 * (c + a);
-  findGaps(a, ab, ca, tri, relevant.data(), kept, metric, d, leaf, gaps);
-  findGaps(ab, b, bc, tri, relevant.data(), kept, metric, d, leaf, gaps);
-  findGaps(ca, bc, c, tri, relevant.data(), kept, metric, d, leaf, gaps);
-  findGaps(ab, bc, ca, tri, relevant.data(), kept, metric, d, leaf, gaps);
-}
+
+  const SurfaceMetric& metric_;
+  double d_, leaf2_, settle2_;
+  std::uint64_t seed_;
+  std::int32_t tri_ = -1;
+  std::vector<NearSample>* near_ = nullptr;
+  std::vector<Vec3>* gaps_ = nullptr;
+};
 
 /// The fill pass: finds the parts of the surface no sample covers and throws
-/// darts there, round after round, until none is left. Every cell holding a
-/// sample is covered (its diagonal is d), so only empty cells are examined;
-/// a round re-examines only the (cell, triangle) pieces that had gaps.
+/// darts there, round after round, until none is left. A round walks the
+/// triangles that may still have gaps (at first all of them): each gathers
+/// once the samples that can reach it and findGaps subdivides it. A covered
+/// triangle stays covered (samples are only added), so a round revisits only
+/// the triangles that had gaps in the one before.
+/// Cost per round: O(sum over the triangles of subdivision nodes x samples
+/// within reach), with the lists shrinking level by level.
 class GapFiller {
 public:
-  static constexpr double kLeafFraction = 1.0 / 16.0; ///< leaf diameter / d (see findGaps)
+  static constexpr double kLeafFraction = 1.0 / 16.0;  ///< leaf diameter / d (see GapSearch)
+  static constexpr double kSettleFraction = 1.0 / 2.0; ///< below this diameter / d, one gap point per sub-triangle
   static constexpr int kGapPointsPerCell = 8;
   static constexpr int kMaximumRounds = 64;
 
-  GapFiller(const TriangleMesh& mesh, PoissonGrid& grid, const SurfaceMetric& metric, bool euclidean,
-            std::uint64_t seed)
-      : mesh_(mesh), grid_(grid), metric_(metric), euclidean_(euclidean), seed_(seed) {}
+  GapFiller(const TriangleMesh& mesh, const std::vector<Vec3>& normals, PoissonGrid& grid,
+            const SurfaceMetric& metric, std::uint64_t seed)
+      : mesh_(mesh), normals_(normals), grid_(grid), metric_(metric), seed_(seed) {}
 
-  /// (cell, triangle) pieces examined over all rounds.
+  /// Triangle visits over all rounds.
   std::size_t examined() const { return examined_; }
 
   /// Returns the number of rounds.
   int run(const Progress& progress) {
-    std::vector<CellKey> pieces = initialPieces(); // order = triangle id
+    // Triangles in the grid's brick order, so that neighbours in the list
+    // read the same bricks (mesh order can be anything).
+    std::vector<std::int32_t> triangles;
+    std::vector<std::uint64_t> keys;
+    for (std::size_t t = 0; t < mesh_.triangles.size(); ++t)
+      if (!normals_[t].isZero()) {
+        triangles.push_back(static_cast<std::int32_t>(t));
+        const Vec3 centre = (mesh_.corner(t, 0) + mesh_.corner(t, 1) + mesh_.corner(t, 2)) / 3.0;
+        keys.push_back(grid_.cellSortKey(grid_.cellCoordinates(centre)));
+      }
+    {
+      const std::vector<std::uint32_t> order = radixSortedOrder(keys);
+      std::vector<std::int32_t> sorted(order.size());
+      for (std::size_t i = 0; i < order.size(); ++i)
+        sorted[i] = triangles[order[i]];
+      triangles.swap(sorted);
+    }
     int round = 0;
-    while (!pieces.empty() && round < kMaximumRounds) {
+    while (!triangles.empty() && round < kMaximumRounds) {
       ++round;
-      const std::size_t examined = pieces.size();
-      std::vector<CellGaps> gaps = findAllGaps(pieces, round);
-      examined_ += examined;
-      pieces.clear();
-      for (const CellGaps& g : gaps)
-        pieces.insert(pieces.end(), g.pieces.begin(), g.pieces.end());
+      examined_ += triangles.size();
+      std::vector<std::vector<Vec3>> found = findAllGaps(triangles, round);
+      std::vector<CellGaps> gaps = gapsByCell(triangles, found, round);
+      { std::size_t np = 0; for (auto& f : found) np += f.size(); fprintf(stderr, "round %d tris %zu points %zu cells %zu\n", round, triangles.size(), np, gaps.size()); }
       if (gaps.empty())
         break;
+      std::vector<std::int32_t> left;
+      for (std::size_t i = 0; i < triangles.size(); ++i)
+        if (!found[i].empty())
+          left.push_back(triangles[i]);
+      triangles.swap(left);
       throwDarts(gaps);
       progress.report(std::min(1.0, 0.25 * round));
     }
@@ -284,126 +316,72 @@ private:
     std::uint64_t brick;
     int local;
     std::vector<Candidate> points;
-    std::vector<CellKey> pieces; // pieces of this cell that still had gaps
   };
 
-  /// Every (empty cell, triangle) pair where the triangle's plane crosses the
-  /// cell and the triangle's box overlaps it (the exact intersection is
-  /// clipped later, once per pair).
-  std::vector<CellKey> initialPieces() const {
-    const std::size_t nt = mesh_.triangles.size();
-    std::vector<std::vector<CellKey>> perTriangle(nt);
-    const double h = grid_.cellSize();
-    const double half = 0.5 * h * (1.0 + 1e-9); // a hair larger: boundary contacts count
-    parallelFor(0, nt, [&](std::size_t t0, std::size_t t1) {
-      for (std::size_t t = t0; t < t1; ++t) {
-        const Vec3 n = mesh_.unitNormal(t);
-        if (n.isZero())
-          continue;
-        const Vec3 a = mesh_.corner(t, 0), b = mesh_.corner(t, 1), c = mesh_.corner(t, 2);
-        Box3 box;
-        for (int k = 0; k < 3; ++k)
-          box.extend(mesh_.corner(t, k));
-        const auto lo = grid_.cellCoordinates(box.min()), hi = grid_.cellCoordinates(box.max());
-        std::uint64_t cachedKey = ~std::uint64_t{0};
-        std::int32_t brick = -1;
-        for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
-          for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
-            for (std::int64_t i = lo[0]; i <= hi[0]; ++i) {
-              const std::array<std::int64_t, 3> cell{i, j, k};
-              const std::uint64_t key = PoissonGrid::brickKeyOf(cell);
-              const int local = PoissonGrid::localOf(cell);
-              if (!triangleMeetsCube(a, b, c, n, grid_.cellBox(key, local).center(), half))
-                continue;
-              if (key != cachedKey) {
-                cachedKey = key;
-                brick = grid_.findBrick(key);
-              }
-              if (brick >= 0 && grid_.occupied({brick, local}))
-                continue; // covered by its own sample
-              perTriangle[t].push_back({key, static_cast<std::uint32_t>(local), t});
-            }
-      }
-    }, 64);
-    std::vector<CellKey> all;
-    for (auto& v : perTriangle)
-      all.insert(all.end(), v.begin(), v.end());
-    return all;
-  }
-
-  std::vector<CellGaps> findAllGaps(std::vector<CellKey>& pieces, int round) const {
-    parallelSort(pieces.begin(), pieces.end(), [](const CellKey& a, const CellKey& b) { return a < b; });
-    std::vector<std::size_t> starts;
-    for (std::size_t i = 0; i < pieces.size(); ++i)
-      if (i == 0 || pieces[i].brick != pieces[i - 1].brick || pieces[i].local != pieces[i - 1].local)
-        starts.push_back(i);
-    starts.push_back(pieces.size());
-    const std::size_t cells = starts.size() - 1;
-    std::vector<CellGaps> result(cells);
+  /// found[i]: gap points of triangles[i], in a fixed order.
+  std::vector<std::vector<Vec3>> findAllGaps(const std::vector<std::int32_t>& triangles, int round) const {
+    std::vector<std::vector<Vec3>> found(triangles.size());
     const double d = grid_.minimumDistance();
-    parallelFor(0, cells, [&](std::size_t c0, std::size_t c1) {
+    parallelFor(0, triangles.size(), [&](std::size_t i0, std::size_t i1) {
       std::vector<NearSample> near;
-      std::vector<Vec3> found;
-      for (std::size_t c = c0; c < c1; ++c) {
-        const CellKey& first = pieces[starts[c]];
-        CellGaps& out = result[c];
-        out.brick = first.brick;
-        out.local = static_cast<int>(first.local);
-        const std::int32_t brick = grid_.findBrick(first.brick);
-        if (brick >= 0 && grid_.occupied({brick, out.local}))
-          continue; // filled in an earlier round: its own sample covers it
+      GapSearch search(metric_, d, kLeafFraction * d, kSettleFraction * d, seed_ ^ round);
+      for (std::size_t i = i0; i < i1; ++i) {
+        const std::int32_t t = triangles[i];
+        const Vec3 a = mesh_.corner(t, 0), b = mesh_.corner(t, 1), c = mesh_.corner(t, 2);
+        const Vec3& n = normals_[t];
+        Box3 box;
+        for (const Vec3& x : {a, b, c})
+          box.extend(x);
+        const Vec3 centre = (a + b + c) / 3.0;
+        const double spread = std::sqrt(
+            std::max({(a - centre).squaredNorm(), (b - centre).squaredNorm(), (c - centre).squaredNorm()}));
+        const double reach2 = (d + spread) * (d + spread);
         near.clear();
-        grid_.anyNeighbour(first.brick, out.local, [&](const Vec3& p, std::int32_t tag) {
-          near.push_back({p, tag});
-          return false;
-        });
-        const Box3 cb = grid_.cellBox(first.brick, out.local);
-        if (coversBox(near, cb))
-          continue;
-        std::vector<Candidate> gapPoints;
-        for (std::size_t i = starts[c]; i < starts[c + 1]; ++i) {
-          const auto t = static_cast<std::int32_t>(pieces[i].order);
-          std::array<Vec3, 12> poly{mesh_.corner(t, 0), mesh_.corner(t, 1), mesh_.corner(t, 2)};
-          const int n = clipToBox(poly, 3, cb);
-          if (n < 3)
-            continue;
-          found.clear();
-          for (int k = 1; k + 1 < n; ++k)
-            findGaps(poly[0], poly[k], poly[k + 1], t, near.data(), static_cast<int>(near.size()), metric_, d,
-                     kLeafFraction * d, found);
-          if (found.empty())
-            continue;
-          out.pieces.push_back(pieces[i]);
-          for (const Vec3& p : found)
-            gapPoints.push_back({p, t});
-        }
-        // Keep a few gap points, chosen at random (seeded by cell and round).
-        RandomStream rng(seed_ ^ 0x5bd1e995u, (first.brick * 27 + first.local) * 131 + round);
-        const std::size_t keep = std::min<std::size_t>(kGapPointsPerCell, gapPoints.size());
-        for (std::size_t k = 0; k < keep; ++k)
-          std::swap(gapPoints[k], gapPoints[k + rng.below(gapPoints.size() - k)]);
-        gapPoints.resize(keep);
-        out.points = std::move(gapPoints);
+        grid_.forEachSampleNear(Box3(box.min() - Vec3::Constant(d), box.max() + Vec3::Constant(d)),
+                                [&](const Vec3& p, std::int32_t tag) {
+                                  if (std::abs(n.dot(p - a)) < d && (p - centre).squaredNorm() < reach2)
+                                    near.push_back({p, tag});
+                                });
+        search.run(a, b, c, t, near, found[i]);
       }
     }, 16);
-    result.erase(std::remove_if(result.begin(), result.end(), [](const CellGaps& g) { return g.points.empty(); }),
-                 result.end());
-    return result;
+    return found;
   }
 
-  /// One sample closer than d to the eight corners covers the whole cell (Euclidean balls are convex).
-  bool coversBox(const std::vector<NearSample>& near, const Box3& box) const {
-    if (!euclidean_)
-      return false;
-    const double d2 = grid_.minimumDistance() * grid_.minimumDistance();
-    for (const NearSample& s : near) {
-      bool all = true;
-      for (int k = 0; k < 8 && all; ++k)
-        all = (box.corner(static_cast<Box3::CornerType>(k)) - s.p).squaredNorm() < d2;
-      if (all)
-        return true;
+  /// The gap points grouped by cell, a few per cell chosen at random (seeded
+  /// by cell and round); cells that hold a sample already are left out.
+  std::vector<CellGaps> gapsByCell(const std::vector<std::int32_t>& triangles,
+                                   const std::vector<std::vector<Vec3>>& found, int round) const {
+    std::vector<CellKey> keys;
+    std::vector<Candidate> points;
+    for (std::size_t i = 0; i < triangles.size(); ++i)
+      for (const Vec3& p : found[i]) {
+        const auto cell = grid_.cellCoordinates(p);
+        keys.push_back({PoissonGrid::brickKeyOf(cell), static_cast<std::uint32_t>(PoissonGrid::localOf(cell)),
+                        points.size()});
+        points.push_back({p, triangles[i]});
+      }
+    std::sort(keys.begin(), keys.end());
+    std::vector<CellGaps> result;
+    for (std::size_t i = 0; i < keys.size();) {
+      std::size_t j = i + 1;
+      while (j < keys.size() && keys[j].brick == keys[i].brick && keys[j].local == keys[i].local)
+        ++j;
+      const std::int32_t brick = grid_.findBrick(keys[i].brick);
+      const int local = static_cast<int>(keys[i].local);
+      if (brick < 0 || !grid_.occupied({brick, local})) {
+        RandomStream rng(seed_ ^ 0x5bd1e995u, (keys[i].brick * 27 + keys[i].local) * 131 + round);
+        CellGaps cell{keys[i].brick, local, {}};
+        const std::size_t n = j - i, keep = std::min<std::size_t>(kGapPointsPerCell, n);
+        for (std::size_t k = 0; k < keep; ++k) {
+          std::swap(keys[i + k], keys[i + k + rng.below(n - k)]);
+          cell.points.push_back(points[keys[i + k].order]);
+        }
+        result.push_back(std::move(cell));
+      }
+      i = j;
     }
-    return false;
+    return result;
   }
 
   void throwDarts(const std::vector<CellGaps>& gaps) {
@@ -434,9 +412,9 @@ private:
   }
 
   const TriangleMesh& mesh_;
+  const std::vector<Vec3>& normals_;
   PoissonGrid& grid_;
   const SurfaceMetric& metric_;
-  bool euclidean_;
   std::uint64_t seed_;
   std::size_t examined_ = 0;
 };
@@ -493,7 +471,7 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
         ++j;
       while (grid.brickKey(b) != grid.brickKeyOfSortKey(keys[i]))
         ++b;
-      cells.push_back({{static_cast<std::int32_t>(b), PoissonGrid::localOfSortKey(keys[i])}, i, j});
+      cells.push_back({{static_cast<std::int32_t>(b), PoissonGrid::localOfSortKey(keys[i])}, {-1, 0}, i, j});
       i = j;
     }
     std::vector<std::uint64_t>().swap(keys);
@@ -510,15 +488,18 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
       for (const auto& phase : byPhase)
         parallelFor(0, phase.size(), [&](std::size_t i0, std::size_t i1) {
           for (std::size_t i = i0; i < i1; ++i) {
-            const CandidateCell& c = cells[phase[i]];
+            CandidateCell& c = cells[phase[i]];
             const std::size_t k = c.begin + static_cast<std::size_t>(t);
             if (k >= c.end || grid.occupied(c.cell))
               continue;
             const Candidate& cand = candidates[k];
-            const bool conflict = grid.anyNeighbour(c.cell, [&](const Vec3& q, std::int32_t tq) {
+            const PoissonGrid::Cell last = c.rejectedBy;
+            if (last.brick >= 0 && metric.closer(cand.p, cand.triangle, grid.sample(last), grid.tag(last)))
+              continue;
+            c.rejectedBy = grid.firstNeighbour(c.cell, [&](const Vec3& q, std::int32_t tq) {
               return metric.closer(cand.p, cand.triangle, q, tq);
             });
-            if (!conflict)
+            if (c.rejectedBy.brick < 0)
               grid.place(c.cell, cand.p, cand.triangle);
           }
         }, 256);
@@ -538,9 +519,9 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
 
     if (options.fillGaps) {
       const auto t1 = Clock::now();
-      GapFiller filler(mesh, grid, metric, options.norm == DistanceNorm::Euclidean, options.seed);
+      GapFiller filler(mesh, normals, grid, metric, options.seed);
       result.stats.fillRounds = filler.run(progress.sub(0.6, 0.95));
-      result.stats.fillPieces = filler.examined();
+      result.stats.fillTriangleVisits = filler.examined();
       result.stats.secondsFill = secondsSince(t1);
     }
     result.stats.afterFill = grid.sampleCount();
