@@ -36,6 +36,7 @@ PoissonGrid::PoissonGrid(const Box3& bounds, double minimumDistance)
   }
   if (static_cast<double>(brickCounts_[0]) * brickCounts_[1] * brickCounts_[2] * kPhases > 1.8e19)
     throw InvalidInput("the minimum distance " + std::to_string(minimumDistance) + " is too small for this object");
+  brickOrdinals_ = brickCounts_[0] * brickCounts_[1] * brickCounts_[2];
 }
 
 std::uint64_t PoissonGrid::brickKeyOfSortKey(std::uint64_t sortKey) const {

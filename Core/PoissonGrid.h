@@ -55,10 +55,17 @@ public:
   /// A key that orders cells brick by brick (bricks in key order), then by
   /// local cell: dense in [0, 27 * bricks of the grid's box).
   std::uint64_t cellSortKey(const std::array<std::int64_t, 3>& cell) const {
-    const std::uint64_t brick =
-        (static_cast<std::uint64_t>(cell[2] / 3) * brickCounts_[1] + static_cast<std::uint64_t>(cell[1] / 3)) *
-            brickCounts_[0] + static_cast<std::uint64_t>(cell[0] / 3);
-    return brick * kPhases + static_cast<std::uint64_t>(localOf(cell));
+    return brickOrdinal(cell) * kPhases + static_cast<std::uint64_t>(localOf(cell));
+  }
+  /// The same cells ordered phase by phase (local cell, then brick), so that
+  /// a sweep over one phase reads its cells in memory order: dense in
+  /// [0, 27 * bricks of the grid's box).
+  std::uint64_t phaseSortKey(const std::array<std::int64_t, 3>& cell) const {
+    return static_cast<std::uint64_t>(localOf(cell)) * brickOrdinals_ + brickOrdinal(cell);
+  }
+  /// The cellSortKey() of a phaseSortKey().
+  std::uint64_t cellSortKeyOfPhaseKey(std::uint64_t phaseKey) const {
+    return (phaseKey % brickOrdinals_) * kPhases + phaseKey / brickOrdinals_;
   }
   /// The brick key and local cell of a cellSortKey().
   std::uint64_t brickKeyOfSortKey(std::uint64_t sortKey) const;
@@ -149,6 +156,12 @@ private:
   static const std::array<std::uint8_t, 27>& slotOrder();
 
   BrickNeighbours neighbourBricks(std::uint64_t key) const;
+  /// Position of a cell's brick in the grid's box, x fastest.
+  std::uint64_t brickOrdinal(const std::array<std::int64_t, 3>& cell) const {
+    return (static_cast<std::uint64_t>(cell[2] / 3) * brickCounts_[1] + static_cast<std::uint64_t>(cell[1] / 3)) *
+               brickCounts_[0] +
+           static_cast<std::uint64_t>(cell[0] / 3);
+  }
   /// The first key >= \p key at or after \p from (exponential, then binary search).
   std::vector<std::uint64_t>::const_iterator gallop(std::vector<std::uint64_t>::const_iterator from,
                                                     std::uint64_t key) const {
@@ -187,6 +200,7 @@ private:
 
   Vec3 origin_;
   std::array<std::uint64_t, 3> brickCounts_; // bricks per axis over the grid's box
+  std::uint64_t brickOrdinals_;              // their product
   double minimumDistance_;
   double cellSize_;
   std::vector<std::uint64_t> keys_;                   // sorted

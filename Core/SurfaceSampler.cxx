@@ -97,10 +97,8 @@ void validate(const SurfaceOptions& o) {
 /// \p expected of them, spread over the triangles in proportion to their area
 /// (stochastic rounding of each triangle's share), uniform on each triangle.
 /// Triangle t draws from its own stream, so the set depends only on the seed.
-/// Returns the candidates sorted by cell, in random order within a cell, and
-/// their cell keys in \p cellKeys. A candidate is a pure function of its
-/// index, so it is computed twice (for its key, then in its sorted place)
-/// rather than stored and gathered.
+/// Returns the candidates sorted by cell in phase order (phaseSortKey), in
+/// random order within a cell, and their phase keys in \p cellKeys.
 std::vector<Candidate> generateCandidates(const TriangleMesh& mesh, const std::vector<double>& areas, double area,
                                           double expected, std::uint64_t seed, const PoissonGrid& grid,
                                           std::vector<std::uint64_t>& cellKeys) {
@@ -111,22 +109,19 @@ std::vector<Candidate> generateCandidates(const TriangleMesh& mesh, const std::v
     offset[t + 1] = offset[t] + static_cast<std::size_t>(std::floor(expected * areas[t] / area + rng.uniform()));
   }
   const std::size_t count = offset[nt];
-  std::vector<std::int32_t> owner(count);
-  // Candidate j of triangle t: draws 2j + 2 and 2j + 3 of the triangle's stream (draw 1 rounded its count).
-  auto candidate = [&](std::int32_t t, std::size_t j) {
-    RandomStream rng(seed, static_cast<std::uint64_t>(t));
-    rng.discard(1 + 2 * j);
-    const double s = std::sqrt(rng.uniform());
-    const double u = 1.0 - s, v = rng.uniform() * s, w = 1.0 - u - v;
-    return Candidate{u * mesh.corner(t, 0) + v * mesh.corner(t, 1) + w * mesh.corner(t, 2), t};
-  };
+  std::vector<Candidate> raw(count);
   std::vector<std::uint64_t> keys(count);
   parallelFor(0, nt, [&](std::size_t t0, std::size_t t1) {
-    for (std::size_t t = t0; t < t1; ++t)
+    for (std::size_t t = t0; t < t1; ++t) {
+      RandomStream rng(seed, t);
+      rng.discard(1);
       for (std::size_t i = offset[t]; i < offset[t + 1]; ++i) {
-        owner[i] = static_cast<std::int32_t>(t);
-        keys[i] = grid.cellSortKey(grid.cellCoordinates(candidate(owner[i], i - offset[t]).p));
+        const double s = std::sqrt(rng.uniform());
+        const double u = 1.0 - s, v = rng.uniform() * s, w = 1.0 - u - v;
+        raw[i] = {u * mesh.corner(t, 0) + v * mesh.corner(t, 1) + w * mesh.corner(t, 2), static_cast<std::int32_t>(t)};
+        keys[i] = grid.phaseSortKey(grid.cellCoordinates(raw[i].p));
       }
+    }
   }, 64);
 
   std::vector<std::uint32_t> order = radixSortedOrder(keys, &cellKeys);
@@ -137,7 +132,7 @@ std::vector<Candidate> generateCandidates(const TriangleMesh& mesh, const std::v
     while (j < count && cellKeys[j] == cellKeys[i])
       ++j;
     if (j - i > 1) {
-      RandomStream rng(seed ^ 0xC2B2AE3D27D4EB4FULL, cellKeys[i]);
+      RandomStream rng(seed ^ 0xC2B2AE3D27D4EB4FULL, grid.cellSortKeyOfPhaseKey(cellKeys[i]));
       for (std::size_t k = i; k + 1 < j; ++k)
         std::swap(order[k], order[k + rng.below(j - k)]);
     }
@@ -145,10 +140,8 @@ std::vector<Candidate> generateCandidates(const TriangleMesh& mesh, const std::v
   }
   std::vector<Candidate> sorted(count);
   parallelFor(0, count, [&](std::size_t i0, std::size_t i1) {
-    for (std::size_t i = i0; i < i1; ++i) {
-      const std::int32_t t = owner[order[i]];
-      sorted[i] = candidate(t, order[i] - offset[static_cast<std::size_t>(t)]);
-    }
+    for (std::size_t i = i0; i < i1; ++i)
+      sorted[i] = raw[order[i]];
   }, 4096);
   return sorted;
 }
@@ -163,9 +156,16 @@ struct NearSample {
 /// than d to its three corners (exact for the Euclidean norm: balls are
 /// convex); otherwise it is split in four, down to leaves of diameter `leaf`.
 /// Each level keeps, at the end of the sample list, only the samples that can
-/// reach it, so the lists shrink as the triangles do. A leaf whose corners and
-/// centre are each covered is taken as covered: a hole inside it would be a
-/// sliver between balls, deeper than d by a fraction of order (leaf / d)^2.
+/// reach it, so the lists shrink as the triangles do.
+///
+/// A leaf is decided exactly (Euclidean norm, up to kMaximumVoronoi samples):
+/// a point is covered iff its nearest sample is closer than d, so the leaf is
+/// covered iff, for each sample s, the part of it nearer to s than to the
+/// others (the leaf clipped by bisector planes: a restricted Voronoi cell)
+/// has its corners closer than d to s. That finds the thin slivers between
+/// balls that sampling points of the leaf would miss. (Run at every level, the
+/// test would settle sub-triangles straddling two balls sooner, but measured
+/// it costs more than the subdivision it saves.)
 ///
 /// Only a few gap points per region are needed for darts: below diameter
 /// `settle` a sub-triangle stops at its first gap point (a dart there covers
@@ -200,9 +200,11 @@ private:
     const std::size_t start = near.size();
     for (std::size_t i = begin; i < begin + count; ++i) {
       const NearSample s = near[i]; // a copy: push_back below may move the buffer
-      if ((s.p - centre).squaredNorm() >= reach * reach)
+      const double toCentre2 = (s.p - centre).squaredNorm();
+      if (toCentre2 >= reach * reach)
         continue;
-      if (metric_.closer(a, tri_, s.p, s.triangle) && metric_.closer(b, tri_, s.p, s.triangle) &&
+      // Covering the corners means covering the centre, which is nearer than d then.
+      if (toCentre2 < d_ * d_ && metric_.closer(a, tri_, s.p, s.triangle) && metric_.closer(b, tri_, s.p, s.triangle) &&
           metric_.closer(c, tri_, s.p, s.triangle)) {
         near.resize(start);
         return false;
@@ -216,16 +218,10 @@ private:
       gaps_->push_back(centre); // wholly uncovered
       found = true;
     } else if (diam2 <= leaf2_) {
-      for (const Vec3* x : {&centre, &a, &b, &c}) {
-        bool covered = false;
-        for (std::size_t i = start; i < start + kept && !covered; ++i)
-          covered = metric_.closer(*x, tri_, near[i].p, near[i].triangle);
-        if (!covered) {
-          gaps_->push_back(*x);
-          found = true;
-          break;
-        }
-      }
+      Vec3 gap;
+      found = leafGap(a, b, c, centre, near.data() + start, kept, gap);
+      if (found)
+        gaps_->push_back(gap);
     } else {
       const Vec3 ab = 0.5 * (a + b), bc = 0.5 * (b + c), ca = 0.5 * (c + a);
       const std::array<std::array<const Vec3*, 3>, 4> children{
@@ -241,6 +237,66 @@ private:
     near.resize(start);
     return found;
   }
+
+  /// Whether leaf (a, b, c) has a point \p gap that none of s[0, n) covers:
+  /// the first uncovered of its centre and corners, else a corner of a
+  /// Voronoi cell found uncovered. Exact for the Euclidean norm up to
+  /// kMaximumVoronoi samples; for the geodesic norm a point's nearest sample
+  /// need not be the one that covers it, so a Voronoi corner counts only
+  /// when no sample covers it.
+  bool leafGap(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& centre, const NearSample* s, std::size_t n,
+               Vec3& gap) const {
+    auto uncovered = [&](const Vec3& x) {
+      for (std::size_t i = 0; i < n; ++i)
+        if (metric_.closer(x, tri_, s[i].p, s[i].triangle))
+          return false;
+      return true;
+    };
+    for (const Vec3* x : {&centre, &a, &b, &c})
+      if (uncovered(*x)) {
+        gap = *x;
+        return true;
+      }
+    return n >= 2 && n <= kMaximumVoronoi && !coveredByNearest(a, b, c, s, n, gap) && uncovered(gap);
+  }
+
+  /// Whether every point of (a, b, c) is covered by its nearest sample of
+  /// s[0, n); if not, \p uncovered receives a point that is not.
+  /// O(n^2) half-space clips of polygons of at most n + 2 corners.
+  bool coveredByNearest(const Vec3& a, const Vec3& b, const Vec3& c, const NearSample* s, std::size_t n,
+                        Vec3& uncovered) const {
+    for (std::size_t i = 0; i < n; ++i) {
+      std::array<Vec3, kMaximumVoronoi + 2> poly{a, b, c}, next;
+      int m = 3;
+      for (std::size_t j = 0; j < n && m > 0; ++j) {
+        if (j == i)
+          continue;
+        // Keep the side nearer to s[i]: (x - midpoint) . (s[j] - s[i]) <= 0.
+        const Vec3 axis = s[j].p - s[i].p;
+        const double bound = 0.5 * axis.dot(s[j].p + s[i].p);
+        int k = 0;
+        for (int v = 0; v < m; ++v) {
+          const Vec3& p = poly[v];
+          const Vec3& q = poly[v + 1 < m ? v + 1 : 0];
+          const double fp = axis.dot(p) - bound, fq = axis.dot(q) - bound;
+          if (fp <= 0.0)
+            next[k++] = p;
+          if ((fp < 0.0 && fq > 0.0) || (fp > 0.0 && fq < 0.0))
+            next[k++] = p + (fp / (fp - fq)) * (q - p);
+        }
+        m = k;
+        poly.swap(next);
+      }
+      for (int v = 0; v < m; ++v)
+        if (!metric_.closer(poly[v], tri_, s[i].p, s[i].triangle)) {
+          uncovered = poly[v];
+          return false;
+        }
+    }
+    return true;
+  }
+
+  static constexpr std::size_t kMaximumVoronoi = 12; ///< more samples reach a leaf: its five points decide ///< more samples than this: subdivide instead
 
   const SurfaceMetric& metric_;
   double d_, leaf2_, settle2_;
@@ -297,7 +353,6 @@ public:
       examined_ += triangles.size();
       std::vector<std::vector<Vec3>> found = findAllGaps(triangles, round);
       std::vector<CellGaps> gaps = gapsByCell(triangles, found, round);
-      { std::size_t np = 0; for (auto& f : found) np += f.size(); fprintf(stderr, "round %d tris %zu points %zu cells %zu\n", round, triangles.size(), np, gaps.size()); }
       if (gaps.empty())
         break;
       std::vector<std::int32_t> left;
@@ -458,26 +513,32 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
     const std::size_t count = candidates.size();
     progress.report(0.2);
 
+    // Bricks of the cells that hold candidates (setBricks drops duplicates).
     std::vector<std::uint64_t> brickKeys;
     for (std::size_t i = 0; i < count; ++i)
-      if (i == 0 || keys[i] / PoissonGrid::kPhases != keys[i - 1] / PoissonGrid::kPhases)
-        brickKeys.push_back(grid.brickKeyOfSortKey(keys[i]));
+      if (i == 0 || keys[i] != keys[i - 1])
+        brickKeys.push_back(grid.brickKeyOfSortKey(grid.cellSortKeyOfPhaseKey(keys[i])));
     grid.setBricks(brickKeys);
+    std::vector<std::uint64_t>().swap(brickKeys);
 
+    // The cells, phase after phase, each phase in brick order.
     std::vector<CandidateCell> cells;
+    std::array<std::vector<std::uint32_t>, PoissonGrid::kPhases> byPhase;
     for (std::size_t i = 0, b = 0; i < count;) {
       std::size_t j = i;
       while (j < count && keys[j] == keys[i])
         ++j;
-      while (grid.brickKey(b) != grid.brickKeyOfSortKey(keys[i]))
+      const std::uint64_t sortKey = grid.cellSortKeyOfPhaseKey(keys[i]);
+      const int local = PoissonGrid::localOfSortKey(sortKey);
+      if (i > 0 && local != PoissonGrid::localOfSortKey(grid.cellSortKeyOfPhaseKey(keys[i - 1])))
+        b = 0; // a new phase: its bricks start again from the first
+      while (grid.brickKey(b) != grid.brickKeyOfSortKey(sortKey))
         ++b;
-      cells.push_back({{static_cast<std::int32_t>(b), PoissonGrid::localOfSortKey(keys[i])}, {-1, 0}, i, j});
+      byPhase[local].push_back(static_cast<std::uint32_t>(cells.size()));
+      cells.push_back({{static_cast<std::int32_t>(b), local}, {-1, 0}, i, j});
       i = j;
     }
     std::vector<std::uint64_t>().swap(keys);
-    std::array<std::vector<std::uint32_t>, PoissonGrid::kPhases> byPhase;
-    for (std::size_t c = 0; c < cells.size(); ++c)
-      byPhase[cells[c].cell.local].push_back(static_cast<std::uint32_t>(c));
     result.stats.candidates = count;
     result.stats.cells = cells.size();
     progress.report(0.25);
