@@ -95,6 +95,13 @@ PoissonGrid::BrickNeighbours PoissonGrid::neighbourBricks(std::uint64_t key) con
 }
 
 void PoissonGrid::setBricks(std::vector<std::uint64_t> keys) {
+  if (!keys_.empty()) {
+    // Bricks that exist already change nothing; often there are no others.
+    keys.erase(std::remove_if(keys.begin(), keys.end(), [&](std::uint64_t k) { return findBrick(k) >= 0; }),
+               keys.end());
+    if (keys.empty())
+      return;
+  }
   keys.insert(keys.end(), keys_.begin(), keys_.end());
   parallelSort(keys.begin(), keys.end(), [](std::uint64_t x, std::uint64_t y) { return x < y; });
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());

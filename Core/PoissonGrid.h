@@ -63,6 +63,8 @@ public:
   std::uint64_t phaseSortKey(const std::array<std::int64_t, 3>& cell) const {
     return static_cast<std::uint64_t>(localOf(cell)) * brickOrdinals_ + brickOrdinal(cell);
   }
+  /// The smallest phaseSortKey() of the cells of phase (local cell) \p local.
+  std::uint64_t firstPhaseKey(int local) const { return static_cast<std::uint64_t>(local) * brickOrdinals_; }
   /// The cellSortKey() of a phaseSortKey().
   std::uint64_t cellSortKeyOfPhaseKey(std::uint64_t phaseKey) const {
     return (phaseKey % brickOrdinals_) * kPhases + phaseKey / brickOrdinals_;

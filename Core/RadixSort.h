@@ -4,6 +4,8 @@
 /// permutation. O(n * p) for p = ceil(bits of the largest key / 11) passes;
 /// equal keys keep their input order, so the result is deterministic.
 
+#include "Parallel.h"
+
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -17,18 +19,36 @@ constexpr int kRadixBits = 11;
 
 /// Stable LSD passes over \p items for the digits of keys below 2^keyBits;
 /// digitOf(item, shift) is the item's key >> shift, masked to kRadixBits.
+/// Each pass counts and scatters a fixed set of chunks in parallel (chunk c
+/// writes after every chunk before it for the same digit), so the output is
+/// the unique stable order whatever the thread count.
 template <class T, class Digit> void radixPasses(std::vector<T>& items, int keyBits, const Digit& digitOf) {
-  std::vector<T> next(items.size());
-  std::vector<std::size_t> count(std::size_t{1} << kRadixBits);
+  constexpr std::size_t kDigits = std::size_t{1} << kRadixBits;
+  const std::size_t n = items.size();
+  const std::size_t chunks = std::clamp<std::size_t>(n / 65536, 1, 16);
+  const std::size_t chunkSize = (n + chunks - 1) / chunks;
+  std::vector<T> next(n);
+  std::vector<std::size_t> count(chunks * kDigits);
   for (int shift = 0; shift < keyBits; shift += kRadixBits) {
-    std::fill(count.begin(), count.end(), 0);
-    for (const T& item : items)
-      ++count[digitOf(item, shift)];
-    std::size_t sum = 0;
-    for (std::size_t& c : count)
-      sum += std::exchange(c, sum);
-    for (const T& item : items)
-      next[count[digitOf(item, shift)]++] = item;
+    parallelFor(0, chunks, [&](std::size_t c0, std::size_t c1) {
+      for (std::size_t c = c0; c < c1; ++c) {
+        std::size_t* local = count.data() + c * kDigits;
+        std::fill(local, local + kDigits, 0);
+        for (std::size_t i = c * chunkSize; i < std::min(n, (c + 1) * chunkSize); ++i)
+          ++local[digitOf(items[i], shift)];
+      }
+    });
+    std::size_t sum = 0; // exclusive prefix over (digit, chunk)
+    for (std::size_t digit = 0; digit < kDigits; ++digit)
+      for (std::size_t c = 0; c < chunks; ++c)
+        sum += std::exchange(count[c * kDigits + digit], sum);
+    parallelFor(0, chunks, [&](std::size_t c0, std::size_t c1) {
+      for (std::size_t c = c0; c < c1; ++c) {
+        std::size_t* local = count.data() + c * kDigits;
+        for (std::size_t i = c * chunkSize; i < std::min(n, (c + 1) * chunkSize); ++i)
+          next[local[digitOf(items[i], shift)]++] = items[i];
+      }
+    });
     items.swap(next);
   }
 }
@@ -51,17 +71,21 @@ inline std::vector<std::uint32_t> radixSortedOrder(const std::vector<std::uint64
     // instead of gathering keys[order[i]], and only the key bits are sorted
     // (the indices start in order and the passes are stable).
     std::vector<std::uint64_t> packed(n);
-    for (std::size_t i = 0; i < n; ++i)
-      packed[i] = keys[i] << 32 | i;
+    parallelFor(0, n, [&](std::size_t i0, std::size_t i1) {
+      for (std::size_t i = i0; i < i1; ++i)
+        packed[i] = keys[i] << 32 | i;
+    }, 65536);
     detail::radixPasses(packed, keyBits,
                         [](std::uint64_t v, int shift) { return (v >> (32 + shift)) & kDigitMask; });
-    for (std::size_t i = 0; i < n; ++i)
-      order[i] = static_cast<std::uint32_t>(packed[i]);
-    if (sortedKeys) {
+    if (sortedKeys)
       sortedKeys->resize(n);
-      for (std::size_t i = 0; i < n; ++i)
-        (*sortedKeys)[i] = packed[i] >> 32;
-    }
+    parallelFor(0, n, [&](std::size_t i0, std::size_t i1) {
+      for (std::size_t i = i0; i < i1; ++i) {
+        order[i] = static_cast<std::uint32_t>(packed[i]);
+        if (sortedKeys)
+          (*sortedKeys)[i] = packed[i] >> 32;
+      }
+    }, 65536);
     return order;
   }
   // Wide keys: sort the indices, reading each key through them.

@@ -513,31 +513,48 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
     const std::size_t count = candidates.size();
     progress.report(0.2);
 
-    // Bricks of the cells that hold candidates (setBricks drops duplicates).
-    std::vector<std::uint64_t> brickKeys;
-    for (std::size_t i = 0; i < count; ++i)
-      if (i == 0 || keys[i] != keys[i - 1])
-        brickKeys.push_back(grid.brickKeyOfSortKey(grid.cellSortKeyOfPhaseKey(keys[i])));
-    grid.setBricks(brickKeys);
-    std::vector<std::uint64_t>().swap(brickKeys);
-
-    // The cells, phase after phase, each phase in brick order.
-    std::vector<CandidateCell> cells;
-    std::array<std::vector<std::uint32_t>, PoissonGrid::kPhases> byPhase;
-    for (std::size_t i = 0, b = 0; i < count;) {
-      std::size_t j = i;
-      while (j < count && keys[j] == keys[i])
-        ++j;
-      const std::uint64_t sortKey = grid.cellSortKeyOfPhaseKey(keys[i]);
-      const int local = PoissonGrid::localOfSortKey(sortKey);
-      if (i > 0 && local != PoissonGrid::localOfSortKey(grid.cellSortKeyOfPhaseKey(keys[i - 1])))
-        b = 0; // a new phase: its bricks start again from the first
-      while (grid.brickKey(b) != grid.brickKeyOfSortKey(sortKey))
-        ++b;
-      byPhase[local].push_back(static_cast<std::uint32_t>(cells.size()));
-      cells.push_back({{static_cast<std::int32_t>(b), local}, {-1, 0}, i, j});
-      i = j;
+    // The cells, phase after phase (the keys are phase-major), each phase in
+    // brick order; the phases are independent, so they are built in parallel.
+    constexpr int kPhases = PoissonGrid::kPhases;
+    std::array<std::size_t, kPhases + 1> phaseBegin;
+    for (int p = 0; p <= kPhases; ++p)
+      phaseBegin[p] = static_cast<std::size_t>(
+          std::lower_bound(keys.begin(), keys.end(), grid.firstPhaseKey(p)) - keys.begin());
+    std::array<std::vector<std::uint64_t>, kPhases> phaseBricks; // brick key of each cell
+    std::array<std::vector<std::size_t>, kPhases> phaseRuns;     // first candidate of each cell
+    parallelFor(0, kPhases, [&](std::size_t p0, std::size_t p1) {
+      for (std::size_t p = p0; p < p1; ++p)
+        for (std::size_t i = phaseBegin[p]; i < phaseBegin[p + 1]; ++i)
+          if (i == phaseBegin[p] || keys[i] != keys[i - 1]) {
+            phaseRuns[p].push_back(i);
+            phaseBricks[p].push_back(grid.brickKeyOfSortKey(grid.cellSortKeyOfPhaseKey(keys[i])));
+          }
+    });
+    {
+      std::vector<std::uint64_t> brickKeys; // setBricks drops the duplicates
+      for (const auto& b : phaseBricks)
+        brickKeys.insert(brickKeys.end(), b.begin(), b.end());
+      grid.setBricks(std::move(brickKeys));
     }
+    std::array<std::size_t, kPhases + 1> cellBegin{};
+    for (int p = 0; p < kPhases; ++p)
+      cellBegin[p + 1] = cellBegin[p] + phaseRuns[p].size();
+    std::vector<CandidateCell> cells(cellBegin[kPhases]);
+    std::array<std::vector<std::uint32_t>, kPhases> byPhase;
+    parallelFor(0, kPhases, [&](std::size_t p0, std::size_t p1) {
+      for (std::size_t p = p0; p < p1; ++p) {
+        const std::vector<std::size_t>& runs = phaseRuns[p];
+        // The bricks of one phase come in key order: a merge walk finds them.
+        std::size_t b = 0;
+        for (std::size_t r = 0; r < runs.size(); ++r) {
+          while (grid.brickKey(b) != phaseBricks[p][r])
+            ++b;
+          const std::size_t end = r + 1 < runs.size() ? runs[r + 1] : phaseBegin[p + 1];
+          cells[cellBegin[p] + r] = {{static_cast<std::int32_t>(b), static_cast<int>(p)}, {-1, 0}, runs[r], end};
+          byPhase[p].push_back(static_cast<std::uint32_t>(cellBegin[p] + r));
+        }
+      }
+    });
     std::vector<std::uint64_t>().swap(keys);
     result.stats.candidates = count;
     result.stats.cells = cells.size();
@@ -565,13 +582,15 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
           }
         }, 256);
       // Cells that got a sample or have no candidate left drop out of the later trials.
-      for (auto& phase : byPhase)
-        phase.erase(std::remove_if(phase.begin(), phase.end(),
-                                   [&](std::uint32_t c) {
-                                     return grid.occupied(cells[c].cell) ||
-                                            cells[c].begin + static_cast<std::size_t>(t) + 1 >= cells[c].end;
-                                   }),
-                    phase.end());
+      parallelFor(0, kPhases, [&](std::size_t p0, std::size_t p1) {
+        for (std::size_t p = p0; p < p1; ++p)
+          byPhase[p].erase(std::remove_if(byPhase[p].begin(), byPhase[p].end(),
+                                          [&](std::uint32_t c) {
+                                            return grid.occupied(cells[c].cell) ||
+                                                   cells[c].begin + static_cast<std::size_t>(t) + 1 >= cells[c].end;
+                                          }),
+                           byPhase[p].end());
+      });
       trialProgress.report(static_cast<double>(t + 1) / options.trials);
     }
     std::vector<Candidate>().swap(candidates);
