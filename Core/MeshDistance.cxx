@@ -120,6 +120,7 @@ struct MeshDistance::Impl {
     c.point = traits.point;
     c.triangle = idOf(traits.best);
     c.squaredDistance = traits.squaredDistance;
+    c.entry = static_cast<std::int32_t>(traits.best - triangles.cbegin());
     return c;
   }
 };
@@ -152,6 +153,9 @@ MeshDistance::Closest MeshDistance::closest(const Vec3& p) const {
 MeshDistance::Closest MeshDistance::closest(const Vec3& p, const Closest& hint) const {
   if (hint.triangle < 0)
     return closest(p);
+  if (hint.entry >= 0 && static_cast<std::size_t>(hint.entry) < impl_->triangles.size() &&
+      impl_->meshId[static_cast<std::size_t>(hint.entry)] == hint.triangle)
+    return impl_->closest(p, impl_->triangles.cbegin() + hint.entry);
   // The hint's primitive: any tree entry of that mesh triangle will do.
   const auto it = std::lower_bound(impl_->meshId.begin(), impl_->meshId.end(), hint.triangle);
   if (it == impl_->meshId.end() || *it != hint.triangle)
@@ -173,6 +177,14 @@ bool MeshDistance::anyWithin(const Vec3& p, double radius) const {
   ClosestTraits traits{p, p, radius * radius * (1.0 - 1e-15), impl_->triangles.cend(), true};
   impl_->tree.traversal_with_priority(toCgal(p), traits);
   return traits.found;
+}
+
+bool MeshDistance::anyWithin(const Vec3& p, double radius, const Closest& hint) const {
+  if (radius > 0.0 && hint.entry >= 0 && static_cast<std::size_t>(hint.entry) < impl_->triangles.size() &&
+      (closestOnTriangle(p, impl_->triangles[static_cast<std::size_t>(hint.entry)]) - p).squaredNorm() <
+          radius * radius * (1.0 - 1e-15))
+    return true;
+  return anyWithin(p, radius);
 }
 
 const TriangleMesh& MeshDistance::mesh() const { return impl_->mesh; }

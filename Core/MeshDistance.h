@@ -17,6 +17,7 @@ public:
     Vec3 point;          ///< closest point on the mesh
     std::int32_t triangle = -1; ///< triangle it lies on
     double squaredDistance = 0.0;
+    std::int32_t entry = -1;    ///< the triangle's place in the tree (for hints)
   };
 
   /// Keeps a copy of the mesh geometry. Degenerate (zero-area) triangles are
@@ -34,6 +35,9 @@ public:
   /// Whether some triangle comes closer than \p radius to \p p. Cheaper than
   /// distance(): the search is bounded by the radius and stops at the first hit.
   bool anyWithin(const Vec3& p, double radius) const;
+  /// Same, trying first the triangle of \p hint (a nearby query's answer):
+  /// when that one is within the radius, no search at all.
+  bool anyWithin(const Vec3& p, double radius, const Closest& hint) const;
 
   const TriangleMesh& mesh() const;
 

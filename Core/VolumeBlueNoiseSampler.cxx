@@ -293,9 +293,21 @@ private:
 
 /// Interior: the kernel support of a particle lies in the sampled region (its
 /// centre's domain shrunk by the support less the clearance already kept).
-bool isInterior(const Vec3& p, const VolumeDomain& domain, double support) {
+bool isInterior(const Vec3& p, const VolumeDomain& domain, double support, VolumeDomain::SideMemo& memo) {
   const double reach = std::max(0.0, support - domain.clearance());
-  return domain.classify(Box3(p - Vec3::Constant(reach), p + Vec3::Constant(reach))) == VolumeDomain::Region::Inside;
+  return domain.classify(Box3(p - Vec3::Constant(reach), p + Vec3::Constant(reach)), memo) ==
+         VolumeDomain::Region::Inside;
+}
+
+/// isInterior() of every particle; particles in cell order make the memos' hints count.
+std::vector<char> interiorFlags(const std::vector<Vec3>& positions, const VolumeDomain& domain, double support) {
+  std::vector<char> interior(positions.size());
+  parallelFor(0, positions.size(), [&](std::size_t i0, std::size_t i1) {
+    VolumeDomain::SideMemo memo;
+    for (std::size_t i = i0; i < i1; ++i)
+      interior[i] = isInterior(positions[i], domain, support, memo);
+  }, 256);
+  return interior;
 }
 
 std::vector<double> densities(const std::vector<Vec3>& x, const NeighbourBins& bins, const CubicSpline& w,
@@ -428,9 +440,7 @@ DensityStatistics sphDensity(const std::vector<Vec3>& positions, const VolumeDom
   const double r = domain.options().radius;
   const CubicSpline w(r);
   const NeighbourBins bins(positions, w.support());
-  std::vector<char> interior(positions.size());
-  for (std::size_t i = 0; i < positions.size(); ++i)
-    interior[i] = isInterior(positions[i], domain, w.support());
+  const std::vector<char> interior = interiorFlags(positions, domain, w.support());
   return statistics(densities(positions, bins, w, restDensity * 8.0 * r * r * r), interior);
 }
 
@@ -490,22 +500,24 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
               continue;
             const Box3 cellBox = grid.cellBox(s.key, local);
             const Vec3 p = candidates.draw(s.key, local, cellBox, t);
-            if (!((s.inside >> local) & 1u)) {
-              const int o = octantOf(p, cellBox.center());
-              if ((s.octantOutside[local] >> o) & 1u)
-                continue;
-              if (!((s.octantInside[local] >> o) & 1u) && !domain.contains(p, memo))
-                continue;
-            }
+            const bool cellInside = (s.inside >> local) & 1u;
+            const int o = cellInside ? 0 : octantOf(p, cellBox.center());
+            if (!cellInside && ((s.octantOutside[local] >> o) & 1u))
+              continue;
+            // The conflict test first: it is cheap, and most late candidates fail it,
+            // which spares them the domain test (an exact query near the surface).
             const Vec3* blocker = nullptr;
             const bool conflict = grid.anyNeighbour(cell, [&](const Vec3& q, std::int32_t) {
               blocker = &q;
               return (p - q).squaredNorm() < d2;
             });
-            if (!conflict)
+            if (conflict) {
+              if ((*blocker - cellBox.center()).squaredNorm() < blockedWithin2)
+                s.blocked |= 1u << local;
+              continue;
+            }
+            if (cellInside || ((s.octantInside[local] >> o) & 1u) || domain.contains(p, memo))
               grid.place(cell, p, 0);
-            else if ((*blocker - cellBox.center()).squaredNorm() < blockedWithin2)
-              s.blocked |= 1u << local;
           }
         }, 256);
       trialProgress.report(static_cast<double>(t + 1) / options.trials);
@@ -594,11 +606,7 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
   const CubicSpline w(r);
   const double mass = options.restDensity * d * d * d;
   withThreads(options.threads, [&] {
-    std::vector<char> interior(result.positions.size());
-    parallelFor(0, result.positions.size(), [&](std::size_t i0, std::size_t i1) {
-      for (std::size_t i = i0; i < i1; ++i)
-        interior[i] = isInterior(result.positions[i], domain, w.support());
-    }, 256);
+    const std::vector<char> interior = interiorFlags(result.positions, domain, w.support());
     result.stats.before = statistics(densities(result.positions, NeighbourBins(result.positions, w.support()), w, mass),
                                      interior);
     result.stats.after = result.stats.before;

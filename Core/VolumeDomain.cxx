@@ -101,14 +101,21 @@ struct VolumeDomain::Impl {
   /// The robust side of p, through \p memo when the surface is closed (its
   /// side is then constant in surface-free balls): \p clear is the radius of
   /// a ball around p the surface does not enter, \p c p's closest point if known.
+  /// The memo's entry whose surface-free ball holds p, if any.
+  const SideMemo::Entry* memoSide(const SurfaceConstraint& s, const Vec3& p, const SideMemo* memo) const {
+    if (memo && s.lipschitz)
+      for (const SideMemo::Entry& e : memo->entries_)
+        if (e.field == s.field && (p - e.centre).squaredNorm() < e.radius2)
+          return &e;
+    return nullptr;
+  }
+
   bool sideOf(const SurfaceConstraint& s, const Vec3& p, double clear, const MeshDistance::Closest* c,
               SideMemo* memo) const {
     using Entry = SideMemo::Entry;
     const bool useMemo = memo && s.lipschitz;
-    if (useMemo)
-      for (const Entry& e : memo->entries_)
-        if (e.field == s.field && (p - e.centre).squaredNorm() < e.radius2)
-          return e.inside;
+    if (const Entry* e = memoSide(s, p, memo))
+      return e->inside;
     const bool inside = c ? s.field->exactInside(p, *c) : s.field->exactInside(p);
     if (useMemo && clear > 0.0) {
       const double r = clear * (1.0 - kTouchSlack); // a hair inside: rounding of the distance
@@ -117,6 +124,25 @@ struct VolumeDomain::Impl {
     }
     return inside;
   }
+
+  /// The memo's last closest point on s's mesh when it was found near p
+  /// (within a few clearances), else nullptr.
+  const MeshDistance::Closest* hintFor(const SurfaceConstraint& s, const Vec3& p, const SideMemo* memo) const {
+    if (!memo || memo->hintField_ != s.field || !((p - memo->hintPoint_).squaredNorm() < kHintReach * kHintReach * t * t))
+      return nullptr;
+    return &memo->hint_;
+  }
+  MeshDistance::Closest closest(const SurfaceConstraint& s, const Vec3& p, SideMemo* memo) const {
+    const MeshDistance::Closest* hint = hintFor(s, p, memo);
+    const MeshDistance::Closest c = hint ? s.field->exact().closest(p, *hint) : s.field->exact().closest(p);
+    if (memo) {
+      memo->hintField_ = s.field;
+      memo->hintPoint_ = p;
+      memo->hint_ = c;
+    }
+    return c;
+  }
+  static constexpr double kHintReach = 8.0; ///< in clearances
 
   /// Decision from the SDF at the box centre, its error bound and the box's
   /// half diagonal (the signed distance of a closed mesh is 1-Lipschitz).
@@ -134,7 +160,7 @@ struct VolumeDomain::Impl {
     if (std::abs(v - threshold) + e < halfDiagonal)
       return Verdict::Undecided;
     exactQueries.fetch_add(1, std::memory_order_relaxed);
-    const MeshDistance::Closest c = s.field->exact().closest(centre);
+    const MeshDistance::Closest c = closest(s, centre, memo);
     const double u = std::sqrt(c.squaredDistance);
     if (!signOnly && u + halfDiagonal < t)
       return Verdict::Fail; // all of the box is closer than the clearance, on either side
@@ -151,12 +177,20 @@ struct VolumeDomain::Impl {
     exactQueries.fetch_add(1, std::memory_order_relaxed);
     if (signOnly)
       return s.field->exactInside(p) == s.wantInside;
-    if (s.field->exact().anyWithin(p, t))
+    const MeshDistance::Closest* hint = hintFor(s, p, memo);
+    if (hint ? s.field->exact().anyWithin(p, t, *hint) : s.field->exact().anyWithin(p, t))
       return false;
     double e = 0.0;
     const double v = s.field->valueAndBound(p, e);
-    const bool inside = std::abs(v) > e ? v < 0.0 : sideOf(s, p, t, nullptr, memo); // no triangle within t of p
-    return inside == s.wantInside;
+    if (std::abs(v) > e)
+      return (v < 0.0) == s.wantInside;
+    // No triangle within t of p. The pseudonormal sign needs p's closest point;
+    // found from the memo's, it also serves as the next hint.
+    if (s.field->stats().sign == SignMethod::PseudoNormal && !memoSide(s, p, memo)) {
+      const MeshDistance::Closest c = closest(s, p, memo);
+      return sideOf(s, p, t, &c, memo) == s.wantInside;
+    }
+    return sideOf(s, p, t, nullptr, memo) == s.wantInside;
   }
 };
 

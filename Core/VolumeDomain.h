@@ -44,7 +44,8 @@ public:
   /// closed surface's side is constant in any ball the surface does not
   /// enter, so a point in such a ball around a point of known side takes that
   /// side without a robust-sign evaluation (a winding number, or a closest
-  /// point). The answers are the same with or without a memo. Not shared
+  /// point). It also keeps the last closest point, to start nearby exact
+  /// queries from. The answers are the same with or without a memo. Not shared
   /// between threads: one per task, kept over coherent (nearby) queries.
   class SideMemo {
   private:
@@ -57,6 +58,11 @@ public:
     };
     std::array<Entry, 8> entries_{}; // a ring, most recent at next_ - 1
     int next_ = 0;
+    /// The last closest point found on a field's mesh: a start for the next
+    /// nearby exact query (a tight first bound, no search for a start).
+    const SignedDistanceField* hintField_ = nullptr;
+    Vec3 hintPoint_ = Vec3::Zero();
+    MeshDistance::Closest hint_;
   };
 
   /// Exact decision for one point.
