@@ -39,24 +39,10 @@ struct BrickState {
   std::uint32_t inside;  ///< bit l: cell l entirely in the domain (no per-candidate test)
   std::uint32_t outside; ///< bit l: cell l entirely outside (never sampled)
   std::uint32_t blocked = 0; ///< bit l: a particle covers all of cell l, so its later candidates would fail
-  /// For the other (Mixed) cells: bit o of octantInside[l] / octantOutside[l]
-  /// says octant o of cell l (octantOf()) is entirely in / out of the domain,
-  /// so only candidates in Mixed octants need a point query.
-  std::array<std::uint8_t, 27> octantInside{}, octantOutside{};
+  // The other cells are Mixed: a candidate there needs a point query. (Their
+  // octants are not classified ahead: measured, that costs more exact queries
+  // than it saves, now that only candidates clear of every particle are tested.)
 };
-
-/// Octant of p in a box: bit 0 for x above the centre, bit 1 for y, bit 2 for z.
-int octantOf(const Vec3& p, const Vec3& centre) {
-  return (p.x() > centre.x()) | ((p.y() > centre.y()) << 1) | ((p.z() > centre.z()) << 2);
-}
-Box3 octantBox(const Box3& box, int o) {
-  const Vec3 c = box.center();
-  Vec3 lo = box.min(), hi = c;
-  for (int a = 0; a < 3; ++a)
-    if ((o >> a) & 1)
-      lo[a] = c[a], hi[a] = box.max()[a];
-  return Box3(lo, hi);
-}
 
 constexpr std::uint32_t kAllCells = (1u << PoissonGrid::kPhases) - 1;
 
@@ -102,20 +88,11 @@ std::vector<BrickState> classifyBricks(const PoissonGrid& grid, const VolumeDoma
             BrickState state{key, region == VolumeDomain::Region::Inside ? kAllCells : 0u, 0u};
             if (region == VolumeDomain::Region::Mixed)
               for (int l = 0; l < PoissonGrid::kPhases; ++l) {
-                const Box3 cellBox = grid.cellBox(key, l);
-                const VolumeDomain::Region cell = domain.classify(cellBox, memo);
+                const VolumeDomain::Region cell = domain.classify(grid.cellBox(key, l), memo);
                 if (cell == VolumeDomain::Region::Inside)
                   state.inside |= 1u << l;
                 else if (cell == VolumeDomain::Region::Outside)
                   state.outside |= 1u << l;
-                else
-                  for (int o = 0; o < 8; ++o) {
-                    const VolumeDomain::Region part = domain.classify(octantBox(cellBox, o), memo);
-                    if (part == VolumeDomain::Region::Inside)
-                      state.octantInside[l] |= static_cast<std::uint8_t>(1u << o);
-                    else if (part == VolumeDomain::Region::Outside)
-                      state.octantOutside[l] |= static_cast<std::uint8_t>(1u << o);
-                  }
               }
             if (state.outside != kAllCells)
               perBlock[b].push_back(state);
@@ -500,10 +477,6 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
               continue;
             const Box3 cellBox = grid.cellBox(s.key, local);
             const Vec3 p = candidates.draw(s.key, local, cellBox, t);
-            const bool cellInside = (s.inside >> local) & 1u;
-            const int o = cellInside ? 0 : octantOf(p, cellBox.center());
-            if (!cellInside && ((s.octantOutside[local] >> o) & 1u))
-              continue;
             // The conflict test first: it is cheap, and most late candidates fail it,
             // which spares them the domain test (an exact query near the surface).
             const Vec3* blocker = nullptr;
@@ -516,7 +489,7 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
                 s.blocked |= 1u << local;
               continue;
             }
-            if (cellInside || ((s.octantInside[local] >> o) & 1u) || domain.contains(p, memo))
+            if (((s.inside >> local) & 1u) || domain.contains(p, memo))
               grid.place(cell, p, 0);
           }
         }, 256);
@@ -552,19 +525,10 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
               near[n++] = {q};
               return false;
             });
-            // The setup classified this cell and, if Mixed, its octants: start from there.
-            const BrickState& s = states[c.brick];
-            const Box3 cellBox = grid.cellBox(c);
-            if ((s.inside >> c.local) & 1u) {
-              hasGap[i] = findGap(cellBox, kDepth, near.data(), n, d, domain, memo, Known::Inside, gaps[i]);
-              continue;
-            }
-            for (int o = 0; o < 8 && !hasGap[i]; ++o) {
-              if ((s.octantOutside[c.local] >> o) & 1u)
-                continue;
-              const Known known = ((s.octantInside[c.local] >> o) & 1u) ? Known::Inside : Known::Mixed;
-              hasGap[i] = findGap(octantBox(cellBox, o), kDepth - 1, near.data(), n, d, domain, memo, known, gaps[i]);
-            }
+            // The setup classified this cell: start from there.
+            const bool inside = (states[c.brick].inside >> c.local) & 1u;
+            hasGap[i] = findGap(grid.cellBox(c), kDepth, near.data(), n, d, domain, memo,
+                                inside ? Known::Inside : Known::Mixed, gaps[i]);
           }
         }, 256);
         std::array<std::vector<std::size_t>, PoissonGrid::kPhases> byPhase;
