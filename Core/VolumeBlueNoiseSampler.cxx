@@ -157,10 +157,11 @@ bool findGap(const Box3& box, int depth, const NearSample* near, int count, doub
   for (int i = 0; i < count; ++i) {
     if ((near[i].p - centre).squaredNorm() >= keep2)
       continue;
-    bool all = true;
-    for (int k = 0; k < 8 && all; ++k)
-      all = (box.corner(static_cast<Box3::CornerType>(k)) - near[i].p).squaredNorm() < r2;
-    if (all)
+    // All 8 corners within reach iff the farthest one is: per axis, the farther face.
+    const Vec3 lo = box.min() - near[i].p, hi = box.max() - near[i].p;
+    const double farthest2 = std::max(lo.x() * lo.x(), hi.x() * hi.x()) + std::max(lo.y() * lo.y(), hi.y() * hi.y()) +
+                             std::max(lo.z() * lo.z(), hi.z() * hi.z());
+    if (farthest2 < r2)
       return false;
     relevant[kept++] = near[i];
   }
