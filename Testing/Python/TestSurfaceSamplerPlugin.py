@@ -72,8 +72,10 @@ dmin = min_pairwise_distance(points)
 check(dmin >= radius * (1 - 1e-6), "min distance %g below Radius %g" % (dmin, radius))
 centre = np.array([1.0, 0.0, -3.0])
 r = np.linalg.norm(points - centre, axis=1)
-check(r.max() <= 2.0 * (1 + 1e-9), "samples must lie on the input sphere (max r %g)" % r.max())
-check(r.min() >= 2.0 * math.cos(math.pi / 20) - 1e-9, "samples must lie on the input sphere (min r %g)" % r.min())
+# The sphere source's points are float32: its vertices lie within a float's
+# rounding (about 1e-7 relative) of radius 2, and a sample may sit on one.
+check(r.max() <= 2.0 * (1 + 1e-6), "samples must lie on the input sphere (max r %.9g)" % r.max())
+check(r.min() >= 2.0 * math.cos(math.pi / 20) * (1 - 1e-6), "samples must lie on the input sphere (min r %.9g)" % r.min())
 check(out.GetPointData().GetNormals() is not None, "normals set")
 check(out.GetPointData().GetArray("TriangleId") is not None, "TriangleId array")
 fd = out.GetFieldData()
