@@ -309,7 +309,7 @@ private:
 /// The fill pass: finds the parts of the surface no sample covers and throws
 /// darts there, round after round, until none is left. A round walks the
 /// triangles that may still have gaps (at first all of them): each gathers
-/// once the samples that can reach it and findGaps subdivides it. A covered
+/// once the samples that can reach it and GapSearch subdivides it. A covered
 /// triangle stays covered (samples are only added), so a round revisits only
 /// the triangles that had gaps in the one before.
 /// Cost per round: O(sum over the triangles of subdivision nodes x samples
@@ -351,7 +351,10 @@ public:
     while (!triangles.empty() && round < kMaximumRounds) {
       ++round;
       examined_ += triangles.size();
-      std::vector<std::vector<Vec3>> found = findAllGaps(triangles, round);
+      // Round r reports in [1 - 2^(1-r), 1 - 2^-r): the first does most of the work.
+      const double done = 1.0 - std::ldexp(1.0, 1 - round);
+      std::vector<std::vector<Vec3>> found =
+          findAllGaps(triangles, round, progress.sub(done, done + 0.5 * (1.0 - done)));
       std::vector<CellGaps> gaps = gapsByCell(triangles, found, round);
       if (gaps.empty())
         break;
@@ -361,7 +364,6 @@ public:
           left.push_back(triangles[i]);
       triangles.swap(left);
       throwDarts(gaps);
-      progress.report(std::min(1.0, 0.25 * round));
     }
     return round;
   }
@@ -374,10 +376,11 @@ private:
   };
 
   /// found[i]: gap points of triangles[i], in a fixed order.
-  std::vector<std::vector<Vec3>> findAllGaps(const std::vector<std::int32_t>& triangles, int round) const {
+  std::vector<std::vector<Vec3>> findAllGaps(const std::vector<std::int32_t>& triangles, int round,
+                                              const Progress& progress) const {
     std::vector<std::vector<Vec3>> found(triangles.size());
     const double d = grid_.minimumDistance();
-    parallelFor(0, triangles.size(), [&](std::size_t i0, std::size_t i1) {
+    parallelForWithProgress(triangles.size(), [&](std::size_t i0, std::size_t i1) {
       std::vector<NearSample> near;
       GapSearch search(metric_, d, kLeafFraction * d, kSettleFraction * d, seed_ ^ round);
       for (std::size_t i = i0; i < i1; ++i) {
@@ -399,7 +402,7 @@ private:
                                 });
         search.run(a, b, c, t, near, found[i]);
       }
-    }, 16);
+    }, progress, 16);
     return found;
   }
 
