@@ -39,6 +39,10 @@ struct BrickState {
   std::uint32_t inside;  ///< bit l: cell l entirely in the domain (no per-candidate test)
   std::uint32_t outside; ///< bit l: cell l entirely outside (never sampled)
   std::uint32_t blocked = 0; ///< bit l: a particle covers all of cell l, so its later candidates would fail
+  /// The particle that rejected cell l's last candidate (brick index * 32 +
+  /// local cell, or ~0): tested first for the next one, it is most often in
+  /// the way again (a saved neighbourhood scan).
+  std::array<std::uint32_t, 27> rejectedBy;
   // The other cells are Mixed: a candidate there needs a point query. (Their
   // octants are not classified ahead: measured, that costs more exact queries
   // than it saves, now that only candidates clear of every particle are tested.)
@@ -86,6 +90,7 @@ std::vector<BrickState> classifyBricks(const PoissonGrid& grid, const VolumeDoma
             if (region == VolumeDomain::Region::Outside)
               continue;
             BrickState state{key, region == VolumeDomain::Region::Inside ? kAllCells : 0u, 0u};
+            state.rejectedBy.fill(~0u);
             if (region == VolumeDomain::Region::Mixed)
               for (int l = 0; l < PoissonGrid::kPhases; ++l) {
                 const VolumeDomain::Region cell = domain.classify(grid.cellBox(key, l), memo);
@@ -480,13 +485,18 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
             const Vec3 p = candidates.draw(s.key, local, cellBox, t);
             // The conflict test first: it is cheap, and most late candidates fail it,
             // which spares them the domain test (an exact query near the surface).
-            const Vec3* blocker = nullptr;
-            const bool conflict = grid.anyNeighbour(cell, [&](const Vec3& q, std::int32_t) {
-              blocker = &q;
-              return (p - q).squaredNorm() < d2;
-            });
-            if (conflict) {
-              if ((*blocker - cellBox.center()).squaredNorm() < blockedWithin2)
+            PoissonGrid::Cell blocker{-1, 0};
+            const std::uint32_t last = s.rejectedBy[local];
+            if (last != ~0u) {
+              const PoissonGrid::Cell c{static_cast<std::int32_t>(last >> 5), static_cast<int>(last & 31u)};
+              if ((p - grid.sample(c)).squaredNorm() < d2)
+                blocker = c;
+            }
+            if (blocker.brick < 0)
+              blocker = grid.firstNeighbour(cell, [&](const Vec3& q, std::int32_t) { return (p - q).squaredNorm() < d2; });
+            if (blocker.brick >= 0) {
+              s.rejectedBy[local] = static_cast<std::uint32_t>(blocker.brick) << 5 | static_cast<std::uint32_t>(blocker.local);
+              if ((grid.sample(blocker) - cellBox.center()).squaredNorm() < blockedWithin2)
                 s.blocked |= 1u << local;
               continue;
             }
@@ -519,8 +529,8 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
           VolumeDomain::SideMemo memo;
           for (std::size_t i = i0; i < i1; ++i) {
             const PoissonGrid::Cell& c = pending[i];
-            if (grid.occupied(c))
-              continue;
+            if (grid.occupied(c) || ((states[c.brick].blocked >> c.local) & 1u))
+              continue; // its own particle, or one within r of its centre, covers it
             int n = 0;
             grid.anyNeighbour(c, [&](const Vec3& q, std::int32_t) {
               near[n++] = {q};
