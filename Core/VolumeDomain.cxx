@@ -98,9 +98,6 @@ struct VolumeDomain::Impl {
     return !s.lipschitz || intersects(s.box, box) ? Verdict::Undecided : Verdict::Pass;
   }
 
-  /// The robust side of p, through \p memo when the surface is closed (its
-  /// side is then constant in surface-free balls): \p clear is the radius of
-  /// a ball around p the surface does not enter, \p c p's closest point if known.
   /// The memo's entry whose surface-free ball holds p, if any.
   const SideMemo::Entry* memoSide(const SurfaceConstraint& s, const Vec3& p, const SideMemo* memo) const {
     if (memo && s.lipschitz)
@@ -110,6 +107,9 @@ struct VolumeDomain::Impl {
     return nullptr;
   }
 
+  /// The robust side of p, through \p memo when the surface is closed (its
+  /// side is then constant in surface-free balls): \p clear is the radius of
+  /// a ball around p the surface does not enter, \p c p's closest point if known.
   bool sideOf(const SurfaceConstraint& s, const Vec3& p, double clear, const MeshDistance::Closest* c,
               SideMemo* memo) const {
     using Entry = SideMemo::Entry;
