@@ -245,15 +245,26 @@ TEST(Parallel, ThreadCountsAndCoverage) {
 
 TEST(RadixSort, StableLikeStdStableSortForNarrowAndWideKeys) {
   RandomStream rng(3, 4);
-  for (const std::uint64_t range : {std::uint64_t{1}, std::uint64_t{1000}, std::uint64_t{1} << 32, ~std::uint64_t{0}}) {
-    std::vector<std::uint64_t> keys(20000);
-    for (std::uint64_t& k : keys)
-      k = range == ~std::uint64_t{0} ? rng.bits() : rng.below(range);
-    std::vector<std::uint32_t> expected(keys.size());
-    for (std::size_t i = 0; i < keys.size(); ++i)
-      expected[i] = static_cast<std::uint32_t>(i);
-    std::stable_sort(expected.begin(), expected.end(), [&](std::uint32_t a, std::uint32_t b) { return keys[a] < keys[b]; });
-    EXPECT_EQ(radixSortedOrder(keys), expected) << "keys below " << range;
-  }
+  // 300000 keys make several chunks per pass (the parallel path), on 1 and 2 threads.
+  for (const std::size_t n : {std::size_t{20000}, std::size_t{300000}})
+    for (const std::uint64_t range : {std::uint64_t{1}, std::uint64_t{1000}, std::uint64_t{1} << 32, ~std::uint64_t{0}}) {
+      std::vector<std::uint64_t> keys(n);
+      for (std::uint64_t& k : keys)
+        k = range == ~std::uint64_t{0} ? rng.bits() : rng.below(range);
+      std::vector<std::uint32_t> expected(keys.size());
+      for (std::size_t i = 0; i < keys.size(); ++i)
+        expected[i] = static_cast<std::uint32_t>(i);
+      std::stable_sort(expected.begin(), expected.end(),
+                       [&](std::uint32_t a, std::uint32_t b) { return keys[a] < keys[b]; });
+      for (const int threads : {1, 2}) {
+        std::vector<std::uint64_t> sortedKeys;
+        const std::vector<std::uint32_t> order =
+            withThreads(threads, [&] { return radixSortedOrder(keys, &sortedKeys); });
+        EXPECT_EQ(order, expected) << n << " keys below " << range << ", " << threads << " threads";
+        ASSERT_EQ(sortedKeys.size(), n);
+        for (std::size_t i = 0; i < n; i += 997)
+          ASSERT_EQ(sortedKeys[i], keys[expected[i]]) << i;
+      }
+    }
   EXPECT_TRUE(radixSortedOrder({}).empty());
 }
