@@ -38,7 +38,7 @@ struct BrickState {
   std::uint64_t key;
   std::uint32_t inside;  ///< bit l: cell l entirely in the domain (no per-candidate test)
   std::uint32_t outside; ///< bit l: cell l entirely outside (never sampled)
-  std::uint32_t blocked = 0; ///< bit l: a particle covers all of cell l, so its later candidates would fail
+  std::uint32_t blocked = 0; ///< bit l: one particle covers all of cell l, so its later candidates would fail
   /// The particle that rejected cell l's last candidate (brick index * 32 +
   /// local cell, or ~0): tested first for the next one, it is most often in
   /// the way again (a saved neighbourhood scan).
@@ -144,6 +144,14 @@ enum class Known {
   Unknown  ///< classify before going on
 };
 
+/// Squared distance from p to the farthest corner of \p box: a ball around p
+/// holds the box iff it holds that corner (per axis, the farther face).
+double farthestCorner2(const Box3& box, const Vec3& p) {
+  const Vec3 lo = box.min() - p, hi = box.max() - p;
+  return std::max(lo.x() * lo.x(), hi.x() * hi.x()) + std::max(lo.y() * lo.y(), hi.y() * hi.y()) +
+         std::max(lo.z() * lo.z(), hi.z() * hi.z());
+}
+
 /// Whether the balls of radius sqrt(\p reach2) around a and b together
 /// cover \p box. Exact: a point is covered iff its nearer centre is within
 /// reach, so the box is covered iff each centre's part of it (the box cut by
@@ -195,11 +203,7 @@ bool findGap(const Box3& box, int depth, const NearSample* near, int count, doub
     const double toCentre2 = (near[i].p - centre).squaredNorm();
     if (toCentre2 >= keep2)
       continue;
-    // All 8 corners within reach iff the farthest one is: per axis, the farther face.
-    const Vec3 lo = box.min() - near[i].p, hi = box.max() - near[i].p;
-    const double farthest2 = std::max(lo.x() * lo.x(), hi.x() * hi.x()) + std::max(lo.y() * lo.y(), hi.y() * hi.y()) +
-                             std::max(lo.z() * lo.z(), hi.z() * hi.z());
-    if (farthest2 < r2)
+    if (farthestCorner2(box, near[i].p) < r2)
       return false;
     if (nearest[0] < 0 || toCentre2 < nearest2[0]) {
       nearest[1] = nearest[0], nearest2[1] = nearest2[0];
@@ -509,11 +513,9 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
     const auto t1 = Clock::now();
     const double d2 = d * d;
     const Progress trialProgress = progress.sub(0.05, options.maximal ? 0.5 : 0.9);
-    // A particle closer than r to a cell's centre is closer than 2r to all of
-    // the cell (half diagonal r): when it rejects a candidate, the cell is
-    // blocked and skips its later trials (it would reject them all). The
-    // relative 1e-9 keeps that strict under rounding.
-    const double blockedWithin2 = r * r * (1.0 - 1e-9);
+    // A particle closer than 2r to the cell's farthest corner is closer than 2r
+    // to all of the cell: when it rejects a candidate, the cell is blocked and
+    // skips its later trials (it would reject them all), and the fill skips it.
     for (int t = 0; t < options.trials; ++t) {
       for (int local = 0; local < PoissonGrid::kPhases; ++local)
         parallelFor(0, states.size(), [&](std::size_t b0, std::size_t b1) {
@@ -539,7 +541,7 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
               blocker = grid.firstNeighbour(cell, [&](const Vec3& q, std::int32_t) { return (p - q).squaredNorm() < d2; });
             if (blocker.brick >= 0) {
               s.rejectedBy[local] = static_cast<std::uint32_t>(blocker.brick) << 5 | static_cast<std::uint32_t>(blocker.local);
-              if ((grid.sample(blocker) - cellBox.center()).squaredNorm() < blockedWithin2)
+              if (farthestCorner2(cellBox, grid.sample(blocker)) < d2)
                 s.blocked |= 1u << local;
               continue;
             }
@@ -573,7 +575,7 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
           for (std::size_t i = i0; i < i1; ++i) {
             const PoissonGrid::Cell& c = pending[i];
             if (grid.occupied(c) || ((states[c.brick].blocked >> c.local) & 1u))
-              continue; // its own particle, or one within r of its centre, covers it
+              continue; // its own particle, or another one, covers all of it
             int n = 0;
             grid.anyNeighbour(c, [&](const Vec3& q, std::int32_t) {
               near[n++] = {q};
