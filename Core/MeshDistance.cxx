@@ -109,6 +109,14 @@ struct MeshDistance::Impl {
 
   std::int32_t idOf(TriangleList::const_iterator it) const { return meshId[it - triangles.begin()]; }
 
+  /// The tree entry a hint names (one of this tree's, on the hint's
+  /// triangle), or triangles.cend().
+  TriangleList::const_iterator entryOf(const Closest& hint) const {
+    const auto e = static_cast<std::size_t>(hint.entry);
+    return hint.entry >= 0 && e < triangles.size() && meshId[e] == hint.triangle ? triangles.cbegin() + hint.entry
+                                                                                : triangles.cend();
+  }
+
   /// The closest point, starting from the point of triangle \p hint closest
   /// to p: a tight first bound, and the hint's triangle wins ties (coherent
   /// answers along a chain of hints).
@@ -153,9 +161,8 @@ MeshDistance::Closest MeshDistance::closest(const Vec3& p) const {
 MeshDistance::Closest MeshDistance::closest(const Vec3& p, const Closest& hint) const {
   if (hint.triangle < 0)
     return closest(p);
-  if (hint.entry >= 0 && static_cast<std::size_t>(hint.entry) < impl_->triangles.size() &&
-      impl_->meshId[static_cast<std::size_t>(hint.entry)] == hint.triangle)
-    return impl_->closest(p, impl_->triangles.cbegin() + hint.entry);
+  if (const auto entry = impl_->entryOf(hint); entry != impl_->triangles.cend())
+    return impl_->closest(p, entry);
   // The hint's primitive: any tree entry of that mesh triangle will do.
   const auto it = std::lower_bound(impl_->meshId.begin(), impl_->meshId.end(), hint.triangle);
   if (it == impl_->meshId.end() || *it != hint.triangle)
@@ -167,22 +174,27 @@ double MeshDistance::distance(const Vec3& p) const {
   return std::sqrt(impl_->tree.squared_distance(toCgal(p)));
 }
 
+namespace {
+/// The squared bound of anyWithin(): slightly below radius^2, so that a
+/// triangle exactly at the radius does not count.
+double withinBound2(double radius) { return radius * radius * (1.0 - 1e-15); }
+} // namespace
+
 bool MeshDistance::anyWithin(const Vec3& p, double radius) const {
   if (!(radius > 0.0))
     return false;
   // A closest-point search bounded by the radius, stopped at the first triangle
   // inside it (CGAL's Sphere_3 test would miss a part of the mesh wholly inside
-  // the ball: it intersects the sphere, not the ball). The bound is slightly
-  // below radius^2 so that a triangle exactly at the radius does not count.
-  ClosestTraits traits{p, p, radius * radius * (1.0 - 1e-15), impl_->triangles.cend(), true};
+  // the ball: it intersects the sphere, not the ball).
+  ClosestTraits traits{p, p, withinBound2(radius), impl_->triangles.cend(), true};
   impl_->tree.traversal_with_priority(toCgal(p), traits);
   return traits.found;
 }
 
 bool MeshDistance::anyWithin(const Vec3& p, double radius, const Closest& hint) const {
-  if (radius > 0.0 && hint.entry >= 0 && static_cast<std::size_t>(hint.entry) < impl_->triangles.size() &&
-      (closestOnTriangle(p, impl_->triangles[static_cast<std::size_t>(hint.entry)]) - p).squaredNorm() <
-          radius * radius * (1.0 - 1e-15))
+  const auto entry = impl_->entryOf(hint);
+  if (radius > 0.0 && entry != impl_->triangles.cend() &&
+      (closestOnTriangle(p, *entry) - p).squaredNorm() < withinBound2(radius))
     return true;
   return anyWithin(p, radius);
 }

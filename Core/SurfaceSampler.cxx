@@ -1,5 +1,6 @@
 #include "SurfaceSampler.h"
 
+#include "BallCover.h"
 #include "Errors.h"
 #include "Parallel.h"
 #include "PoissonGrid.h"
@@ -155,7 +156,8 @@ struct NearSample {
 /// recursive subdivision. A sub-triangle is covered when one sample is closer
 /// than d to its three corners (exact for the Euclidean norm: balls are
 /// convex), or when the two samples nearest its centre cover it together
-/// (pairCovers(), exact for the Euclidean norm too); otherwise it is split in
+/// (pairCovers() of BallCover.h: exact for the Euclidean norm too; for the
+/// geodesic norm, the same corner rule); otherwise it is split in
 /// four, down to leaves of diameter `leaf`.
 /// Each level keeps, at the end of the sample list, only the samples that can
 /// reach it, so the lists shrink as the triangles do.
@@ -200,8 +202,7 @@ private:
         std::max({(a - centre).squaredNorm(), (b - centre).squaredNorm(), (c - centre).squaredNorm()});
     const double reach = d_ + std::sqrt(spread2);
     const std::size_t start = near.size();
-    std::size_t nearest[2] = {0, 0}; // the two kept samples nearest to the centre (offsets from start)
-    double nearest2[2] = {-1.0, -1.0};
+    NearestTwo nearest; // the two kept samples nearest to the centre (offsets from start)
     for (std::size_t i = begin; i < begin + count; ++i) {
       const NearSample s = near[i]; // a copy: push_back below may move the buffer
       const double toCentre2 = (s.p - centre).squaredNorm();
@@ -213,23 +214,23 @@ private:
         near.resize(start);
         return false;
       }
-      const std::size_t k = near.size() - start;
-      if (nearest2[0] < 0.0 || toCentre2 < nearest2[0]) {
-        nearest[1] = nearest[0], nearest2[1] = nearest2[0];
-        nearest[0] = k, nearest2[0] = toCentre2;
-      } else if (nearest2[1] < 0.0 || toCentre2 < nearest2[1]) {
-        nearest[1] = k, nearest2[1] = toCentre2;
-      }
+      nearest.offer(static_cast<int>(near.size() - start), toCentre2);
       near.push_back(s);
     }
     const std::size_t kept = near.size() - start;
     const double diam2 = std::max({(a - b).squaredNorm(), (b - c).squaredNorm(), (c - a).squaredNorm()});
     // Two samples often cover together a sub-triangle neither covers alone
     // (one straddling the boundary of one ball, inside the other).
-    if (diam2 > leaf2_ && nearest2[1] >= 0.0 &&
-        pairCovers(a, b, c, near[start + nearest[0]], near[start + nearest[1]])) {
-      near.resize(start);
-      return false;
+    if (diam2 > leaf2_ && nearest.full()) {
+      const NearSample &s = near[start + nearest.first], &q = near[start + nearest.second];
+      const auto coveredBy = [&](const Vec3& x, int side) {
+        return (side > 0 || metric_.closer(x, tri_, s.p, s.triangle)) &&
+               (side < 0 || metric_.closer(x, tri_, q.p, q.triangle));
+      };
+      if (pairCovers(std::array<Vec3, 3>{a, b, c}, kTriangleEdges, s.p, q.p, coveredBy)) {
+        near.resize(start);
+        return false;
+      }
     }
     bool found = false;
     if (kept == 0 && diam2 <= d_ * d_) {
@@ -254,32 +255,6 @@ private:
     }
     near.resize(start);
     return found;
-  }
-
-  /// Whether samples s and q cover (a, b, c) together: each covers its side
-  /// of their bisector plane, i.e. the corners on that side and the points
-  /// where the edges cross the plane (exact for the Euclidean norm, where a
-  /// point is covered iff its nearer sample covers it).
-  bool pairCovers(const Vec3& a, const Vec3& b, const Vec3& c, const NearSample& s, const NearSample& q) const {
-    const Vec3 axis = q.p - s.p;
-    const double middle = 0.5 * axis.dot(q.p + s.p);
-    const Vec3* corner[3] = {&a, &b, &c};
-    double side[3];
-    for (int k = 0; k < 3; ++k) {
-      side[k] = axis.dot(*corner[k]) - middle;
-      const NearSample& owner = side[k] <= 0.0 ? s : q;
-      if (!metric_.closer(*corner[k], tri_, owner.p, owner.triangle))
-        return false;
-    }
-    for (int k = 0; k < 3; ++k) {
-      const int j = (k + 1) % 3;
-      if ((side[k] < 0.0 && side[j] > 0.0) || (side[k] > 0.0 && side[j] < 0.0)) {
-        const Vec3 x = *corner[k] + (side[k] / (side[k] - side[j])) * (*corner[j] - *corner[k]);
-        if (!metric_.closer(x, tri_, s.p, s.triangle) || !metric_.closer(x, tri_, q.p, q.triangle))
-          return false;
-      }
-    }
-    return true;
   }
 
   /// Whether leaf (a, b, c) has a point \p gap that none of s[0, n) covers:

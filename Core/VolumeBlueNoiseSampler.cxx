@@ -1,5 +1,6 @@
 #include "VolumeBlueNoiseSampler.h"
 
+#include "BallCover.h"
 #include "Errors.h"
 #include "Parallel.h"
 #include "PointGrid.h"
@@ -152,39 +153,11 @@ double farthestCorner2(const Box3& box, const Vec3& p) {
          std::max(lo.z() * lo.z(), hi.z() * hi.z());
 }
 
-/// Whether the balls of radius sqrt(\p reach2) around a and b together
-/// cover \p box. Exact: a point is covered iff its nearer centre is within
-/// reach, so the box is covered iff each centre's part of it (the box cut by
-/// the bisector plane, convex) has its corners in that centre's ball: the box
-/// corners on its side and the points where box edges cross the plane.
-bool pairCovers(const Box3& box, const Vec3& a, const Vec3& b, double reach2) {
-  const Vec3 axis = b - a;
-  const double middle = 0.5 * axis.dot(a + b);
-  std::array<Vec3, 8> corner;
-  std::array<double, 8> side;
-  for (int k = 0; k < 8; ++k) {
-    corner[k] = box.corner(static_cast<Box3::CornerType>(k)); // bit i of k: the max along axis i
-    side[k] = axis.dot(corner[k]) - middle;
-    if ((corner[k] - (side[k] <= 0.0 ? a : b)).squaredNorm() >= reach2)
-      return false;
-  }
-  for (int k = 0; k < 8; ++k)
-    for (int bit = 1; bit < 8; bit <<= 1) {
-      const int j = k | bit;
-      if (j == k || !((side[k] < 0.0 && side[j] > 0.0) || (side[k] > 0.0 && side[j] < 0.0)))
-        continue;
-      const Vec3 x = corner[k] + (side[k] / (side[k] - side[j])) * (corner[j] - corner[k]);
-      if ((x - a).squaredNorm() >= reach2)
-        return false;
-    }
-  return true;
-}
-
 /// Finds a point of \p box (a cell or part of one) that lies in the domain and
 /// that none of the \p count samples in \p near covers (closer than 2r). A
 /// box is covered when one sample is within 2r of its 8 corners (balls are
 /// convex), or (above the leaves) when the two samples nearest its centre
-/// cover it together (pairCovers(), exact); otherwise it is split in 8, down
+/// cover it together (pairCovers() of BallCover.h, exact); otherwise it is split in 8, down
 /// to \p depth levels, where a box
 /// whose corners and centre are each covered, or outside the domain, is taken
 /// as covered (a hole inside would be a sliver between balls, deeper than 2r
@@ -197,26 +170,27 @@ bool findGap(const Box3& box, int depth, const NearSample* near, int count, doub
   std::array<NearSample, kMaximumNear> relevant;
   int kept = 0;
   const double keep2 = (reach + half) * (reach + half);
-  int nearest[2] = {-1, -1}; // the two relevant samples nearest to the centre
-  double nearest2[2] = {0.0, 0.0};
+  NearestTwo nearest; // the two relevant samples nearest to the centre
   for (int i = 0; i < count; ++i) {
     const double toCentre2 = (near[i].p - centre).squaredNorm();
     if (toCentre2 >= keep2)
       continue;
     if (farthestCorner2(box, near[i].p) < r2)
       return false;
-    if (nearest[0] < 0 || toCentre2 < nearest2[0]) {
-      nearest[1] = nearest[0], nearest2[1] = nearest2[0];
-      nearest[0] = kept, nearest2[0] = toCentre2;
-    } else if (nearest[1] < 0 || toCentre2 < nearest2[1]) {
-      nearest[1] = kept, nearest2[1] = toCentre2;
-    }
+    nearest.offer(kept, toCentre2);
     relevant[kept++] = near[i];
   }
   // Two balls often cover a box none covers alone (a box across the boundary
   // of one ball, inside the other): decided here, not by the leaves below.
-  if (depth > 0 && nearest[1] >= 0 && pairCovers(box, relevant[nearest[0]].p, relevant[nearest[1]].p, r2))
-    return false;
+  if (depth > 0 && nearest.full()) {
+    const Vec3 &a = relevant[nearest.first].p, &b = relevant[nearest.second].p;
+    std::array<Vec3, 8> corners;
+    for (int k = 0; k < 8; ++k)
+      corners[k] = box.corner(static_cast<Box3::CornerType>(k));
+    if (pairCovers(corners, kBoxEdges, a, b,
+                   [&](const Vec3& x, int side) { return (x - (side > 0 ? b : a)).squaredNorm() < r2; }))
+      return false;
+  }
   if (known == Known::Unknown) {
     const VolumeDomain::Region region = domain.classify(box, memo);
     if (region == VolumeDomain::Region::Outside)
