@@ -1,5 +1,6 @@
 // Core foundation: mesh type and validation, preparation, exact distance,
 // random streams, parallel loops.
+#include "BallCover.h"
 #include "Errors.h"
 #include "MeshDistance.h"
 #include "MeshPreparation.h"
@@ -267,4 +268,56 @@ TEST(RadixSort, StableLikeStdStableSortForNarrowAndWideKeys) {
       }
     }
   EXPECT_TRUE(radixSortedOrder({}).empty());
+}
+
+TEST(BallCover, PairCoversBoxesExactlyAsDenseSamplingSees) {
+  // Two balls of radius 1 whose union covers a box neither covers alone, a
+  // box with a gap between them, then random pairs: a "covered" verdict must
+  // hold at every point of a dense lattice over the box.
+  const double r2 = 1.0;
+  auto covers = [&](const Box3& box, const Vec3& a, const Vec3& b) {
+    std::array<Vec3, 8> corners;
+    for (int k = 0; k < 8; ++k)
+      corners[k] = box.corner(static_cast<Box3::CornerType>(k));
+    return pairCovers(corners, kBoxEdges, a, b,
+                      [&](const Vec3& x, int side) { return (x - (side > 0 ? b : a)).squaredNorm() < r2; });
+  };
+  auto uncoveredPoints = [&](const Box3& box, const Vec3& a, const Vec3& b) {
+    int uncovered = 0;
+    constexpr int n = 24;
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; j <= n; ++j)
+        for (int k = 0; k <= n; ++k) {
+          const Vec3 x = box.min() + box.sizes().cwiseProduct(Vec3(i, j, k) / n);
+          uncovered += (x - a).squaredNorm() >= r2 && (x - b).squaredNorm() >= r2;
+        }
+    return uncovered;
+  };
+  const Box3 box(Vec3(-0.3, -0.3, -0.3), Vec3(0.3, 0.3, 0.3));
+  EXPECT_TRUE(covers(box, Vec3(-0.4, 0, 0), Vec3(0.4, 0, 0)));   // neither ball holds the box alone
+  EXPECT_FALSE(covers(box, Vec3(-1.1, 0, 0), Vec3(1.1, 0, 0)));  // a slab around x = 0 is uncovered
+  EXPECT_GT(uncoveredPoints(box, Vec3(-1.1, 0, 0), Vec3(1.1, 0, 0)), 0);
+  RandomStream rng(11, 12);
+  int covered = 0, open = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const Vec3 a(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    const Vec3 b(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    const bool verdict = covers(box, a, b);
+    const int holes = uncoveredPoints(box, a, b);
+    if (verdict)
+      EXPECT_EQ(holes, 0) << "trial " << trial;
+    (verdict ? covered : open) += 1;
+  }
+  EXPECT_GT(covered, 20); // both verdicts occur
+  EXPECT_GT(open, 20);
+}
+
+TEST(BallCover, NearestTwoKeepsTheTwoNearest) {
+  NearestTwo two;
+  EXPECT_FALSE(two.full());
+  for (const auto& [item, d2] : {std::pair{0, 5.0}, {1, 3.0}, {2, 4.0}, {3, 3.0}, {4, 9.0}})
+    two.offer(item, d2);
+  EXPECT_TRUE(two.full());
+  EXPECT_EQ(two.first, 1); // ties keep the earlier
+  EXPECT_EQ(two.second, 3);
 }
