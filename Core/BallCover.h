@@ -13,20 +13,22 @@
 
 namespace leaven {
 
-/// The two items nearest to a point, offered one at a time (ties keep the earlier).
-struct NearestTwo {
-  int first = -1, second = -1;
-  double first2 = 0.0, second2 = 0.0; ///< their squared distances
+/// The K items nearest to a point, offered one at a time (ties keep the
+/// earlier): item[0] is the nearest, item[size - 1] the farthest kept.
+template <int K> struct Nearest {
+  std::array<int, K> item{};
+  std::array<double, K> distance2{}; ///< their squared distances
+  int size = 0;
 
-  void offer(int item, double distance2) {
-    if (first < 0 || distance2 < first2) {
-      second = first, second2 = first2;
-      first = item, first2 = distance2;
-    } else if (second < 0 || distance2 < second2) {
-      second = item, second2 = distance2;
-    }
+  void offer(int it, double d2) {
+    int k = size < K ? size++ : K;
+    for (; k > 0 && d2 < distance2[k - 1]; --k)
+      if (k < K)
+        item[k] = item[k - 1], distance2[k] = distance2[k - 1];
+    if (k < K)
+      item[k] = it, distance2[k] = d2;
   }
-  bool full() const { return second >= 0; }
+  bool full() const { return size == K; }
 };
 
 /// The edges of a triangle's corners (a, b, c) and of a box's corners in

@@ -156,26 +156,27 @@ struct NearSample {
 /// recursive subdivision. A sub-triangle is covered when one sample is closer
 /// than d to its three corners (exact for the Euclidean norm: balls are
 /// convex), or when the two samples nearest its centre cover it together
-/// (pairCovers() of BallCover.h: exact for the Euclidean norm too; for the
-/// geodesic norm, the same corner rule); otherwise it is split in
-/// four, down to leaves of diameter `leaf`.
-/// Each level keeps, at the end of the sample list, only the samples that can
-/// reach it, so the lists shrink as the triangles do.
+/// (pairCovers() of BallCover.h), or the three nearest (each its part of the
+/// sub-triangle nearer to it than to the other two: coveredByNearest());
+/// otherwise it is split in four. Each level keeps, at the end of the sample
+/// list, only the samples that can reach it, so the lists shrink as the
+/// triangles do. The pair and triple tests are exact for the Euclidean norm;
+/// for the geodesic one they are the same corner rule as the single test.
 ///
-/// A leaf is decided exactly (Euclidean norm, up to kMaximumVoronoi samples):
-/// a point is covered iff its nearest sample is closer than d, so the leaf is
-/// covered iff, for each sample s, the part of it nearer to s than to the
-/// others (the leaf clipped by bisector planes: a restricted Voronoi cell)
-/// has its corners closer than d to s. That finds the thin slivers between
-/// balls that sampling points of the leaf would miss. (Run at every level, the
-/// test would settle sub-triangles straddling two balls sooner, but measured
-/// it costs more than the subdivision it saves.)
-///
-/// Only a few gap points per region are needed for darts: below diameter
-/// `settle` a sub-triangle stops at its first gap point (a dart there covers
-/// all of it), and children are visited in an order drawn from the seed so
-/// that point is not always in the same corner. What stays uncovered is found
-/// again in the next round.
+/// Below diameter `settle` a sub-triangle is decided whole when it can be
+/// (decide()): a point is covered iff its nearest sample is closer than d, so
+/// it is covered iff, for each sample s, the part of it nearer to s than to
+/// the others (the sub-triangle clipped by bisector planes: a restricted
+/// Voronoi cell) has its corners closer than d to s. That is exact for the
+/// Euclidean norm up to kMaximumVoronoi samples, and finds the thin slivers
+/// between balls that sampling points would miss. Only a few gap points per
+/// region are needed for darts: such a sub-triangle stops at its first gap
+/// point (a dart there covers all of it), tried first at a random point of it
+/// so that darts do not sit on a lattice. What stays undecided (the geodesic
+/// norm, where a point's nearest sample need not be the one that covers it,
+/// or too many samples) is split again, down to leaves of diameter `leaf`,
+/// where undecided counts as covered. Children are visited in an order drawn
+/// from the seed. What stays uncovered is found again in the next round.
 class GapSearch {
 public:
   GapSearch(const SurfaceMetric& metric, double d, double leaf, double settle, std::uint64_t seed)
@@ -202,7 +203,7 @@ private:
         std::max({(a - centre).squaredNorm(), (b - centre).squaredNorm(), (c - centre).squaredNorm()});
     const double reach = d_ + std::sqrt(spread2);
     const std::size_t start = near.size();
-    NearestTwo nearest; // the two kept samples nearest to the centre (offsets from start)
+    Nearest<3> nearest; // the kept samples nearest to the centre (offsets from start)
     for (std::size_t i = begin; i < begin + count; ++i) {
       const NearSample s = near[i]; // a copy: push_back below may move the buffer
       const double toCentre2 = (s.p - centre).squaredNorm();
@@ -219,29 +220,39 @@ private:
     }
     const std::size_t kept = near.size() - start;
     const double diam2 = std::max({(a - b).squaredNorm(), (b - c).squaredNorm(), (c - a).squaredNorm()});
-    // Two samples often cover together a sub-triangle neither covers alone
-    // (one straddling the boundary of one ball, inside the other).
-    if (diam2 > leaf2_ && nearest.full()) {
-      const NearSample &s = near[start + nearest.first], &q = near[start + nearest.second];
+    const NearSample* kept0 = near.data() + start;
+    if (diam2 > leaf2_ && nearest.size >= 2) {
+      // Two samples often cover together a sub-triangle neither covers alone
+      // (one straddling the boundary of one ball, inside the other).
+      const NearSample &s = kept0[nearest.item[0]], &q = kept0[nearest.item[1]];
       const auto coveredBy = [&](const Vec3& x, int side) {
         return (side > 0 || metric_.closer(x, tri_, s.p, s.triangle)) &&
                (side < 0 || metric_.closer(x, tri_, q.p, q.triangle));
       };
-      if (pairCovers(std::array<Vec3, 3>{a, b, c}, kTriangleEdges, s.p, q.p, coveredBy)) {
+      bool covered = pairCovers(std::array<Vec3, 3>{a, b, c}, kTriangleEdges, s.p, q.p, coveredBy);
+      // Above `settle`, where decide() does not look, three often do (around
+      // the point where three balls meet).
+      if (!covered && diam2 > settle2_ && nearest.full()) {
+        const std::array<NearSample, 3> three{s, q, kept0[nearest.item[2]]};
+        Vec3 unused;
+        covered = coveredByNearest(a, b, c, three.data(), 3, unused);
+      }
+      if (covered) {
         near.resize(start);
         return false;
       }
     }
     bool found = false;
+    Vec3 gap;
+    Verdict verdict = Verdict::Undecided;
     if (kept == 0 && diam2 <= d_ * d_) {
       gaps_->push_back(centre); // wholly uncovered
       found = true;
-    } else if (diam2 <= leaf2_) {
-      Vec3 gap;
-      found = leafGap(a, b, c, centre, near.data() + start, kept, gap);
+    } else if (diam2 <= settle2_ && (verdict = decide(a, b, c, centre, kept0, kept, path, gap)) != Verdict::Undecided) {
+      found = verdict == Verdict::Gap;
       if (found)
         gaps_->push_back(gap);
-    } else {
+    } else if (diam2 > leaf2_) {
       const Vec3 ab = 0.5 * (a + b), bc = 0.5 * (b + c), ca = 0.5 * (c + a);
       const std::array<std::array<const Vec3*, 3>, 4> children{
           {{&a, &ab, &ca}, {&ab, &b, &bc}, {&ca, &bc, &c}, {&ab, &bc, &ca}}};
@@ -257,26 +268,34 @@ private:
     return found;
   }
 
-  /// Whether leaf (a, b, c) has a point \p gap that none of s[0, n) covers:
-  /// the first uncovered of its centre and corners, else a corner of a
-  /// Voronoi cell found uncovered. Exact for the Euclidean norm up to
-  /// kMaximumVoronoi samples; for the geodesic norm a point's nearest sample
-  /// need not be the one that covers it, so a Voronoi corner counts only
-  /// when no sample covers it.
-  bool leafGap(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& centre, const NearSample* s, std::size_t n,
-               Vec3& gap) const {
+  enum class Verdict { Covered, Gap, Undecided };
+
+  /// Whether s[0, n) cover (a, b, c), or a point \p gap of it that none
+  /// covers: a random point of it, its centre or a corner when uncovered, else
+  /// a corner of a restricted Voronoi cell found uncovered (see the class).
+  Verdict decide(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& centre, const NearSample* s, std::size_t n,
+                 std::uint64_t path, Vec3& gap) const {
     auto uncovered = [&](const Vec3& x) {
       for (std::size_t i = 0; i < n; ++i)
         if (metric_.closer(x, tri_, s[i].p, s[i].triangle))
           return false;
       return true;
     };
-    for (const Vec3* x : {&centre, &a, &b, &c})
+    RandomStream rng(seed_ ^ mix64(path), static_cast<std::uint64_t>(tri_));
+    const double root = std::sqrt(rng.uniform()), v = rng.uniform() * root;
+    const Vec3 random = (1.0 - root) * a + v * b + (root - v) * c;
+    for (const Vec3* x : {&random, &centre, &a, &b, &c})
       if (uncovered(*x)) {
         gap = *x;
-        return true;
+        return Verdict::Gap;
       }
-    return n >= 2 && n <= kMaximumVoronoi && !coveredByNearest(a, b, c, s, n, gap) && uncovered(gap);
+    if (n < 2) // the corners are covered by the one sample
+      return Verdict::Covered;
+    if (n > kMaximumVoronoi)
+      return Verdict::Undecided;
+    if (coveredByNearest(a, b, c, s, n, gap))
+      return Verdict::Covered;
+    return uncovered(gap) ? Verdict::Gap : Verdict::Undecided;
   }
 
   /// Whether every point of (a, b, c) is covered by its nearest sample of
@@ -315,7 +334,7 @@ private:
     return true;
   }
 
-  static constexpr std::size_t kMaximumVoronoi = 12; ///< more samples reach a leaf: its five points decide ///< more samples than this: subdivide instead
+  static constexpr std::size_t kMaximumVoronoi = 12; ///< more samples than this: subdivide instead
 
   const SurfaceMetric& metric_;
   double d_, leaf2_, settle2_;
@@ -336,7 +355,7 @@ private:
 class GapFiller {
 public:
   static constexpr double kLeafFraction = 1.0 / 16.0;  ///< leaf diameter / d (see GapSearch)
-  static constexpr double kSettleFraction = 1.0 / 2.0; ///< below this diameter / d, one gap point per sub-triangle
+  static constexpr double kSettleFraction = 1.0 / 2.0; ///< below this diameter / d, sub-triangles are decided whole (see GapSearch)
   static constexpr int kGapPointsPerCell = 8;
   static constexpr int kMaximumRounds = 64;
 

@@ -170,7 +170,7 @@ bool findGap(const Box3& box, int depth, const NearSample* near, int count, doub
   std::array<NearSample, kMaximumNear> relevant;
   int kept = 0;
   const double keep2 = (reach + half) * (reach + half);
-  NearestTwo nearest; // the two relevant samples nearest to the centre
+  Nearest<2> nearest; // the two relevant samples nearest to the centre
   for (int i = 0; i < count; ++i) {
     const double toCentre2 = (near[i].p - centre).squaredNorm();
     if (toCentre2 >= keep2)
@@ -183,7 +183,7 @@ bool findGap(const Box3& box, int depth, const NearSample* near, int count, doub
   // Two balls often cover a box none covers alone (a box across the boundary
   // of one ball, inside the other): decided here, not by the leaves below.
   if (depth > 0 && nearest.full()) {
-    const Vec3 &a = relevant[nearest.first].p, &b = relevant[nearest.second].p;
+    const Vec3 &a = relevant[nearest.item[0]].p, &b = relevant[nearest.item[1]].p;
     std::array<Vec3, 8> corners;
     for (int k = 0; k < 8; ++k)
       corners[k] = box.corner(static_cast<Box3::CornerType>(k));

@@ -312,12 +312,19 @@ TEST(BallCover, PairCoversBoxesExactlyAsDenseSamplingSees) {
   EXPECT_GT(open, 20);
 }
 
-TEST(BallCover, NearestTwoKeepsTheTwoNearest) {
-  NearestTwo two;
+TEST(BallCover, NearestKeepsTheNearestInOrder) {
+  Nearest<3> three;
+  EXPECT_FALSE(three.full());
+  for (const auto& [item, d2] : {std::pair{0, 5.0}, {1, 3.0}, {2, 4.0}, {3, 3.0}, {4, 9.0}, {5, 0.5}})
+    three.offer(item, d2);
+  EXPECT_TRUE(three.full());
+  EXPECT_EQ(three.item[0], 5);
+  EXPECT_EQ(three.item[1], 1); // ties keep the earlier
+  EXPECT_EQ(three.item[2], 3);
+  EXPECT_EQ(three.distance2[2], 3.0);
+  Nearest<2> two;
+  two.offer(7, 1.0);
   EXPECT_FALSE(two.full());
-  for (const auto& [item, d2] : {std::pair{0, 5.0}, {1, 3.0}, {2, 4.0}, {3, 3.0}, {4, 9.0}})
-    two.offer(item, d2);
-  EXPECT_TRUE(two.full());
-  EXPECT_EQ(two.first, 1); // ties keep the earlier
-  EXPECT_EQ(two.second, 3);
+  EXPECT_EQ(two.size, 1);
+  EXPECT_EQ(two.item[0], 7);
 }
