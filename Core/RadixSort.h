@@ -1,7 +1,7 @@
 #pragma once
 /// \file RadixSort.h
 /// Stable least-significant-digit radix sort of 64-bit keys, returning the
-/// permutation. O(n * p) for p = ceil(bits of the largest key / 11) passes;
+/// permutation. O(n * p) for p = ceil(bits of the largest key / 12) passes;
 /// equal keys keep their input order, so the result is deterministic.
 
 #include "Parallel.h"
@@ -15,38 +15,44 @@ namespace leaven {
 
 namespace detail {
 
-constexpr int kRadixBits = 11;
+constexpr int kMaximumRadixBits = 12; ///< digits of up to 4096 values: the counts stay in cache
 
 /// Stable LSD passes over \p items for the digits of keys below 2^keyBits;
-/// digitOf(item, shift) is the item's key >> shift, masked to kRadixBits.
+/// digitOf(item, shift, mask) is the item's key >> shift, masked. The fewest
+/// passes of at most kMaximumRadixBits bits, all of the same width.
 /// Each pass counts and scatters a fixed set of chunks in parallel (chunk c
 /// writes after every chunk before it for the same digit), so the output is
 /// the unique stable order whatever the thread count.
 template <class T, class Digit> void radixPasses(std::vector<T>& items, int keyBits, const Digit& digitOf) {
-  constexpr std::size_t kDigits = std::size_t{1} << kRadixBits;
+  const int passes = (keyBits + kMaximumRadixBits - 1) / kMaximumRadixBits;
+  if (passes == 0)
+    return;
+  const int width = (keyBits + passes - 1) / passes;
+  const std::size_t digits = std::size_t{1} << width;
+  const std::uint64_t mask = digits - 1;
   const std::size_t n = items.size();
   const std::size_t chunks = std::clamp<std::size_t>(n / 65536, 1, 16);
   const std::size_t chunkSize = (n + chunks - 1) / chunks;
   std::vector<T> next(n);
-  std::vector<std::size_t> count(chunks * kDigits);
-  for (int shift = 0; shift < keyBits; shift += kRadixBits) {
+  std::vector<std::size_t> count(chunks * digits);
+  for (int shift = 0; shift < passes * width; shift += width) {
     parallelFor(0, chunks, [&](std::size_t c0, std::size_t c1) {
       for (std::size_t c = c0; c < c1; ++c) {
-        std::size_t* local = count.data() + c * kDigits;
-        std::fill(local, local + kDigits, 0);
+        std::size_t* local = count.data() + c * digits;
+        std::fill(local, local + digits, 0);
         for (std::size_t i = c * chunkSize; i < std::min(n, (c + 1) * chunkSize); ++i)
-          ++local[digitOf(items[i], shift)];
+          ++local[digitOf(items[i], shift, mask)];
       }
     });
     std::size_t sum = 0; // exclusive prefix over (digit, chunk)
-    for (std::size_t digit = 0; digit < kDigits; ++digit)
+    for (std::size_t digit = 0; digit < digits; ++digit)
       for (std::size_t c = 0; c < chunks; ++c)
-        sum += std::exchange(count[c * kDigits + digit], sum);
+        sum += std::exchange(count[c * digits + digit], sum);
     parallelFor(0, chunks, [&](std::size_t c0, std::size_t c1) {
       for (std::size_t c = c0; c < c1; ++c) {
-        std::size_t* local = count.data() + c * kDigits;
+        std::size_t* local = count.data() + c * digits;
         for (std::size_t i = c * chunkSize; i < std::min(n, (c + 1) * chunkSize); ++i)
-          next[local[digitOf(items[i], shift)]++] = items[i];
+          next[local[digitOf(items[i], shift, mask)]++] = items[i];
       }
     });
     items.swap(next);
@@ -58,10 +64,11 @@ inline int bitWidth(std::uint64_t x) { return x ? 64 - __builtin_clzll(x) : 0; }
 } // namespace detail
 
 /// order[i] = index of the i-th smallest key; when \p sortedKeys is given it
-/// receives keys[order[i]] (read without gathering). \pre keys.size() < 2^32.
-inline std::vector<std::uint32_t> radixSortedOrder(const std::vector<std::uint64_t>& keys,
+/// receives keys[order[i]]. The keys are taken by value: their buffer is
+/// reused for the sort (pass them with std::move when done with them).
+/// \pre keys.size() < 2^32.
+inline std::vector<std::uint32_t> radixSortedOrder(std::vector<std::uint64_t> keys,
                                                    std::vector<std::uint64_t>* sortedKeys = nullptr) {
-  constexpr std::uint64_t kDigitMask = (std::uint64_t{1} << detail::kRadixBits) - 1;
   const std::size_t n = keys.size();
   const std::uint64_t largest = n ? *std::max_element(keys.begin(), keys.end()) : 0;
   const int keyBits = detail::bitWidth(largest);
@@ -70,28 +77,27 @@ inline std::vector<std::uint32_t> radixSortedOrder(const std::vector<std::uint64
     // Key and index packed in one word: the passes stream through memory
     // instead of gathering keys[order[i]], and only the key bits are sorted
     // (the indices start in order and the passes are stable).
-    std::vector<std::uint64_t> packed(n);
     parallelFor(0, n, [&](std::size_t i0, std::size_t i1) {
       for (std::size_t i = i0; i < i1; ++i)
-        packed[i] = keys[i] << 32 | i;
+        keys[i] = keys[i] << 32 | i;
     }, 65536);
-    detail::radixPasses(packed, keyBits,
-                        [](std::uint64_t v, int shift) { return (v >> (32 + shift)) & kDigitMask; });
-    if (sortedKeys)
-      sortedKeys->resize(n);
+    detail::radixPasses(keys, keyBits,
+                        [](std::uint64_t v, int shift, std::uint64_t mask) { return (v >> (32 + shift)) & mask; });
     parallelFor(0, n, [&](std::size_t i0, std::size_t i1) {
       for (std::size_t i = i0; i < i1; ++i) {
-        order[i] = static_cast<std::uint32_t>(packed[i]);
-        if (sortedKeys)
-          (*sortedKeys)[i] = packed[i] >> 32;
+        order[i] = static_cast<std::uint32_t>(keys[i]);
+        keys[i] >>= 32;
       }
     }, 65536);
+    if (sortedKeys)
+      *sortedKeys = std::move(keys);
     return order;
   }
   // Wide keys: sort the indices, reading each key through them.
   for (std::size_t i = 0; i < n; ++i)
     order[i] = static_cast<std::uint32_t>(i);
-  detail::radixPasses(order, keyBits, [&](std::uint32_t i, int shift) { return (keys[i] >> shift) & kDigitMask; });
+  detail::radixPasses(order, keyBits,
+                      [&](std::uint32_t i, int shift, std::uint64_t mask) { return (keys[i] >> shift) & mask; });
   if (sortedKeys) {
     sortedKeys->resize(n);
     for (std::size_t i = 0; i < n; ++i)

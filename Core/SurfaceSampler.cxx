@@ -102,7 +102,7 @@ void validate(const SurfaceOptions& o) {
 /// random order within a cell, and their phase keys in \p cellKeys.
 std::vector<Candidate> generateCandidates(const TriangleMesh& mesh, const std::vector<double>& areas, double area,
                                           double expected, std::uint64_t seed, const PoissonGrid& grid,
-                                          std::vector<std::uint64_t>& cellKeys) {
+                                          std::vector<std::uint64_t>& cellKeys, std::vector<std::uint32_t>& order) {
   const std::size_t nt = mesh.triangles.size();
   std::vector<std::size_t> offset(nt + 1, 0);
   for (std::size_t t = 0; t < nt; ++t) {
@@ -125,8 +125,7 @@ std::vector<Candidate> generateCandidates(const TriangleMesh& mesh, const std::v
     }
   }, 64);
 
-  std::vector<std::uint32_t> order = radixSortedOrder(keys, &cellKeys);
-  std::vector<std::uint64_t>().swap(keys);
+  order = radixSortedOrder(std::move(keys), &cellKeys);
   // Within a cell the radix sort keeps triangle order: shuffle each run with the cell's own stream.
   for (std::size_t i = 0; i < count;) {
     std::size_t j = i + 1;
@@ -139,12 +138,7 @@ std::vector<Candidate> generateCandidates(const TriangleMesh& mesh, const std::v
     }
     i = j;
   }
-  std::vector<Candidate> sorted(count);
-  parallelFor(0, count, [&](std::size_t i0, std::size_t i1) {
-    for (std::size_t i = i0; i < i1; ++i)
-      sorted[i] = raw[order[i]];
-  }, 4096);
-  return sorted;
+  return raw;
 }
 
 struct NearSample {
@@ -379,7 +373,7 @@ public:
         keys.push_back(grid_.cellSortKey(grid_.cellCoordinates(centre)));
       }
     {
-      const std::vector<std::uint32_t> order = radixSortedOrder(keys);
+      const std::vector<std::uint32_t> order = radixSortedOrder(std::move(keys));
       std::vector<std::int32_t> sorted(order.size());
       for (std::size_t i = 0; i < order.size(); ++i)
         sorted[i] = triangles[order[i]];
@@ -550,7 +544,8 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
     const auto t0 = Clock::now();
     PoissonGrid grid(mesh.bounds(), d);
     std::vector<std::uint64_t> keys;
-    std::vector<Candidate> candidates = generateCandidates(mesh, areas, area, wanted, options.seed, grid, keys);
+    std::vector<std::uint32_t> order;
+    std::vector<Candidate> candidates = generateCandidates(mesh, areas, area, wanted, options.seed, grid, keys, order);
     const std::size_t count = candidates.size();
     progress.report(0.2);
 
@@ -611,7 +606,7 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
             const std::size_t k = c.begin + static_cast<std::size_t>(t);
             if (k >= c.end || grid.occupied(c.cell))
               continue;
-            const Candidate& cand = candidates[k];
+            const Candidate& cand = candidates[order[k]];
             const PoissonGrid::Cell last = c.rejectedBy;
             if (last.brick >= 0 && metric.closer(cand.p, cand.triangle, grid.sample(last), grid.tag(last)))
               continue;
