@@ -98,8 +98,10 @@ void validate(const SurfaceOptions& o) {
 /// \p expected of them, spread over the triangles in proportion to their area
 /// (stochastic rounding of each triangle's share), uniform on each triangle.
 /// Triangle t draws from its own stream, so the set depends only on the seed.
-/// Returns the candidates sorted by cell in phase order (phaseSortKey), in
-/// random order within a cell, and their phase keys in \p cellKeys.
+/// Returns the candidates in triangle order; \p order lists them by cell in
+/// phase order (phaseSortKey), in random order within a cell, and
+/// \p cellKeys holds their phase keys in that order. (Reading candidates
+/// through \p order costs the trials less than gathering a sorted copy.)
 std::vector<Candidate> generateCandidates(const TriangleMesh& mesh, const std::vector<double>& areas, double area,
                                           double expected, std::uint64_t seed, const PoissonGrid& grid,
                                           std::vector<std::uint64_t>& cellKeys, std::vector<std::uint32_t>& order) {
@@ -126,18 +128,24 @@ std::vector<Candidate> generateCandidates(const TriangleMesh& mesh, const std::v
   }, 64);
 
   order = radixSortedOrder(std::move(keys), &cellKeys);
-  // Within a cell the radix sort keeps triangle order: shuffle each run with the cell's own stream.
-  for (std::size_t i = 0; i < count;) {
-    std::size_t j = i + 1;
-    while (j < count && cellKeys[j] == cellKeys[i])
-      ++j;
-    if (j - i > 1) {
-      RandomStream rng(seed ^ 0xC2B2AE3D27D4EB4FULL, grid.cellSortKeyOfPhaseKey(cellKeys[i]));
-      for (std::size_t k = i; k + 1 < j; ++k)
-        std::swap(order[k], order[k + rng.below(j - k)]);
+  // Within a cell the radix sort keeps triangle order: shuffle each run with
+  // the cell's own stream. A block shuffles the runs that start in it.
+  parallelFor(0, count, [&](std::size_t i0, std::size_t i1) {
+    std::size_t i = i0;
+    while (i > 0 && i < i1 && cellKeys[i] == cellKeys[i - 1])
+      ++i;
+    while (i < i1) {
+      std::size_t j = i + 1;
+      while (j < count && cellKeys[j] == cellKeys[i])
+        ++j;
+      if (j - i > 1) {
+        RandomStream rng(seed ^ 0xC2B2AE3D27D4EB4FULL, grid.cellSortKeyOfPhaseKey(cellKeys[i]));
+        for (std::size_t k = i; k + 1 < j; ++k)
+          std::swap(order[k], order[k + rng.below(j - k)]);
+      }
+      i = j;
     }
-    i = j;
-  }
+  }, 16384);
   return raw;
 }
 
