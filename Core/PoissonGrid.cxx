@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 namespace leaven {
@@ -77,8 +78,9 @@ Box3 PoissonGrid::cellBox(std::uint64_t brickKey, int local) const {
 }
 
 std::int32_t PoissonGrid::findBrick(std::uint64_t key) const {
-  const auto it = std::lower_bound(keys_.begin(), keys_.end(), key);
-  return (it != keys_.end() && *it == key) ? static_cast<std::int32_t>(it - keys_.begin()) : -1;
+  const auto it = std::lower_bound(sortedKeys_.begin(), sortedKeys_.end(), key);
+  return (it != sortedKeys_.end() && *it == key) ? sortedBricks_[static_cast<std::size_t>(it - sortedKeys_.begin())]
+                                                 : -1;
 }
 
 PoissonGrid::BrickNeighbours PoissonGrid::neighbourBricks(std::uint64_t key) const {
@@ -95,38 +97,71 @@ PoissonGrid::BrickNeighbours PoissonGrid::neighbourBricks(std::uint64_t key) con
 }
 
 void PoissonGrid::setBricks(std::vector<std::uint64_t> keys) {
-  if (!keys_.empty()) {
-    // Bricks that exist already change nothing; often there are no others.
+  // Bricks that exist already change nothing; in the fill passes most do.
+  if (!keys_.empty())
     keys.erase(std::remove_if(keys.begin(), keys.end(), [&](std::uint64_t k) { return findBrick(k) >= 0; }),
                keys.end());
-    if (keys.empty())
-      return;
-  }
-  keys.insert(keys.end(), keys_.begin(), keys_.end());
-  parallelSort(keys.begin(), keys.end(), [](std::uint64_t x, std::uint64_t y) { return x < y; });
+  if (!std::is_sorted(keys.begin(), keys.end()))
+    parallelSort(keys.begin(), keys.end(), [](std::uint64_t x, std::uint64_t y) { return x < y; });
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  if (keys.empty())
+    return;
 
-  std::vector<std::array<Vec3, kPhases>> positions(keys.size());
-  std::vector<std::array<std::int32_t, kPhases>> tags(keys.size());
-  auto occupancy = std::make_unique<std::atomic<std::uint32_t>[]>(keys.size());
-  for (std::size_t b = 0, old = 0; b < keys.size(); ++b) {
-    if (old < keys_.size() && keys_[old] == keys[b]) {
-      positions[b] = positions_[old];
-      tags[b] = tags_[old];
-      occupancy[b].store(occupancy_[old++].load());
-    } else {
-      tags[b].fill(-1);
-      occupancy[b].store(0);
-    }
+  const std::size_t old = keys_.size(), total = old + keys.size();
+  if (total >= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+    throw InvalidInput("too many grid bricks (" + std::to_string(total) + "): raise the minimum distance");
+  if (old == 0) {
+    // Room for the few bricks the fill passes add, so that they move nothing.
+    const std::size_t room = total + total / 32 + 64;
+    keys_.reserve(room);
+    positions_.reserve(room);
+    tags_.reserve(room);
+    neighbours_.reserve(room);
   }
-  keys_ = std::move(keys);
-  positions_ = std::move(positions);
-  tags_ = std::move(tags);
+  keys_.insert(keys_.end(), keys.begin(), keys.end());
+  positions_.resize(total);
+  tags_.resize(total);
+  neighbours_.resize(total);
+  auto occupancy = std::make_unique<std::atomic<std::uint32_t>[]>(total);
+  for (std::size_t b = 0; b < old; ++b)
+    occupancy[b].store(occupancy_[b].load(std::memory_order_relaxed), std::memory_order_relaxed);
   occupancy_ = std::move(occupancy);
-  // Neighbour (di, dj, dk) of brick key k is key k + delta: monotone in k, so
-  // each of the 27 offsets is one merge-like sweep over the sorted keys.
-  neighbours_.resize(keys_.size());
-  parallelFor(0, keys_.size(), [&](std::size_t first, std::size_t last) {
+  parallelFor(old, total, [&](std::size_t b0, std::size_t b1) {
+    for (std::size_t b = b0; b < b1; ++b) {
+      tags_[b].fill(-1);
+      occupancy_[b].store(0, std::memory_order_relaxed);
+    }
+  }, 4096);
+
+  // The sorted index: the new keys merged into the old ones.
+  std::vector<std::uint64_t> sortedKeys(total);
+  std::vector<std::int32_t> sortedBricks(total);
+  for (std::size_t i = 0, n = 0, out = 0; out < total; ++out)
+    if (n == keys.size() || (i < old && sortedKeys_[i] < keys[n])) {
+      sortedKeys[out] = sortedKeys_[i];
+      sortedBricks[out] = sortedBricks_[i++];
+    } else {
+      sortedKeys[out] = keys[n];
+      sortedBricks[out] = static_cast<std::int32_t>(old + n++);
+    }
+  sortedKeys_.swap(sortedKeys);
+  sortedBricks_.swap(sortedBricks);
+
+  if (old > 0) {
+    // A few bricks added: look up their neighbours, and tell those they are
+    // theirs (slot s seen from the other side is slot 26 - s).
+    for (std::size_t b = old; b < total; ++b) {
+      neighbours_[b] = neighbourBricks(keys_[b]);
+      for (int slot = 0; slot < 27; ++slot)
+        if (const std::int32_t n = neighbours_[b][slot]; n >= 0)
+          neighbours_[n][26 - slot] = static_cast<std::int32_t>(b);
+    }
+    return;
+  }
+  // All bricks new, numbered in key order: neighbour (di, dj, dk) of brick key
+  // k is key k + delta, monotone in k, so each of the 27 offsets is one
+  // merge-like sweep over the sorted keys.
+  parallelFor(0, total, [&](std::size_t first, std::size_t last) {
     int slot = 0;
     for (int dk = -1; dk <= 1; ++dk)
       for (int dj = -1; dj <= 1; ++dj)
@@ -145,9 +180,9 @@ void PoissonGrid::setBricks(std::vector<std::uint64_t> keys) {
               continue;
             }
             const std::uint64_t t = target(b);
-            while (p < keys_.size() && keys_[p] < t)
+            while (p < total && keys_[p] < t)
               ++p;
-            neighbours_[b][slot] = (p < keys_.size() && keys_[p] == t) ? static_cast<std::int32_t>(p) : -1;
+            neighbours_[b][slot] = (p < total && keys_[p] == t) ? static_cast<std::int32_t>(p) : -1;
           }
         }
   }, 4096);

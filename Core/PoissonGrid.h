@@ -14,8 +14,12 @@
 /// knows its 26 neighbours and an occupancy mask, so a conflict test reads 27
 /// masks and only the samples that are there: no hashing.
 ///
-/// Memory: O(bricks) (27 positions per brick). Neighbour tables: O(B log B) to
-/// build for B bricks.
+/// Bricks are numbered in the order they are made: the first setBricks()
+/// numbers its bricks in key order, later ones append theirs, so the samples
+/// placed so far never move. A sorted index finds a brick by its key.
+///
+/// Memory: O(bricks) (27 positions per brick). Building B bricks costs
+/// O(B log B); adding m bricks to B costs O(B + m log B).
 
 #include "Geometry.h"
 #include "Parallel.h"
@@ -34,7 +38,7 @@ public:
   static constexpr int kPhases = 27;
   static constexpr int kBitsPerAxis = 21; ///< brick coordinates per axis: < 2^21
 
-  /// A cell: brick index (into the grid's brick list) and local cell = phase.
+  /// A cell: brick number and local cell = phase.
   struct Cell {
     std::int32_t brick;
     int local;
@@ -77,14 +81,14 @@ public:
   Box3 cellBox(std::uint64_t brickKey, int local) const;
   Box3 cellBox(const Cell& c) const { return cellBox(keys_[c.brick], c.local); }
 
-  /// Sets the bricks that exist (any order, duplicates allowed). Samples of
-  /// bricks that existed before are kept.
+  /// Makes the bricks of these keys exist (any order, duplicates allowed).
+  /// The first call numbers its bricks in key order; later calls number the
+  /// bricks they add after the existing ones, whose samples stay in place.
   void setBricks(std::vector<std::uint64_t> keys);
   std::size_t brickCount() const { return keys_.size(); }
   std::uint64_t brickKey(std::size_t b) const { return keys_[b]; }
-  /// Index of a brick, or -1.
+  /// Number of a brick, or -1.
   std::int32_t findBrick(std::uint64_t key) const;
-  const std::vector<std::uint64_t>& brickKeys() const { return keys_; }
 
   bool occupied(const Cell& c) const {
     return (occupancy_[c.brick].load(std::memory_order_relaxed) >> c.local) & 1u;
@@ -122,14 +126,14 @@ public:
   /// one before: O(rows x log(bricks between rows) + bricks met + samples).
   template <class F> void forEachSampleNear(const Box3& box, const F& f) const {
     const auto lo = brickCoordinates(box.min()), hi = brickCoordinates(box.max());
-    auto it = keys_.begin();
+    auto it = sortedKeys_.begin();
     for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
       for (std::int64_t j = lo[1]; j <= hi[1]; ++j) {
         // The bricks of one row have consecutive keys.
         it = gallop(it, packBrickKey(lo[0], j, k));
         const std::uint64_t last = packBrickKey(hi[0], j, k);
-        for (; it != keys_.end() && *it <= last; ++it) {
-          const std::size_t b = static_cast<std::size_t>(it - keys_.begin());
+        for (; it != sortedKeys_.end() && *it <= last; ++it) {
+          const std::int32_t b = sortedBricks_[static_cast<std::size_t>(it - sortedKeys_.begin())];
           std::uint32_t bits = occupancy_[b].load(std::memory_order_relaxed);
           while (bits) {
             const int l = __builtin_ctz(bits);
@@ -142,7 +146,7 @@ public:
 
   /// Samples in brick-key and local order (the fixed output order).
   template <class F> void forEachSample(const F& f) const {
-    for (std::size_t b = 0; b < keys_.size(); ++b)
+    for (const std::int32_t b : sortedBricks_)
       for (int l = 0; l < kPhases; ++l)
         if (tags_[b][l] >= 0)
           f(positions_[b][l], tags_[b][l]);
@@ -169,11 +173,11 @@ private:
                                                     std::uint64_t key) const {
     std::size_t step = 1;
     auto lo = from;
-    while (static_cast<std::size_t>(keys_.end() - lo) > step && lo[step] < key) {
+    while (static_cast<std::size_t>(sortedKeys_.end() - lo) > step && lo[step] < key) {
       lo += step;
       step *= 2;
     }
-    const auto hi = static_cast<std::size_t>(keys_.end() - lo) > step ? lo + step + 1 : keys_.end();
+    const auto hi = static_cast<std::size_t>(sortedKeys_.end() - lo) > step ? lo + step + 1 : sortedKeys_.end();
     return std::lower_bound(lo, hi, key);
   }
   /// Brick coordinates of a point, clamped to the grid's box.
@@ -205,9 +209,20 @@ private:
   std::uint64_t brickOrdinals_;              // their product
   double minimumDistance_;
   double cellSize_;
-  std::vector<std::uint64_t> keys_;                   // sorted
+  /// The positions of a brick's samples, left unset until placed (no
+  /// zero-filling of the 27 slots of every brick, most of them never used).
+  struct BrickSamples {
+    BrickSamples() {} // NOLINT: deliberately not = default, which would value-initialise
+    std::array<Vec3, kPhases> slot;
+    const Vec3& operator[](int l) const { return slot[l]; }
+    Vec3& operator[](int l) { return slot[l]; }
+  };
+
+  std::vector<std::uint64_t> keys_;         // key of brick b
+  std::vector<std::uint64_t> sortedKeys_;   // the keys in increasing order
+  std::vector<std::int32_t> sortedBricks_;  // the brick of sortedKeys_[i]
   std::vector<BrickNeighbours> neighbours_;
-  std::vector<std::array<Vec3, kPhases>> positions_;
+  std::vector<BrickSamples> positions_;
   std::vector<std::array<std::int32_t, kPhases>> tags_; // -1: empty
   std::unique_ptr<std::atomic<std::uint32_t>[]> occupancy_; // bit l: cell l holds a sample
 };

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <string>
 
@@ -575,10 +576,24 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
           }
     });
     {
-      std::vector<std::uint64_t> brickKeys; // setBricks drops the duplicates
-      for (const auto& b : phaseBricks)
-        brickKeys.insert(brickKeys.end(), b.begin(), b.end());
-      grid.setBricks(std::move(brickKeys));
+      // Each phase lists its bricks in key order: their union, pairwise.
+      std::vector<std::vector<std::uint64_t>> lists(phaseBricks.begin(), phaseBricks.end());
+      while (lists.size() > 1) {
+        std::vector<std::vector<std::uint64_t>> merged((lists.size() + 1) / 2);
+        parallelFor(0, merged.size(), [&](std::size_t m0, std::size_t m1) {
+          for (std::size_t m = m0; m < m1; ++m) {
+            if (2 * m + 1 == lists.size()) {
+              merged[m].swap(lists[2 * m]);
+              continue;
+            }
+            const auto &x = lists[2 * m], &y = lists[2 * m + 1];
+            merged[m].reserve(std::max(x.size(), y.size()));
+            std::set_union(x.begin(), x.end(), y.begin(), y.end(), std::back_inserter(merged[m]));
+          }
+        }, 1);
+        lists.swap(merged);
+      }
+      grid.setBricks(std::move(lists.front()));
     }
     std::array<std::size_t, kPhases + 1> cellBegin{};
     for (int p = 0; p < kPhases; ++p)

@@ -5,6 +5,7 @@
 #include "MeshDistance.h"
 #include "MeshPreparation.h"
 #include "Parallel.h"
+#include "PoissonGrid.h"
 #include "RadixSort.h"
 #include "RandomStream.h"
 #include "Shapes.h"
@@ -242,6 +243,56 @@ TEST(Parallel, ThreadCountsAndCoverage) {
   const Progress stop([&](double) { return ++reports < 3; });
   EXPECT_THROW(parallelForWithProgress(100, [](std::size_t, std::size_t) {}, stop), Aborted);
   EXPECT_EQ(reports, 3);
+}
+
+TEST(PoissonGrid, BricksAddedLaterKeepSamplesAndSeeTheirNeighbours) {
+  const double d = 0.1;
+  PoissonGrid grid(Box3(Vec3::Zero(), Vec3::Ones()), d);
+  auto cellOf = [&](const Vec3& p) {
+    const auto c = grid.cellCoordinates(p);
+    return std::pair{PoissonGrid::brickKeyOf(c), PoissonGrid::localOf(c)};
+  };
+  const Vec3 a(0.30, 0.30, 0.30), b(0.30 + 0.9 * d, 0.30, 0.30), far(0.8, 0.8, 0.8);
+  const auto [ka, la] = cellOf(a);
+  const auto [kb, lb] = cellOf(b);
+  const auto [kf, lf] = cellOf(far);
+  ASSERT_NE(ka, kb); // a and b lie in neighbouring bricks
+  grid.setBricks({kf, ka, kf}); // any order, duplicates
+  EXPECT_EQ(grid.brickCount(), 2u);
+  EXPECT_EQ(grid.brickKey(0), std::min(ka, kf)); // the first call numbers in key order
+  const PoissonGrid::Cell ca{grid.findBrick(ka), la}, cf{grid.findBrick(kf), lf};
+  grid.place(ca, a, 1);
+  grid.place(cf, far, 2);
+  EXPECT_LT(grid.findBrick(kb), 0);
+  auto closer = [&](const Vec3& p) { return [&p, d](const Vec3& q, std::int32_t) { return (q - p).norm() < d; }; };
+  // A cell of a brick that does not exist yet still sees its neighbours.
+  EXPECT_TRUE(grid.anyNeighbour(kb, lb, closer(b)));
+
+  grid.setBricks({kb, ka}); // one new brick, one old
+  ASSERT_EQ(grid.brickCount(), 3u);
+  const PoissonGrid::Cell cb{grid.findBrick(kb), lb};
+  EXPECT_EQ(cb.brick, 2); // appended: the old bricks keep their numbers and samples
+  EXPECT_EQ(grid.findBrick(ka), ca.brick);
+  EXPECT_TRUE(grid.occupied(ca));
+  EXPECT_EQ(grid.sample(ca), a);
+  EXPECT_EQ(grid.tag(cf), 2);
+  EXPECT_TRUE(grid.anyNeighbour(cb, closer(b))); // the new brick knows the old one ...
+  grid.place(cb, b, 3);
+  EXPECT_TRUE(grid.anyNeighbour(ca, closer(a))); // ... and the old one the new
+  EXPECT_EQ(grid.sampleCount(), 3u);
+  // Output order: by brick key, whatever the numbering.
+  std::vector<std::int32_t> tags;
+  grid.forEachSample([&](const Vec3&, std::int32_t t) { tags.push_back(t); });
+  std::vector<std::pair<std::uint64_t, std::int32_t>> expected{{ka, 1}, {kb, 3}, {kf, 2}};
+  std::sort(expected.begin(), expected.end());
+  ASSERT_EQ(tags.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i)
+    EXPECT_EQ(tags[i], expected[i].second);
+  std::vector<std::int32_t> near;
+  grid.forEachSampleNear(Box3(a - Vec3::Constant(d), a + Vec3::Constant(d)),
+                         [&](const Vec3&, std::int32_t t) { near.push_back(t); });
+  std::sort(near.begin(), near.end());
+  EXPECT_EQ(near, (std::vector<std::int32_t>{1, 3}));
 }
 
 TEST(RadixSort, StableLikeStdStableSortForNarrowAndWideKeys) {
