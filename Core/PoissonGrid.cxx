@@ -195,7 +195,7 @@ std::size_t PoissonGrid::sampleCount() const {
   return n;
 }
 
-const std::array<std::array<std::uint32_t, 27>, PoissonGrid::kPhases>& PoissonGrid::stencilMasks() {
+const std::array<PoissonGrid::Stencil, PoissonGrid::kPhases>& PoissonGrid::stencils() {
   static const auto table = [] {
     std::array<std::array<std::uint32_t, 27>, kPhases> masks{};
     for (int local = 0; local < kPhases; ++local) {
@@ -223,22 +223,23 @@ const std::array<std::array<std::uint32_t, 27>, PoissonGrid::kPhases>& PoissonGr
             masks[local][slot] |= 1u << loc;
           }
     }
-    return masks;
+    // Own brick first, then face, edge and corner neighbours.
+    std::array<std::uint8_t, 27> order{};
+    for (int i = 0; i < 27; ++i)
+      order[i] = static_cast<std::uint8_t>(i);
+    auto rank = [](int s) { return std::abs(s % 3 - 1) + std::abs((s / 3) % 3 - 1) + std::abs(s / 9 - 1); };
+    std::stable_sort(order.begin(), order.end(), [&](std::uint8_t x, std::uint8_t y) { return rank(x) < rank(y); });
+    std::array<Stencil, kPhases> stencils{};
+    for (int local = 0; local < kPhases; ++local)
+      for (const std::uint8_t slot : order)
+        if (masks[local][slot]) {
+          Stencil& st = stencils[local];
+          st.slot[st.count] = slot;
+          st.mask[st.count++] = masks[local][slot];
+        }
+    return stencils;
   }();
   return table;
-}
-
-const std::array<std::uint8_t, 27>& PoissonGrid::slotOrder() {
-  // Own brick first, then face, edge and corner neighbours: near conflicts are found early.
-  static const auto order = [] {
-    std::array<std::uint8_t, 27> o{};
-    for (int i = 0; i < 27; ++i)
-      o[i] = static_cast<std::uint8_t>(i);
-    auto rank = [](int s) { return std::abs(s % 3 - 1) + std::abs((s / 3) % 3 - 1) + std::abs(s / 9 - 1); };
-    std::stable_sort(o.begin(), o.end(), [&](std::uint8_t x, std::uint8_t y) { return rank(x) < rank(y); });
-    return o;
-  }();
-  return order;
 }
 
 } // namespace leaven

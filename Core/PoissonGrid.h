@@ -156,10 +156,17 @@ public:
 private:
   using BrickNeighbours = std::array<std::int32_t, 27>; // index 13 is the brick itself
 
-  /// stencilMasks()[local][slot]: the cells of neighbour brick \p slot (0..26,
-  /// 13 = own brick) that lie in the conflict stencil of cell \p local.
-  static const std::array<std::array<std::uint32_t, 27>, kPhases>& stencilMasks();
-  static const std::array<std::uint8_t, 27>& slotOrder();
+  /// The neighbour bricks of a cell's conflict stencil: slot[i] (0..26, 13 =
+  /// own brick) holds the cells mask[i] of it, for i < count; own brick
+  /// first, then face, edge and corner neighbours, so that near conflicts are
+  /// found early. A cell in a brick's corner reaches 8 bricks, one in its
+  /// middle all 27.
+  struct Stencil {
+    int count = 0;
+    std::array<std::uint8_t, 27> slot{};
+    std::array<std::uint32_t, 27> mask{};
+  };
+  static const std::array<Stencil, kPhases>& stencils();
 
   BrickNeighbours neighbourBricks(std::uint64_t key) const;
   /// Position of a cell's brick in the grid's box, x fastest.
@@ -188,12 +195,12 @@ private:
   }
 
   template <class F> Cell firstNeighbourOf(const BrickNeighbours& nb, int local, const F& f) const {
-    const auto& masks = stencilMasks()[local];
-    for (std::uint8_t slot : slotOrder()) {
-      const std::int32_t b = nb[slot];
+    const Stencil& stencil = stencils()[local];
+    for (int i = 0; i < stencil.count; ++i) {
+      const std::int32_t b = nb[stencil.slot[i]];
       if (b < 0)
         continue;
-      std::uint32_t bits = occupancy_[b].load(std::memory_order_relaxed) & masks[slot];
+      std::uint32_t bits = occupancy_[b].load(std::memory_order_relaxed) & stencil.mask[i];
       while (bits) {
         const int l = __builtin_ctz(bits);
         bits &= bits - 1;

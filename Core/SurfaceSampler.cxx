@@ -621,10 +621,16 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
 
     // Algorithm 1: in trial t every empty cell tries its t-th candidate.
     const Progress trialProgress = progress.sub(0.25, options.fillGaps ? 0.6 : 0.95);
+    constexpr std::size_t kPrefetch = 8;
     for (int t = 0; t < options.trials; ++t) {
       for (const auto& phase : byPhase)
         parallelFor(0, phase.size(), [&](std::size_t i0, std::size_t i1) {
           for (std::size_t i = i0; i < i1; ++i) {
+            if (i + kPrefetch < i1) { // candidates lie in triangle order: fetch ahead
+              const CandidateCell& ahead = cells[phase[i + kPrefetch]];
+              if (ahead.begin + static_cast<std::size_t>(t) < ahead.end)
+                __builtin_prefetch(&candidates[order[ahead.begin + static_cast<std::size_t>(t)]]);
+            }
             CandidateCell& c = cells[phase[i]];
             const std::size_t k = c.begin + static_cast<std::size_t>(t);
             if (k >= c.end || grid.occupied(c.cell))
