@@ -108,30 +108,26 @@ void PoissonGrid::setBricks(std::vector<std::uint64_t> keys) {
     return;
 
   const std::size_t old = keys_.size(), total = old + keys.size();
-  if (total >= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+  if (total * kPhases >= static_cast<std::size_t>(std::numeric_limits<std::uint32_t>::max())) // sample numbers
     throw InvalidInput("too many grid bricks (" + std::to_string(total) + "): raise the minimum distance");
   if (old == 0) {
     // Room for the few bricks the fill passes add, so that they move nothing.
     const std::size_t room = total + total / 32 + 64;
     keys_.reserve(room);
-    positions_.reserve(room);
-    tags_.reserve(room);
+    slots_.reserve(room);
     neighbours_.reserve(room);
   }
   keys_.insert(keys_.end(), keys.begin(), keys.end());
-  positions_.resize(total);
-  tags_.resize(total);
+  slots_.resize(total);
   neighbours_.resize(total);
   auto occupancy = std::make_unique<std::atomic<std::uint32_t>[]>(total);
   for (std::size_t b = 0; b < old; ++b)
     occupancy[b].store(occupancy_[b].load(std::memory_order_relaxed), std::memory_order_relaxed);
   occupancy_ = std::move(occupancy);
-  parallelFor(old, total, [&](std::size_t b0, std::size_t b1) {
-    for (std::size_t b = b0; b < b1; ++b) {
-      tags_[b].fill(-1);
-      occupancy_[b].store(0, std::memory_order_relaxed);
-    }
-  }, 4096);
+  // Room for one sample per cell; the pages are only touched as samples come.
+  auto samples = std::unique_ptr<Sample[]>(new Sample[kPhases * total]);
+  std::copy(samples_.get(), samples_.get() + placed_.load(), samples.get());
+  samples_ = std::move(samples);
 
   // The sorted index: the new keys merged into the old ones.
   std::vector<std::uint64_t> sortedKeys(total);
@@ -188,12 +184,6 @@ void PoissonGrid::setBricks(std::vector<std::uint64_t> keys) {
   }, 4096);
 }
 
-std::size_t PoissonGrid::sampleCount() const {
-  std::size_t n = 0;
-  for (std::size_t b = 0; b < keys_.size(); ++b)
-    n += static_cast<std::size_t>(__builtin_popcount(occupancy_[b].load()));
-  return n;
-}
 
 const std::array<PoissonGrid::Stencil, PoissonGrid::kPhases>& PoissonGrid::stencils() {
   static const auto table = [] {

@@ -18,8 +18,14 @@
 /// numbers its bricks in key order, later ones append theirs, so the samples
 /// placed so far never move. A sorted index finds a brick by its key.
 ///
-/// Memory: O(bricks) (27 positions per brick). Building B bricks costs
-/// O(B log B); adding m bricks to B costs O(B + m log B).
+/// Samples are stored apart, in the order they are placed, and each brick
+/// holds the numbers of its cells' samples: a surface meets few of a brick's
+/// 27 cells, so 27 positions per brick would be mostly empty memory. (The
+/// storage order depends on the threads; nothing reads it: every query goes
+/// through the bricks.)
+///
+/// Memory: O(bricks + samples). Building B bricks costs O(B log B); adding m
+/// bricks to B costs O(B + m log B).
 
 #include "Geometry.h"
 #include "Parallel.h"
@@ -93,13 +99,14 @@ public:
   bool occupied(const Cell& c) const {
     return (occupancy_[c.brick].load(std::memory_order_relaxed) >> c.local) & 1u;
   }
-  const Vec3& sample(const Cell& c) const { return positions_[c.brick][c.local]; }
-  std::int32_t tag(const Cell& c) const { return tags_[c.brick][c.local]; }
+  const Vec3& sample(const Cell& c) const { return samples_[slots_[c.brick][c.local]].p; }
+  std::int32_t tag(const Cell& c) const { return samples_[slots_[c.brick][c.local]].tag; }
   /// Puts a sample in an empty cell. \p tag >= 0 (e.g. a triangle id). During
   /// a phase, threads may place samples in cell P of different bricks at once.
   void place(const Cell& c, const Vec3& p, std::int32_t tag) {
-    positions_[c.brick][c.local] = p;
-    tags_[c.brick][c.local] = tag;
+    const std::size_t n = placed_.fetch_add(1, std::memory_order_relaxed); // < 27 x bricks: one per cell
+    samples_[n] = {p, tag};
+    slots_[c.brick][c.local] = static_cast<std::uint32_t>(n);
     occupancy_[c.brick].fetch_or(1u << c.local, std::memory_order_relaxed);
   }
 
@@ -138,7 +145,8 @@ public:
           while (bits) {
             const int l = __builtin_ctz(bits);
             bits &= bits - 1;
-            f(positions_[b][l], tags_[b][l]);
+            const Sample& s = samples_[slots_[b][l]];
+            f(s.p, s.tag);
           }
         }
       }
@@ -147,11 +155,12 @@ public:
   /// Samples in brick-key and local order (the fixed output order).
   template <class F> void forEachSample(const F& f) const {
     for (const std::int32_t b : sortedBricks_)
-      for (int l = 0; l < kPhases; ++l)
-        if (tags_[b][l] >= 0)
-          f(positions_[b][l], tags_[b][l]);
+      for (std::uint32_t bits = occupancy_[b].load(std::memory_order_relaxed); bits; bits &= bits - 1) {
+        const Sample& s = samples_[slots_[b][__builtin_ctz(bits)]];
+        f(s.p, s.tag);
+      }
   }
-  std::size_t sampleCount() const;
+  std::size_t sampleCount() const { return placed_.load(); }
 
 private:
   using BrickNeighbours = std::array<std::int32_t, 27>; // index 13 is the brick itself
@@ -204,7 +213,8 @@ private:
       while (bits) {
         const int l = __builtin_ctz(bits);
         bits &= bits - 1;
-        if (f(positions_[b][l], tags_[b][l]))
+        const Sample& s = samples_[slots_[b][l]];
+        if (f(s.p, s.tag))
           return {b, l};
       }
     }
@@ -216,22 +226,29 @@ private:
   std::uint64_t brickOrdinals_;              // their product
   double minimumDistance_;
   double cellSize_;
-  /// The positions of a brick's samples, left unset until placed (no
-  /// zero-filling of the 27 slots of every brick, most of them never used).
-  struct BrickSamples {
-    BrickSamples() {} // NOLINT: deliberately not = default, which would value-initialise
-    std::array<Vec3, kPhases> slot;
-    const Vec3& operator[](int l) const { return slot[l]; }
-    Vec3& operator[](int l) { return slot[l]; }
+  struct Sample {
+    Sample() {} // NOLINT: not = default, which would value-initialise (fill untouched memory)
+    Sample(const Vec3& position, std::int32_t t) : p(position), tag(t) {}
+    Vec3 p;
+    std::int32_t tag;
+  };
+  /// The sample numbers of a brick's cells, set when placed (its occupancy
+  /// mask says which are), so not filled beforehand either.
+  struct BrickSlots {
+    BrickSlots() {} // NOLINT: see Sample
+    std::array<std::uint32_t, kPhases> slot;
+    std::uint32_t operator[](int l) const { return slot[l]; }
+    std::uint32_t& operator[](int l) { return slot[l]; }
   };
 
   std::vector<std::uint64_t> keys_;         // key of brick b
   std::vector<std::uint64_t> sortedKeys_;   // the keys in increasing order
   std::vector<std::int32_t> sortedBricks_;  // the brick of sortedKeys_[i]
   std::vector<BrickNeighbours> neighbours_;
-  std::vector<BrickSamples> positions_;
-  std::vector<std::array<std::int32_t, kPhases>> tags_; // -1: empty
+  std::vector<BrickSlots> slots_;
   std::unique_ptr<std::atomic<std::uint32_t>[]> occupancy_; // bit l: cell l holds a sample
+  std::unique_ptr<Sample[]> samples_;                       // room for 27 x bricks, touched as placed
+  std::atomic<std::size_t> placed_{0};
 };
 
 } // namespace leaven

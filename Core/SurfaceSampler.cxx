@@ -119,11 +119,13 @@ std::vector<Candidate> generateCandidates(const TriangleMesh& mesh, const std::v
     for (std::size_t t = t0; t < t1; ++t) {
       RandomStream rng(seed, t);
       rng.discard(1);
+      const Vec3 a = mesh.corner(t, 0), b = mesh.corner(t, 1), c = mesh.corner(t, 2);
       for (std::size_t i = offset[t]; i < offset[t + 1]; ++i) {
         const double s = std::sqrt(rng.uniform());
         const double u = 1.0 - s, v = rng.uniform() * s, w = 1.0 - u - v;
-        raw[i] = {u * mesh.corner(t, 0) + v * mesh.corner(t, 1) + w * mesh.corner(t, 2), static_cast<std::int32_t>(t)};
-        keys[i] = grid.phaseSortKey(grid.cellCoordinates(raw[i].p));
+        const Vec3 p = u * a + v * b + w * c;
+        raw[i] = {p, static_cast<std::int32_t>(t)};
+        keys[i] = grid.phaseSortKey(grid.cellCoordinates(p));
       }
     }
   }, 64);
