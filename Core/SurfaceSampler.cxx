@@ -202,6 +202,9 @@ private:
   /// Whether it found a gap in (a, b, c), given the samples near[begin, begin + count).
   bool search(const Vec3& a, const Vec3& b, const Vec3& c, std::size_t begin, std::size_t count, std::uint64_t path) {
     std::vector<NearSample>& near = *near_;
+    const double diam2 = std::max({(a - b).squaredNorm(), (b - c).squaredNorm(), (c - a).squaredNorm()});
+    if (diam2 > 4.0 * d_ * d_) // no ball covers it, two seldom do: on to the children, with the same samples
+      return split(a, b, c, diam2, begin, count, path);
     const Vec3 centre = (a + b + c) / 3.0;
     // Every point of the triangle is within `spread` of its centre (convexity).
     const double spread2 =
@@ -224,7 +227,6 @@ private:
       near.push_back(s);
     }
     const std::size_t kept = near.size() - start;
-    const double diam2 = std::max({(a - b).squaredNorm(), (b - c).squaredNorm(), (c - a).squaredNorm()});
     const NearSample* kept0 = near.data() + start;
     if (diam2 > leaf2_ && nearest.size >= 2) {
       // Two samples often cover together a sub-triangle neither covers alone
@@ -258,18 +260,27 @@ private:
       if (found)
         gaps_->push_back(gap);
     } else if (diam2 > leaf2_) {
-      const Vec3 ab = 0.5 * (a + b), bc = 0.5 * (b + c), ca = 0.5 * (c + a);
-      const std::array<std::array<const Vec3*, 3>, 4> children{
-          {{&a, &ab, &ca}, {&ab, &b, &bc}, {&ca, &bc, &c}, {&ab, &bc, &ca}}};
-      const bool settle = diam2 <= settle2_;
-      const int first = static_cast<int>(mix64(path) & 3);
-      for (int k = 0; k < 4 && !(found && settle); ++k) {
-        const int child = (first + k) & 3;
-        const auto& t = children[child];
-        found |= search(*t[0], *t[1], *t[2], start, kept, path * 4 + static_cast<std::uint64_t>(child) + 1);
-      }
+      found = split(a, b, c, diam2, start, kept, path);
     }
     near.resize(start);
+    return found;
+  }
+
+  /// search() of the four halved children of (a, b, c), in an order drawn
+  /// from \p path; below `settle`, up to the first that finds a gap.
+  bool split(const Vec3& a, const Vec3& b, const Vec3& c, double diam2, std::size_t begin, std::size_t count,
+             std::uint64_t path) {
+    const Vec3 ab = 0.5 * (a + b), bc = 0.5 * (b + c), ca = 0.5 * (c + a);
+    const std::array<std::array<const Vec3*, 3>, 4> children{
+        {{&a, &ab, &ca}, {&ab, &b, &bc}, {&ca, &bc, &c}, {&ab, &bc, &ca}}};
+    const bool settle = diam2 <= settle2_;
+    const int first = static_cast<int>(mix64(path) & 3);
+    bool found = false;
+    for (int k = 0; k < 4 && !(found && settle); ++k) {
+      const int child = (first + k) & 3;
+      const auto& t = children[child];
+      found |= search(*t[0], *t[1], *t[2], begin, count, path * 4 + static_cast<std::uint64_t>(child) + 1);
+    }
     return found;
   }
 
