@@ -195,7 +195,14 @@ public:
     near_ = &near;
     gaps_ = &gaps;
     const std::size_t count = near.size();
-    search(a, b, c, 0, count, mix64(seed_ ^ static_cast<std::uint64_t>(tri)));
+    const std::uint64_t path = mix64(seed_ ^ static_cast<std::uint64_t>(tri));
+    const double diam2 = std::max({(a - b).squaredNorm(), (b - c).squaredNorm(), (c - a).squaredNorm()});
+    // The samples were gathered with this triangle's reach: a triangle no
+    // ball covers (two seldom do) goes straight to its children.
+    if (diam2 > 4.0 * d_ * d_)
+      split(a, b, c, diam2, 0, count, path);
+    else
+      search(a, b, c, 0, count, path);
   }
 
 private:
@@ -203,8 +210,7 @@ private:
   bool search(const Vec3& a, const Vec3& b, const Vec3& c, std::size_t begin, std::size_t count, std::uint64_t path) {
     std::vector<NearSample>& near = *near_;
     const double diam2 = std::max({(a - b).squaredNorm(), (b - c).squaredNorm(), (c - a).squaredNorm()});
-    if (diam2 > 4.0 * d_ * d_) // no ball covers it, two seldom do: on to the children, with the same samples
-      return split(a, b, c, diam2, begin, count, path);
+    const bool single = diam2 <= 4.0 * d_ * d_; // else no ball can hold its corners
     const Vec3 centre = (a + b + c) / 3.0;
     // Every point of the triangle is within `spread` of its centre (convexity).
     const double spread2 =
@@ -218,7 +224,7 @@ private:
       if (toCentre2 >= reach * reach)
         continue;
       // Covering the corners means covering the centre, which is nearer than d then.
-      if (toCentre2 < d_ * d_ && metric_.closer(a, tri_, s.p, s.triangle) && metric_.closer(b, tri_, s.p, s.triangle) &&
+      if (single && toCentre2 < d_ * d_ && metric_.closer(a, tri_, s.p, s.triangle) && metric_.closer(b, tri_, s.p, s.triangle) &&
           metric_.closer(c, tri_, s.p, s.triangle)) {
         near.resize(start);
         return false;
