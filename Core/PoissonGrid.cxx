@@ -47,26 +47,12 @@ std::uint64_t PoissonGrid::brickKeyOfSortKey(std::uint64_t sortKey) const {
                    static_cast<std::int64_t>(brick / (brickCounts_[0] * brickCounts_[1])));
 }
 
-std::array<std::int64_t, 3> PoissonGrid::cellCoordinates(const Vec3& p) const {
-  return {static_cast<std::int64_t>(std::floor((p.x() - origin_.x()) / cellSize_)),
-          static_cast<std::int64_t>(std::floor((p.y() - origin_.y()) / cellSize_)),
-          static_cast<std::int64_t>(std::floor((p.z() - origin_.z()) / cellSize_))};
-}
-
 std::array<std::int64_t, 3> PoissonGrid::brickCoordinates(const Vec3& p) const {
   const auto c = cellCoordinates(p);
   std::array<std::int64_t, 3> b;
   for (int a = 0; a < 3; ++a)
     b[a] = std::clamp<std::int64_t>(c[a], 0, 3 * static_cast<std::int64_t>(brickCounts_[a]) - 1) / 3;
   return b;
-}
-
-std::uint64_t PoissonGrid::brickKeyOf(const std::array<std::int64_t, 3>& c) {
-  return packBrickKey(c[0] / 3, c[1] / 3, c[2] / 3);
-}
-
-int PoissonGrid::localOf(const std::array<std::int64_t, 3>& c) {
-  return static_cast<int>(c[0] % 3 + 3 * (c[1] % 3) + 9 * (c[2] % 3));
 }
 
 Box3 PoissonGrid::cellBox(std::uint64_t brickKey, int local) const {

@@ -33,6 +33,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <cmath>
 #include <memory>
 #include <cstdint>
 #include <vector>
@@ -58,10 +59,18 @@ public:
   double cellSize() const { return cellSize_; }
 
   /// Integer cell coordinates of a point (inside the grid's bounds).
-  std::array<std::int64_t, 3> cellCoordinates(const Vec3& p) const;
+  std::array<std::int64_t, 3> cellCoordinates(const Vec3& p) const {
+    return {static_cast<std::int64_t>(std::floor((p.x() - origin_.x()) / cellSize_)),
+            static_cast<std::int64_t>(std::floor((p.y() - origin_.y()) / cellSize_)),
+            static_cast<std::int64_t>(std::floor((p.z() - origin_.z()) / cellSize_))};
+  }
   /// Brick key and local cell (0..26) of integer cell coordinates.
-  static std::uint64_t brickKeyOf(const std::array<std::int64_t, 3>& cell);
-  static int localOf(const std::array<std::int64_t, 3>& cell);
+  static std::uint64_t brickKeyOf(const std::array<std::int64_t, 3>& cell) {
+    return packBrickKey(cell[0] / 3, cell[1] / 3, cell[2] / 3);
+  }
+  static int localOf(const std::array<std::int64_t, 3>& cell) {
+    return static_cast<int>(cell[0] % 3 + 3 * (cell[1] % 3) + 9 * (cell[2] % 3));
+  }
   /// A key that orders cells brick by brick (bricks in key order), then by
   /// local cell: dense in [0, 27 * bricks of the grid's box).
   std::uint64_t cellSortKey(const std::array<std::int64_t, 3>& cell) const {
