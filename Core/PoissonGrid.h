@@ -29,6 +29,7 @@
 
 #include "Geometry.h"
 #include "Parallel.h"
+#include "Uninitialized.h"
 
 #include <algorithm>
 #include <array>
@@ -236,25 +237,15 @@ private:
   double minimumDistance_;
   double cellSize_;
   struct Sample {
-    Sample() {} // NOLINT: not = default, which would value-initialise (fill untouched memory)
-    Sample(const Vec3& position, std::int32_t t) : p(position), tag(t) {}
     Vec3 p;
     std::int32_t tag;
-  };
-  /// The sample numbers of a brick's cells, set when placed (its occupancy
-  /// mask says which are), so not filled beforehand either.
-  struct BrickSlots {
-    BrickSlots() {} // NOLINT: see Sample
-    std::array<std::uint32_t, kPhases> slot;
-    std::uint32_t operator[](int l) const { return slot[l]; }
-    std::uint32_t& operator[](int l) { return slot[l]; }
   };
 
   std::vector<std::uint64_t> keys_;         // key of brick b
   std::vector<std::uint64_t> sortedKeys_;   // the keys in increasing order
   std::vector<std::int32_t> sortedBricks_;  // the brick of sortedKeys_[i]
-  std::vector<BrickNeighbours> neighbours_;
-  std::vector<BrickSlots> slots_;
+  BufferVector<BrickNeighbours> neighbours_;
+  BufferVector<std::array<std::uint32_t, kPhases>> slots_; // sample numbers, set when placed (see occupancy_)
   std::unique_ptr<std::atomic<std::uint32_t>[]> occupancy_; // bit l: cell l holds a sample
   std::unique_ptr<Sample[]> samples_;                       // room for 27 x bricks, touched as placed
   std::atomic<std::size_t> placed_{0};

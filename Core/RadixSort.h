@@ -5,6 +5,7 @@
 /// equal keys keep their input order, so the result is deterministic.
 
 #include "Parallel.h"
+#include "Uninitialized.h"
 
 #include <algorithm>
 #include <array>
@@ -23,7 +24,8 @@ constexpr int kMaximumRadixBits = 12; ///< digits of up to 4096 values: the coun
 /// Each pass counts and scatters a fixed set of chunks in parallel (chunk c
 /// writes after every chunk before it for the same digit), so the output is
 /// the unique stable order whatever the thread count.
-template <class T, class Digit> void radixPasses(std::vector<T>& items, int keyBits, const Digit& digitOf) {
+template <class Vector, class Digit> void radixPasses(Vector& items, int keyBits, const Digit& digitOf) {
+  using T = typename Vector::value_type;
   const int passes = (keyBits + kMaximumRadixBits - 1) / kMaximumRadixBits;
   if (passes == 0)
     return;
@@ -33,7 +35,9 @@ template <class T, class Digit> void radixPasses(std::vector<T>& items, int keyB
   const std::size_t n = items.size();
   const std::size_t chunks = std::clamp<std::size_t>(n / 65536, 1, 16);
   const std::size_t chunkSize = (n + chunks - 1) / chunks;
-  std::vector<T> next(n);
+  BufferVector<T> buffer(n);
+  T* from = items.data();
+  T* to = buffer.data();
   std::vector<std::size_t> count(chunks * digits);
   for (int shift = 0; shift < passes * width; shift += width) {
     parallelFor(0, chunks, [&](std::size_t c0, std::size_t c1) {
@@ -41,7 +45,7 @@ template <class T, class Digit> void radixPasses(std::vector<T>& items, int keyB
         std::size_t* local = count.data() + c * digits;
         std::fill(local, local + digits, 0);
         for (std::size_t i = c * chunkSize; i < std::min(n, (c + 1) * chunkSize); ++i)
-          ++local[digitOf(items[i], shift, mask)];
+          ++local[digitOf(from[i], shift, mask)];
       }
     });
     std::size_t sum = 0; // exclusive prefix over (digit, chunk)
@@ -52,11 +56,13 @@ template <class T, class Digit> void radixPasses(std::vector<T>& items, int keyB
       for (std::size_t c = c0; c < c1; ++c) {
         std::size_t* local = count.data() + c * digits;
         for (std::size_t i = c * chunkSize; i < std::min(n, (c + 1) * chunkSize); ++i)
-          next[local[digitOf(items[i], shift, mask)]++] = items[i];
+          to[local[digitOf(from[i], shift, mask)]++] = from[i];
       }
     });
-    items.swap(next);
+    std::swap(from, to);
   }
+  if (from != items.data()) // an odd number of passes
+    parallelFor(0, n, [&](std::size_t i0, std::size_t i1) { std::copy(from + i0, from + i1, items.data() + i0); }, 65536);
 }
 
 inline int bitWidth(std::uint64_t x) { return x ? 64 - __builtin_clzll(x) : 0; }
@@ -67,12 +73,12 @@ inline int bitWidth(std::uint64_t x) { return x ? 64 - __builtin_clzll(x) : 0; }
 /// receives keys[order[i]]. The keys are taken by value: their buffer is
 /// reused for the sort (pass them with std::move when done with them).
 /// \pre keys.size() < 2^32.
-inline std::vector<std::uint32_t> radixSortedOrder(std::vector<std::uint64_t> keys,
+inline BufferVector<std::uint32_t> radixSortedOrder(std::vector<std::uint64_t> keys,
                                                    std::vector<std::uint64_t>* sortedKeys = nullptr) {
   const std::size_t n = keys.size();
   const std::uint64_t largest = n ? *std::max_element(keys.begin(), keys.end()) : 0;
   const int keyBits = detail::bitWidth(largest);
-  std::vector<std::uint32_t> order(n);
+  BufferVector<std::uint32_t> order(n);
   if (keyBits <= 32) {
     // Key and index packed in one word: the passes stream through memory
     // instead of gathering keys[order[i]], and only the key bits are sorted

@@ -6,6 +6,7 @@
 #include "PoissonGrid.h"
 #include "RadixSort.h"
 #include "RandomStream.h"
+#include "Uninitialized.h"
 
 #include <algorithm>
 #include <chrono>
@@ -73,7 +74,7 @@ struct Candidate {
 /// and is most often in the way again (a saved neighbourhood scan).
 struct CandidateCell {
   PoissonGrid::Cell cell;
-  PoissonGrid::Cell rejectedBy{-1, 0};
+  PoissonGrid::Cell rejectedBy;
   std::size_t begin, end;
 };
 
@@ -103,9 +104,9 @@ void validate(const SurfaceOptions& o) {
 /// phase order (phaseSortKey), in random order within a cell, and
 /// \p cellKeys holds their phase keys in that order. (Reading candidates
 /// through \p order costs the trials less than gathering a sorted copy.)
-std::vector<Candidate> generateCandidates(const TriangleMesh& mesh, const std::vector<double>& areas, double area,
+BufferVector<Candidate> generateCandidates(const TriangleMesh& mesh, const std::vector<double>& areas, double area,
                                           double expected, std::uint64_t seed, const PoissonGrid& grid,
-                                          std::vector<std::uint64_t>& cellKeys, std::vector<std::uint32_t>& order) {
+                                          std::vector<std::uint64_t>& cellKeys, BufferVector<std::uint32_t>& order) {
   const std::size_t nt = mesh.triangles.size();
   std::vector<std::size_t> offset(nt + 1, 0);
   for (std::size_t t = 0; t < nt; ++t) {
@@ -113,7 +114,7 @@ std::vector<Candidate> generateCandidates(const TriangleMesh& mesh, const std::v
     offset[t + 1] = offset[t] + static_cast<std::size_t>(std::floor(expected * areas[t] / area + rng.uniform()));
   }
   const std::size_t count = offset[nt];
-  std::vector<Candidate> raw(count);
+  BufferVector<Candidate> raw(count);
   std::vector<std::uint64_t> keys(count);
   parallelFor(0, nt, [&](std::size_t t0, std::size_t t1) {
     for (std::size_t t = t0; t < t1; ++t) {
@@ -401,7 +402,7 @@ public:
         keys.push_back(grid_.cellSortKey(grid_.cellCoordinates(centre)));
       }
     {
-      const std::vector<std::uint32_t> order = radixSortedOrder(std::move(keys));
+      const BufferVector<std::uint32_t> order = radixSortedOrder(std::move(keys));
       std::vector<std::int32_t> sorted(order.size());
       for (std::size_t i = 0; i < order.size(); ++i)
         sorted[i] = triangles[order[i]];
@@ -572,8 +573,8 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
     const auto t0 = Clock::now();
     PoissonGrid grid(mesh.bounds(), d);
     std::vector<std::uint64_t> keys;
-    std::vector<std::uint32_t> order;
-    std::vector<Candidate> candidates = generateCandidates(mesh, areas, area, wanted, options.seed, grid, keys, order);
+    BufferVector<std::uint32_t> order;
+    BufferVector<Candidate> candidates = generateCandidates(mesh, areas, area, wanted, options.seed, grid, keys, order);
     const std::size_t count = candidates.size();
     progress.report(0.2);
 
@@ -617,7 +618,7 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
     std::array<std::size_t, kPhases + 1> cellBegin{};
     for (int p = 0; p < kPhases; ++p)
       cellBegin[p + 1] = cellBegin[p] + phaseRuns[p].size();
-    std::vector<CandidateCell> cells(cellBegin[kPhases]);
+    BufferVector<CandidateCell> cells(cellBegin[kPhases]);
     std::array<std::vector<std::uint32_t>, kPhases> byPhase;
     parallelFor(0, kPhases, [&](std::size_t p0, std::size_t p1) {
       for (std::size_t p = p0; p < p1; ++p) {
@@ -677,7 +678,7 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
       });
       trialProgress.report(static_cast<double>(t + 1) / options.trials);
     }
-    std::vector<Candidate>().swap(candidates);
+    BufferVector<Candidate>().swap(candidates);
     result.stats.afterTrials = grid.sampleCount();
     result.stats.secondsTrials = secondsSince(t0);
 

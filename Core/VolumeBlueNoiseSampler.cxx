@@ -291,7 +291,7 @@ private:
   double cell_;
   Vec3 origin_;
   std::array<std::int64_t, 3> dims_;
-  std::vector<std::uint32_t> order_;
+  BufferVector<std::uint32_t> order_;
   std::vector<std::uint32_t> start_;
 };
 

@@ -11,6 +11,7 @@
 #include "Shapes.h"
 #include "TestUtilities.h"
 #include "TriangleMesh.h"
+#include "Uninitialized.h"
 
 #include <gtest/gtest.h>
 
@@ -299,18 +300,18 @@ TEST(RadixSort, StableLikeStdStableSortForNarrowAndWideKeys) {
   RandomStream rng(3, 4);
   // 300000 keys make several chunks per pass (the parallel path), on 1 and 2 threads.
   for (const std::size_t n : {std::size_t{20000}, std::size_t{300000}})
-    for (const std::uint64_t range : {std::uint64_t{1}, std::uint64_t{1000}, std::uint64_t{1} << 32, ~std::uint64_t{0}}) {
+    for (const std::uint64_t range : {std::uint64_t{1}, std::uint64_t{1000}, std::uint64_t{1} << 20, std::uint64_t{1} << 32, ~std::uint64_t{0}}) {
       std::vector<std::uint64_t> keys(n);
       for (std::uint64_t& k : keys)
         k = range == ~std::uint64_t{0} ? rng.bits() : rng.below(range);
-      std::vector<std::uint32_t> expected(keys.size());
+      BufferVector<std::uint32_t> expected(keys.size());
       for (std::size_t i = 0; i < keys.size(); ++i)
         expected[i] = static_cast<std::uint32_t>(i);
       std::stable_sort(expected.begin(), expected.end(),
                        [&](std::uint32_t a, std::uint32_t b) { return keys[a] < keys[b]; });
       for (const int threads : {1, 2}) {
         std::vector<std::uint64_t> sortedKeys;
-        const std::vector<std::uint32_t> order =
+        const BufferVector<std::uint32_t> order =
             withThreads(threads, [&] { return radixSortedOrder(keys, &sortedKeys); });
         EXPECT_EQ(order, expected) << n << " keys below " << range << ", " << threads << " threads";
         ASSERT_EQ(sortedKeys.size(), n);
