@@ -158,6 +158,14 @@ struct NearSample {
   std::int32_t triangle;
 };
 
+/// A sub-triangle (a, b, c) of mesh triangle `triangle`, reached by
+/// subdivision path `path` (which also draws the order of its children).
+struct Piece {
+  Vec3 a, b, c;
+  std::int32_t triangle;
+  std::uint64_t path;
+};
+
 /// Finds points of one mesh triangle that no nearby sample covers, by
 /// recursive subdivision. A sub-triangle is covered when one sample is closer
 /// than d to its three corners (exact for the Euclidean norm: balls are
@@ -182,33 +190,37 @@ struct NearSample {
 /// norm, where a point's nearest sample need not be the one that covers it,
 /// or too many samples) is split again, down to leaves of diameter `leaf`,
 /// where undecided counts as covered. Children are visited in an order drawn
-/// from the seed. What stays uncovered is found again in the next round.
+/// from the seed. The pieces where it found gaps (those of diameter `settle`
+/// or below at their top, or wholly uncovered ones) are kept: a later round
+/// needs to look at them only, the rest being covered for good.
 class GapSearch {
 public:
   GapSearch(const SurfaceMetric& metric, double d, double leaf, double settle, std::uint64_t seed)
       : metric_(metric), d_(d), leaf2_(leaf * leaf), settle2_(settle * settle), seed_(seed) {}
 
-  /// The gap points of triangle (a, b, c) of mesh triangle \p tri, given the
-  /// samples that may cover it; appended to \p gaps.
-  void run(const Vec3& a, const Vec3& b, const Vec3& c, std::int32_t tri, std::vector<NearSample>& near,
-           std::vector<Vec3>& gaps) {
-    tri_ = tri;
+  /// The gap points of \p piece, given the samples that may cover it, are
+  /// appended to \p gaps, and the pieces of it that hold them to \p open.
+  void run(const Piece& piece, std::vector<NearSample>& near, std::vector<Vec3>& gaps, std::vector<Piece>& open) {
+    tri_ = piece.triangle;
     near_ = &near;
     gaps_ = &gaps;
+    open_ = &open;
+    const Vec3 &a = piece.a, &b = piece.b, &c = piece.c;
     const std::size_t count = near.size();
-    const std::uint64_t path = mix64(seed_ ^ static_cast<std::uint64_t>(tri));
     const double diam2 = std::max({(a - b).squaredNorm(), (b - c).squaredNorm(), (c - a).squaredNorm()});
-    // The samples were gathered with this triangle's reach: a triangle no
-    // ball covers (two seldom do) goes straight to its children.
+    // The samples were gathered with this piece's reach: a piece no ball
+    // covers (two seldom do) goes straight to its children.
     if (diam2 > 4.0 * d_ * d_)
-      split(a, b, c, diam2, 0, count, path);
+      split(a, b, c, diam2, 0, count, piece.path);
     else
-      search(a, b, c, 0, count, path);
+      search(a, b, c, 0, count, piece.path, std::numeric_limits<double>::infinity());
   }
 
 private:
-  /// Whether it found a gap in (a, b, c), given the samples near[begin, begin + count).
-  bool search(const Vec3& a, const Vec3& b, const Vec3& c, std::size_t begin, std::size_t count, std::uint64_t path) {
+  /// Whether it found a gap in (a, b, c), given the samples near[begin, begin + count);
+  /// \p parent2: the squared diameter of its parent.
+  bool search(const Vec3& a, const Vec3& b, const Vec3& c, std::size_t begin, std::size_t count, std::uint64_t path,
+              double parent2) {
     std::vector<NearSample>& near = *near_;
     const double diam2 = std::max({(a - b).squaredNorm(), (b - c).squaredNorm(), (c - a).squaredNorm()});
     const bool single = diam2 <= 4.0 * d_ * d_; // else no ball can hold its corners
@@ -256,7 +268,7 @@ private:
         return false;
       }
     }
-    bool found = false;
+    bool found = false, ended = true; // ended: decided here, not by children
     Vec3 gap;
     Verdict verdict = Verdict::Undecided;
     if (kept == 0 && diam2 <= d_ * d_) {
@@ -268,7 +280,12 @@ private:
         gaps_->push_back(gap);
     } else if (diam2 > leaf2_) {
       found = split(a, b, c, diam2, start, kept, path);
+      ended = false;
     }
+    // Below `settle` only the first child with a gap is searched: the piece
+    // is kept whole, at its top.
+    if (found && ((diam2 <= settle2_ && parent2 > settle2_) || (ended && diam2 > settle2_)))
+      open_->push_back({a, b, c, tri_, path});
     near.resize(start);
     return found;
   }
@@ -286,7 +303,7 @@ private:
     for (int k = 0; k < 4 && !(found && settle); ++k) {
       const int child = (first + k) & 3;
       const auto& t = children[child];
-      found |= search(*t[0], *t[1], *t[2], begin, count, path * 4 + static_cast<std::uint64_t>(child) + 1);
+      found |= search(*t[0], *t[1], *t[2], begin, count, path * 4 + static_cast<std::uint64_t>(child) + 1, diam2);
     }
     return found;
   }
@@ -365,15 +382,16 @@ private:
   std::int32_t tri_ = -1;
   std::vector<NearSample>* near_ = nullptr;
   std::vector<Vec3>* gaps_ = nullptr;
+  std::vector<Piece>* open_ = nullptr;
 };
 
 /// The fill pass: finds the parts of the surface no sample covers and throws
 /// darts there, round after round, until none is left. A round walks the
-/// triangles that may still have gaps (at first all of them): each gathers
-/// once the samples that can reach it and GapSearch subdivides it. A covered
-/// triangle stays covered (samples are only added), so a round revisits only
-/// the triangles that had gaps in the one before.
-/// Cost per round: O(sum over the triangles of subdivision nodes x samples
+/// pieces of the surface that may still have gaps (at first all triangles):
+/// each gathers once the samples that can reach it and GapSearch subdivides
+/// it. A covered piece stays covered (samples are only added), so a round
+/// looks again only at the small pieces where the one before found gaps.
+/// Cost per round: O(sum over the pieces of subdivision nodes x samples
 /// within reach), with the lists shrinking level by level.
 class GapFiller {
 public:
@@ -386,7 +404,7 @@ public:
             const SurfaceMetric& metric, std::uint64_t seed)
       : mesh_(mesh), normals_(normals), grid_(grid), metric_(metric), seed_(seed) {}
 
-  /// Triangle visits over all rounds.
+  /// Triangles and pieces examined, over all rounds.
   std::size_t examined() const { return examined_; }
 
   /// Returns the number of rounds.
@@ -401,29 +419,32 @@ public:
         const Vec3 centre = (mesh_.corner(t, 0) + mesh_.corner(t, 1) + mesh_.corner(t, 2)) / 3.0;
         keys.push_back(grid_.cellSortKey(grid_.cellCoordinates(centre)));
       }
+    std::vector<Piece> pieces;
     {
       const BufferVector<std::uint32_t> order = radixSortedOrder(std::move(keys));
-      std::vector<std::int32_t> sorted(order.size());
-      for (std::size_t i = 0; i < order.size(); ++i)
-        sorted[i] = triangles[order[i]];
-      triangles.swap(sorted);
+      pieces.reserve(order.size());
+      for (const std::uint32_t i : order) {
+        const std::int32_t t = triangles[i];
+        pieces.push_back({mesh_.corner(t, 0), mesh_.corner(t, 1), mesh_.corner(t, 2), t,
+                          mix64(seed_ ^ static_cast<std::uint64_t>(t))});
+      }
     }
     int round = 0;
-    while (!triangles.empty() && round < kMaximumRounds) {
+    while (!pieces.empty() && round < kMaximumRounds) {
       ++round;
-      examined_ += triangles.size();
+      examined_ += pieces.size();
       // Round r reports in [1 - 2^(1-r), 1 - 2^-r): the first does most of the work.
       const double done = 1.0 - std::ldexp(1.0, 1 - round);
-      std::vector<std::vector<Vec3>> found =
-          findAllGaps(triangles, round, progress.sub(done, done + 0.5 * (1.0 - done)));
-      std::vector<CellGaps> gaps = gapsByCell(triangles, found, round);
+      std::vector<std::vector<Vec3>> found;
+      std::vector<std::vector<Piece>> open;
+      findAllGaps(pieces, round, found, open, progress.sub(done, done + 0.5 * (1.0 - done)));
+      std::vector<CellGaps> gaps = gapsByCell(pieces, found, round);
       if (gaps.empty())
         break;
-      std::vector<std::int32_t> left;
-      for (std::size_t i = 0; i < triangles.size(); ++i)
-        if (!found[i].empty())
-          left.push_back(triangles[i]);
-      triangles.swap(left);
+      std::vector<Piece> left;
+      for (const std::vector<Piece>& o : open)
+        left.insert(left.end(), o.begin(), o.end());
+      pieces.swap(left);
       throwDarts(gaps);
     }
     return round;
@@ -436,18 +457,18 @@ private:
     std::vector<Candidate> points;
   };
 
-  /// found[i]: gap points of triangles[i], in a fixed order.
-  std::vector<std::vector<Vec3>> findAllGaps(const std::vector<std::int32_t>& triangles, int round,
-                                              const Progress& progress) const {
-    std::vector<std::vector<Vec3>> found(triangles.size());
+  /// found[i]: gap points of pieces[i], in a fixed order; open[i]: the pieces of it that hold them.
+  void findAllGaps(const std::vector<Piece>& pieces, int round, std::vector<std::vector<Vec3>>& found,
+                   std::vector<std::vector<Piece>>& open, const Progress& progress) const {
+    found.assign(pieces.size(), {});
+    open.assign(pieces.size(), {});
     const double d = grid_.minimumDistance();
-    parallelForWithProgress(triangles.size(), [&](std::size_t i0, std::size_t i1) {
+    parallelForWithProgress(pieces.size(), [&](std::size_t i0, std::size_t i1) {
       std::vector<NearSample> near;
       GapSearch search(metric_, d, kLeafFraction * d, kSettleFraction * d, seed_ ^ round);
       for (std::size_t i = i0; i < i1; ++i) {
-        const std::int32_t t = triangles[i];
-        const Vec3 a = mesh_.corner(t, 0), b = mesh_.corner(t, 1), c = mesh_.corner(t, 2);
-        const Vec3& n = normals_[t];
+        const Vec3 &a = pieces[i].a, &b = pieces[i].b, &c = pieces[i].c;
+        const Vec3& n = normals_[pieces[i].triangle];
         Box3 box;
         for (const Vec3& x : {a, b, c})
           box.extend(x);
@@ -461,24 +482,23 @@ private:
                                   if (std::abs(n.dot(p - a)) < d && (p - centre).squaredNorm() < reach2)
                                     near.push_back({p, tag});
                                 });
-        search.run(a, b, c, t, near, found[i]);
+        search.run(pieces[i], near, found[i], open[i]);
       }
     }, progress, 16);
-    return found;
   }
 
   /// The gap points grouped by cell, a few per cell chosen at random (seeded
   /// by cell and round); cells that hold a sample already are left out.
-  std::vector<CellGaps> gapsByCell(const std::vector<std::int32_t>& triangles,
-                                   const std::vector<std::vector<Vec3>>& found, int round) const {
+  std::vector<CellGaps> gapsByCell(const std::vector<Piece>& pieces, const std::vector<std::vector<Vec3>>& found,
+                                   int round) const {
     std::vector<CellKey> keys;
     std::vector<Candidate> points;
-    for (std::size_t i = 0; i < triangles.size(); ++i)
+    for (std::size_t i = 0; i < pieces.size(); ++i)
       for (const Vec3& p : found[i]) {
         const auto cell = grid_.cellCoordinates(p);
         keys.push_back({PoissonGrid::brickKeyOf(cell), static_cast<std::uint32_t>(PoissonGrid::localOf(cell)),
                         points.size()});
-        points.push_back({p, triangles[i]});
+        points.push_back({p, pieces[i].triangle});
       }
     std::sort(keys.begin(), keys.end());
     std::vector<CellGaps> result;
@@ -686,7 +706,7 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
       const auto t1 = Clock::now();
       GapFiller filler(mesh, normals, grid, metric, options.seed);
       result.stats.fillRounds = filler.run(progress.sub(0.6, 0.95));
-      result.stats.fillTriangleVisits = filler.examined();
+      result.stats.fillPieceVisits = filler.examined();
       result.stats.secondsFill = secondsSince(t1);
     }
     result.stats.afterFill = grid.sampleCount();

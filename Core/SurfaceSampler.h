@@ -44,7 +44,7 @@ struct SurfaceSamples {
     std::size_t afterTrials = 0;        ///< samples placed by the n trials
     std::size_t afterFill = 0;          ///< samples after the fill pass (= afterTrials without it)
     int fillRounds = 0;
-    std::size_t fillTriangleVisits = 0; ///< triangles the fill examined, summed over its rounds
+    std::size_t fillPieceVisits = 0;    ///< triangles (first round) and pieces of them the fill examined, over its rounds
     double secondsTrials = 0.0;
     double secondsFill = 0.0;
   } stats;
