@@ -34,15 +34,18 @@ int main(int argc, char** argv) {
         o.norm = norm;
         o.threads = threads;
         o.preparation.scale = Vec3::Constant(c.scale);
-        std::vector<std::pair<double, SurfaceSamples>> timed;
+        // The same seed gives the same samples every run: one result is kept.
+        SurfaceSamples s;
+        std::vector<std::pair<double, SurfaceSamples::Stats>> timed;
         for (int r = 0; r < runs; ++r) {
+          s = {};
           const double t0 = bench::now();
-          SurfaceSamples run = sampleSurface(mesh, o);
-          timed.emplace_back(bench::now() - t0, std::move(run));
+          s = sampleSurface(mesh, o);
+          timed.emplace_back(bench::now() - t0, s.stats);
         }
         std::sort(timed.begin(), timed.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
         const double total = timed[timed.size() / 2].first, best = timed.front().first;
-        const SurfaceSamples& s = timed[timed.size() / 2].second;
+        const SurfaceSamples::Stats& stats = timed[timed.size() / 2].second;
         const double d = o.minimumDistance;
         const double minRatio = PointGrid(s.positions, d).minimumPairDistance(2 * d) / d;
         const PreparedMesh p = prepareMesh(mesh, o.preparation);
@@ -56,8 +59,8 @@ int main(int argc, char** argv) {
           coverTrials = bench::coverage(sampleSurface(mesh, noFill).positions, probePoints, d);
         }
         std::printf("%-10s %-9s %3d %9.3f %8.3f %9.3f %9.3f %9zu %8zu %8.4f %8.4f %7.3f %7.0f\n", c.name.c_str(),
-                    norm == DistanceNorm::Geodesic ? "geodesic" : "euclidean", threads, total, best, s.stats.secondsTrials,
-                    s.stats.secondsFill, s.positions.size(), s.stats.afterTrials, minRatio, cover, coverTrials,
+                    norm == DistanceNorm::Geodesic ? "geodesic" : "euclidean", threads, total, best, stats.secondsTrials,
+                    stats.secondsFill, s.positions.size(), stats.afterTrials, minRatio, cover, coverTrials,
                     bench::peakMemoryMiB());
         std::fflush(stdout);
       }
