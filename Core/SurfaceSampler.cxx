@@ -463,26 +463,42 @@ private:
     found.assign(pieces.size(), {});
     open.assign(pieces.size(), {});
     const double d = grid_.minimumDistance();
+    // The samples that may cover a piece: those within d of its box, and of
+    // its plane, and within d + spread of its centre. Pieces next to each
+    // other in the list whose centres share a brick gather them together
+    // once (the same list for each piece as alone: every test is per point).
+    auto centreOf = [](const Piece& q) -> Vec3 { return (q.a + q.b + q.c) / 3.0; };
+    auto reachOf = [&](const Piece& q) {
+      Box3 box;
+      for (const Vec3& x : {q.a, q.b, q.c})
+        box.extend(x);
+      return Box3(box.min() - Vec3::Constant(d), box.max() + Vec3::Constant(d));
+    };
     parallelForWithProgress(pieces.size(), [&](std::size_t i0, std::size_t i1) {
-      std::vector<NearSample> near;
+      std::vector<NearSample> near, group;
       GapSearch search(metric_, d, kLeafFraction * d, kSettleFraction * d, seed_ ^ round);
-      for (std::size_t i = i0; i < i1; ++i) {
-        const Vec3 &a = pieces[i].a, &b = pieces[i].b, &c = pieces[i].c;
-        const Vec3& n = normals_[pieces[i].triangle];
-        Box3 box;
-        for (const Vec3& x : {a, b, c})
-          box.extend(x);
-        const Vec3 centre = (a + b + c) / 3.0;
-        const double spread = std::sqrt(
-            std::max({(a - centre).squaredNorm(), (b - centre).squaredNorm(), (c - centre).squaredNorm()}));
-        const double reach2 = (d + spread) * (d + spread);
-        near.clear();
-        grid_.forEachSampleNear(Box3(box.min() - Vec3::Constant(d), box.max() + Vec3::Constant(d)),
-                                [&](const Vec3& p, std::int32_t tag) {
-                                  if (std::abs(n.dot(p - a)) < d && (p - centre).squaredNorm() < reach2)
-                                    near.push_back({p, tag});
-                                });
-        search.run(pieces[i], near, found[i], open[i]);
+      for (std::size_t i = i0; i < i1;) {
+        const std::uint64_t brick = PoissonGrid::brickKeyOf(grid_.cellCoordinates(centreOf(pieces[i])));
+        std::size_t j = i + 1;
+        Box3 all = reachOf(pieces[i]);
+        while (j < i1 && PoissonGrid::brickKeyOf(grid_.cellCoordinates(centreOf(pieces[j]))) == brick)
+          all.extend(reachOf(pieces[j++]));
+        group.clear();
+        grid_.forEachSampleNear(all, [&](const Vec3& p, std::int32_t tag) { group.push_back({p, tag}); });
+        for (; i < j; ++i) {
+          const Piece& piece = pieces[i];
+          const Vec3& n = normals_[piece.triangle];
+          const Box3 box = reachOf(piece);
+          const Vec3 centre = centreOf(piece);
+          const double spread = std::sqrt(std::max(
+              {(piece.a - centre).squaredNorm(), (piece.b - centre).squaredNorm(), (piece.c - centre).squaredNorm()}));
+          const double reach2 = (d + spread) * (d + spread);
+          near.clear();
+          for (const NearSample& q : group)
+            if (box.contains(q.p) && std::abs(n.dot(q.p - piece.a)) < d && (q.p - centre).squaredNorm() < reach2)
+              near.push_back(q);
+          search.run(piece, near, found[i], open[i]);
+        }
       }
     }, progress, 16);
   }
