@@ -61,9 +61,8 @@ public:
 
   /// Integer cell coordinates of a point (inside the grid's bounds).
   std::array<std::int64_t, 3> cellCoordinates(const Vec3& p) const {
-    return {static_cast<std::int64_t>(std::floor((p.x() - origin_.x()) / cellSize_)),
-            static_cast<std::int64_t>(std::floor((p.y() - origin_.y()) / cellSize_)),
-            static_cast<std::int64_t>(std::floor((p.z() - origin_.z()) / cellSize_))};
+    return {floorOf((p.x() - origin_.x()) / cellSize_), floorOf((p.y() - origin_.y()) / cellSize_),
+            floorOf((p.z() - origin_.z()) / cellSize_)};
   }
   /// Brick key and local cell (0..26) of integer cell coordinates.
   static std::uint64_t brickKeyOf(const std::array<std::int64_t, 3>& cell) {
@@ -188,6 +187,12 @@ private:
   static const std::array<Stencil, kPhases>& stencils();
 
   BrickNeighbours neighbourBricks(std::uint64_t key) const;
+  /// std::floor to an integer without a library call (|x| stays far below 2^63: points lie in or near
+  /// the grid's box, at most 3 x 2^21 cells per axis).
+  static std::int64_t floorOf(double x) {
+    const auto i = static_cast<std::int64_t>(x); // rounds toward zero
+    return i - (static_cast<double>(i) > x);
+  }
   /// Position of a cell's brick in the grid's box, x fastest.
   std::uint64_t brickOrdinal(const std::array<std::int64_t, 3>& cell) const {
     return (static_cast<std::uint64_t>(cell[2] / 3) * brickCounts_[1] + static_cast<std::uint64_t>(cell[1] / 3)) *

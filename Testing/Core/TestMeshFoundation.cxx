@@ -246,6 +246,20 @@ TEST(Parallel, ThreadCountsAndCoverage) {
   EXPECT_EQ(reports, 3);
 }
 
+TEST(BufferVector, FillsWhatIsGivenAndKeepsContents) {
+  BufferVector<int> sevens(5, 7); // a value given: it is used
+  EXPECT_EQ(std::count(sevens.begin(), sevens.end(), 7), 5);
+  BufferVector<std::uint64_t> v(1000); // none given: left unset, written next
+  for (std::size_t i = 0; i < v.size(); ++i)
+    v[i] = i * i;
+  v.resize(5000);
+  v.push_back(42);
+  for (std::size_t i = 0; i < 1000; i += 37)
+    ASSERT_EQ(v[i], i * i);
+  EXPECT_EQ(v.back(), 42u);
+  EXPECT_EQ(v.size(), 5001u);
+}
+
 TEST(PoissonGrid, BricksAddedLaterKeepSamplesAndSeeTheirNeighbours) {
   const double d = 0.1;
   PoissonGrid grid(Box3(Vec3::Zero(), Vec3::Ones()), d);
