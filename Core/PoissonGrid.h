@@ -11,8 +11,9 @@
 /// (i mod 3, j mod 3, k mod 3): processing "cell P of every brick" in parallel
 /// never lets two threads touch conflicting cells, and the result does not
 /// depend on the thread count. Only bricks that may hold samples exist; each
-/// knows its 26 neighbours and an occupancy mask, so a conflict test reads 27
-/// masks and only the samples that are there: no hashing.
+/// knows its 26 neighbours and an occupancy mask, so a conflict test reads
+/// the masks of the 8 to 27 bricks its stencil reaches and only the samples
+/// that are there: no hashing.
 ///
 /// Bricks are numbered in the order they are made: the first setBricks()
 /// numbers its bricks in key order, later ones append theirs, so the samples
