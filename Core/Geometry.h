@@ -6,15 +6,21 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <cstdint>
+
 namespace leaven {
 
 using Vec3 = Eigen::Vector3d;
 using Box3 = Eigen::AlignedBox3d;
 
 /// Index of the cell of side \p cellSize that holds coordinate \p x, for a grid
-/// starting at \p origin. Uses floor so negative offsets land in negative cells.
-inline long long cellIndex(double x, double origin, double cellSize) {
-  return static_cast<long long>(std::floor((x - origin) / cellSize));
+/// starting at \p origin: floor((x - origin) / cellSize), so negative offsets
+/// land in negative cells. Without a library call: the cell grids ask it for
+/// every candidate and query. \pre the index is far below 2^63 in magnitude.
+inline std::int64_t cellIndex(double x, double origin, double cellSize) {
+  const double t = (x - origin) / cellSize;
+  const auto i = static_cast<std::int64_t>(t); // rounds toward zero
+  return i - (static_cast<double>(i) > t);
 }
 
 } // namespace leaven

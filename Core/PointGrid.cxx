@@ -39,9 +39,8 @@ std::uint64_t PointGrid::keyOf(std::int64_t i, std::int64_t j, std::int64_t k) c
 }
 
 std::array<std::int64_t, 3> PointGrid::cellOf(const Vec3& p) const {
-  return {static_cast<std::int64_t>(std::floor((p.x() - origin_.x()) / cellSize_)),
-          static_cast<std::int64_t>(std::floor((p.y() - origin_.y()) / cellSize_)),
-          static_cast<std::int64_t>(std::floor((p.z() - origin_.z()) / cellSize_))};
+  return {cellIndex(p.x(), origin_.x(), cellSize_), cellIndex(p.y(), origin_.y(), cellSize_),
+          cellIndex(p.z(), origin_.z(), cellSize_)};
 }
 
 std::int64_t PointGrid::nearest(const Vec3& q, double maxDistance) const {

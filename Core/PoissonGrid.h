@@ -35,7 +35,6 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
-#include <cmath>
 #include <memory>
 #include <cstdint>
 #include <vector>
@@ -62,8 +61,8 @@ public:
 
   /// Integer cell coordinates of a point (inside the grid's bounds).
   std::array<std::int64_t, 3> cellCoordinates(const Vec3& p) const {
-    return {floorOf((p.x() - origin_.x()) / cellSize_), floorOf((p.y() - origin_.y()) / cellSize_),
-            floorOf((p.z() - origin_.z()) / cellSize_)};
+    return {cellIndex(p.x(), origin_.x(), cellSize_), cellIndex(p.y(), origin_.y(), cellSize_),
+            cellIndex(p.z(), origin_.z(), cellSize_)};
   }
   /// Brick key and local cell (0..26) of integer cell coordinates.
   static std::uint64_t brickKeyOf(const std::array<std::int64_t, 3>& cell) {
@@ -91,7 +90,6 @@ public:
   }
   /// The brick key and local cell of a cellSortKey().
   std::uint64_t brickKeyOfSortKey(std::uint64_t sortKey) const;
-  static int localOfSortKey(std::uint64_t sortKey) { return static_cast<int>(sortKey % kPhases); }
 
   /// Corner-to-corner box of a cell.
   Box3 cellBox(std::uint64_t brickKey, int local) const;
@@ -188,12 +186,6 @@ private:
   static const std::array<Stencil, kPhases>& stencils();
 
   BrickNeighbours neighbourBricks(std::uint64_t key) const;
-  /// std::floor to an integer without a library call (|x| stays far below 2^63: points lie in or near
-  /// the grid's box, at most 3 x 2^21 cells per axis).
-  static std::int64_t floorOf(double x) {
-    const auto i = static_cast<std::int64_t>(x); // rounds toward zero
-    return i - (static_cast<double>(i) > x);
-  }
   /// Position of a cell's brick in the grid's box, x fastest.
   std::uint64_t brickOrdinal(const std::array<std::int64_t, 3>& cell) const {
     return (static_cast<std::uint64_t>(cell[2] / 3) * brickCounts_[1] + static_cast<std::uint64_t>(cell[1] / 3)) *
