@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cstdint>
 
 namespace leaven {
@@ -21,6 +22,11 @@ inline std::int64_t cellIndex(double x, double origin, double cellSize) {
   const double t = (x - origin) / cellSize;
   const auto i = static_cast<std::int64_t>(t); // rounds toward zero
   return i - (static_cast<double>(i) > t);
+}
+
+/// Squared length of the longest edge of triangle (a, b, c): its squared diameter.
+inline double longestEdge2(const Vec3& a, const Vec3& b, const Vec3& c) {
+  return std::max({(a - b).squaredNorm(), (b - c).squaredNorm(), (c - a).squaredNorm()});
 }
 
 } // namespace leaven

@@ -42,14 +42,9 @@ SuspectTriangles findSuspectTriangles(const TriangleMesh& mesh, const MeshReport
   for (std::int32_t t : report.selfIntersecting)
     out.suspect[t] = 1;
 
-  // Degenerate: repeated index or negligible area against the longest edge (as validateMesh).
-  for (std::size_t t = 0; t < n; ++t) {
-    const auto& tri = mesh.triangles[t];
-    const Vec3 &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]], &c = mesh.vertices[tri[2]];
-    const double longest = std::max({(a - b).squaredNorm(), (b - c).squaredNorm(), (c - a).squaredNorm()});
-    if (tri[0] == tri[1] || tri[1] == tri[2] || tri[2] == tri[0] || mesh.areaVector(t).norm() <= 1e-14 * longest)
+  for (std::size_t t = 0; t < n; ++t)
+    if (mesh.isDegenerate(t))
       out.suspect[t] = 1;
-  }
   // Duplicates: every triangle of a group with the same vertex set.
   {
     std::vector<std::pair<TriangleMesh::Triangle, std::int32_t>> keyed(n);

@@ -207,7 +207,7 @@ public:
     open_ = &open;
     const Vec3 &a = piece.a, &b = piece.b, &c = piece.c;
     const std::size_t count = near.size();
-    const double diam2 = std::max({(a - b).squaredNorm(), (b - c).squaredNorm(), (c - a).squaredNorm()});
+    const double diam2 = longestEdge2(a, b, c);
     // The samples were gathered with this piece's reach: a piece no ball
     // covers (two seldom do) goes straight to its children.
     if (diam2 > 4.0 * d_ * d_)
@@ -222,7 +222,7 @@ private:
   bool search(const Vec3& a, const Vec3& b, const Vec3& c, std::size_t begin, std::size_t count, std::uint64_t path,
               double parent2) {
     std::vector<NearSample>& near = *near_;
-    const double diam2 = std::max({(a - b).squaredNorm(), (b - c).squaredNorm(), (c - a).squaredNorm()});
+    const double diam2 = longestEdge2(a, b, c);
     const bool single = diam2 <= 4.0 * d_ * d_; // else no ball can hold its corners
     const Vec3 centre = (a + b + c) / 3.0;
     // Every point of the triangle is within `spread` of its centre (convexity).

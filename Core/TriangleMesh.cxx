@@ -46,6 +46,12 @@ Vec3 TriangleMesh::areaVector(std::size_t t) const {
   return (corner(t, 1) - a).cross(corner(t, 2) - a);
 }
 
+bool TriangleMesh::isDegenerate(std::size_t t) const {
+  const Triangle& tri = triangles[t];
+  return tri[0] == tri[1] || tri[1] == tri[2] || tri[2] == tri[0] ||
+         areaVector(t).norm() <= 1e-14 * longestEdge2(corner(t, 0), corner(t, 1), corner(t, 2));
+}
+
 Vec3 TriangleMesh::unitNormal(std::size_t t) const {
   const Vec3 n = areaVector(t);
   const double len = n.norm();
@@ -72,16 +78,11 @@ MeshReport validateMesh(const TriangleMesh& mesh) {
   report.vertexCount = mesh.vertices.size();
   report.triangleCount = mesh.triangles.size();
 
-  // A triangle is degenerate when its area is negligible against its longest edge squared.
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     const auto& tri = mesh.triangles[t];
-    const double twiceArea = mesh.areaVector(t).norm();
-    const double longest = std::max({(mesh.vertices[tri[0]] - mesh.vertices[tri[1]]).squaredNorm(),
-                                     (mesh.vertices[tri[1]] - mesh.vertices[tri[2]]).squaredNorm(),
-                                     (mesh.vertices[tri[2]] - mesh.vertices[tri[0]]).squaredNorm()});
-    if (tri[0] == tri[1] || tri[1] == tri[2] || tri[2] == tri[0] || twiceArea <= 1e-14 * longest)
+    if (mesh.isDegenerate(t))
       ++report.degenerateTriangles;
-    report.area += 0.5 * twiceArea;
+    report.area += mesh.triangleArea(t);
     const Vec3& a = mesh.vertices[tri[0]];
     report.signedVolume += a.dot(mesh.vertices[tri[1]].cross(mesh.vertices[tri[2]])) / 6.0;
   }

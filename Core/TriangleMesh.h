@@ -29,6 +29,8 @@ struct TriangleMesh {
   /// Twice the triangle's area times its unit normal (right-hand rule).
   Vec3 areaVector(std::size_t t) const;
   double triangleArea(std::size_t t) const { return 0.5 * areaVector(t).norm(); }
+  /// A repeated corner, or an area negligible against the longest edge squared.
+  bool isDegenerate(std::size_t t) const;
   /// Unit normal, or zero for a degenerate triangle.
   Vec3 unitNormal(std::size_t t) const;
   double area() const;
