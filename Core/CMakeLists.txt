@@ -7,12 +7,15 @@ add_library(LeavenCore STATIC
   MeshDistance.cxx
   MeshIO.cxx
   MeshPreparation.cxx
+  ParticleVolume.cxx
   PointGrid.cxx
   PoissonGrid.cxx
+  SamplingQuality.cxx
   SdfContinuity.cxx
   SdfSign.cxx
   Shapes.cxx
   SignedDistanceField.cxx
+  SphDensity.cxx
   SurfaceSampler.cxx
   TriangleMesh.cxx
   VolumeBlueNoiseSampler.cxx

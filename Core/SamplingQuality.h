@@ -1,16 +1,22 @@
 #pragma once
 /// \file SamplingQuality.h
-/// How sampling quality is measured (tests and benchmark programs use these):
-/// random probe points on a surface, coverage (largest distance from a probe
-/// to its nearest sample, over a length scale: a maximal sampling has <= 1),
-/// and the minimum pair distance ratio (>= 1 for a valid Poisson-disk set).
+/// How sampling quality is measured (tests, benchmark programs and the
+/// Sampling Quality filter use these): random probe points on a surface,
+/// coverage (largest distance from a probe to its nearest sample, over a
+/// length scale: a maximal sampling has <= 1), the minimum pair distance ratio
+/// (>= 1 for a valid Poisson-disk set), and measureSamplingQuality(): all of
+/// it, per particle and summarised, for any particle set and optionally its mesh.
 
 #include "PointGrid.h"
+#include "Progress.h"
 #include "RandomStream.h"
+#include "SphDensity.h"
 #include "TriangleMesh.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <string>
 #include <vector>
 
 namespace leaven {
@@ -48,5 +54,67 @@ inline double coverage(const std::vector<Vec3>& samples, const std::vector<Vec3>
 inline double minimumDistanceRatio(const std::vector<Vec3>& samples, double scale) {
   return PointGrid(samples, scale).minimumPairDistance(2 * scale) / scale;
 }
+
+class SignedDistanceField;
+
+/// What a particle set samples, which decides where the gap probes go.
+enum class ParticleSetKind {
+  Automatic,     ///< Surface when at least half the particles lie on the mesh (within 1e-6 s), else
+                 ///< Volume when at least half are inside it, else InvertedVolume
+  Surface,       ///< samples of the mesh's surface: probes on the surface, area-weighted
+  Volume,        ///< particles inside the mesh: probes where a centre may go (inside, surfaceClearance r deep)
+  InvertedVolume ///< particles outside the mesh (a sampler's Invert): probes outside it, as deep, in the
+                 ///< particles' bounding box grown by the clearance (the sampler's box, as far as it was filled)
+};
+const char* particleSetKindName(ParticleSetKind kind);
+
+struct SamplingQualityOptions {
+  double spacing = 0.0;          ///< s: the intended minimum distance between centres; required (> 0)
+  double radius = 0.0;           ///< r, for Clearance and the volume probes' depth; 0 = s / 2
+  double restDensity = 0.0;      ///< rho_0 of the densities; 0: relative densities rho / rho_0
+  std::size_t probes = 100000;   ///< random probes for the largest gap (with a mesh only)
+  std::uint64_t seed = 0;        ///< of the probes
+  ParticleSetKind kind = ParticleSetKind::Automatic;
+  double surfaceClearance = 1.0; ///< volume probes: at least surfaceClearance * r from the surface (the samplers' rule)
+  int threads = 0;               ///< 0 = all
+};
+
+/// Per particle (in the input order) and summaries; lengths in the particles' unit.
+struct SamplingQualityReport {
+  std::vector<double> spacingRatio;   ///< distance to the nearest other particle / s (NaN for a lone particle)
+  std::vector<double> density;        ///< SPH density, the measure of SphDensity.h with spacing s
+  std::vector<double> signedDistance; ///< with a mesh: exact distance to it, negative inside; else empty
+  std::vector<double> clearance;      ///< with a mesh: |signedDistance| / r; else empty
+
+  ParticleSetKind kind = ParticleSetKind::Automatic; ///< as resolved (Automatic without a mesh)
+  double minimumSpacingRatio = 0.0;   ///< smallest spacingRatio (>= 1: the spacing holds); NaN below 2 particles
+  double meanSpacingRatio = 0.0;
+  std::size_t probes = 0;             ///< probes drawn (0 without a mesh, or when the domain holds none)
+  double largestGap = 0.0;            ///< largest distance from a probe to its nearest particle (NaN without probes)
+  double largestGapRatio = 0.0;       ///< largestGap / s: <= 1 for a maximal set
+  double fractionInside = 0.0;        ///< particles with signedDistance < 0, over all (with a mesh)
+  double fractionInDomain = 0.0;      ///< particles where the set's rule puts them: on the surface (within
+                                      ///< 1e-6 s), or on their side with the probes' clearance (with a mesh)
+  double maximumSurfaceDistance = 0.0;///< largest |signedDistance| (with a mesh)
+  /// Density over the interior particles: with a mesh and a volume set, those
+  /// at least the kernel's support (2s) from the surface (and, inverted, from
+  /// the box's walls); otherwise all particles.
+  DensityStatistics densityStats;
+  double interiorDepth = 0.0;         ///< the depth above (0: all particles)
+  double secondsNeighbours = 0.0, secondsDistance = 0.0, secondsProbes = 0.0;
+};
+
+/// Measures \p positions against the spacing, the SPH measure and, when
+/// \p mesh is given (a field of the mesh, same coordinates as the particles),
+/// the surface. Parallel and deterministic (same output for any thread count).
+/// Cost: O(n k) for the neighbours and densities (k points in 27 bins of side
+/// 2s), n exact closest-point queries (hinted by the previous particle) and
+/// signs (from the field where its bound decides), and per probe one
+/// nearest-particle search (O(1) bins when the gap is below a few s).
+/// \throw InvalidInput for a spacing that is not finite and positive, a
+/// negative or non-finite radius, rest density or clearance, or a non-finite
+/// position; Aborted.
+SamplingQualityReport measureSamplingQuality(const std::vector<Vec3>& positions, const SamplingQualityOptions& options,
+                                             const SignedDistanceField* mesh = nullptr, const Progress& progress = {});
 
 } // namespace leaven

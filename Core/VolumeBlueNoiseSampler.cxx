@@ -7,6 +7,7 @@
 #include "PoissonGrid.h"
 #include "RadixSort.h"
 #include "RandomStream.h"
+#include "SphDensity.h"
 
 #include <algorithm>
 #include <chrono>
@@ -19,7 +20,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-constexpr double kPi = 3.14159265358979323846;
 
 void validate(const VolumeBlueNoiseOptions& o) {
   if (!(o.radius > 0.0) || !std::isfinite(o.radius))
@@ -30,8 +30,8 @@ void validate(const VolumeBlueNoiseOptions& o) {
     throw InvalidInput("Trials must be at least 1, got " + std::to_string(o.trials));
   if (o.relax && o.relaxIterations < 0)
     throw InvalidInput("RelaxIterations must not be negative");
-  if (!(o.restDensity > 0.0))
-    throw InvalidInput("RestDensity must be positive");
+  if (!(o.restDensity >= 0.0) || !std::isfinite(o.restDensity))
+    throw InvalidInput("RestDensity must be finite and not negative (0: none), got " + std::to_string(o.restDensity));
 }
 
 /// Which cells of a brick the domain may reach, and which it holds entirely.
@@ -223,78 +223,6 @@ bool findGap(const Box3& box, int depth, const NearSample* near, int count, doub
   return false;
 }
 
-/// SPH cubic spline (Monaghan), smoothing length h = 2r, support 2h = 4r.
-struct CubicSpline {
-  double h, sigma;
-  explicit CubicSpline(double radius) : h(2.0 * radius), sigma(1.0 / (kPi * h * h * h)) {}
-  double support() const { return 2.0 * h; }
-  double value(double dist) const {
-    const double q = dist / h;
-    if (q >= 2.0)
-      return 0.0;
-    return sigma * (q < 1.0 ? 1.0 - 1.5 * q * q + 0.75 * q * q * q : 0.25 * (2.0 - q) * (2.0 - q) * (2.0 - q));
-  }
-  /// dW/d(dist)
-  double derivative(double dist) const {
-    const double q = dist / h;
-    if (q >= 2.0)
-      return 0.0;
-    return sigma / h * (q < 1.0 ? -3.0 * q + 2.25 * q * q : -0.75 * (2.0 - q) * (2.0 - q));
-  }
-};
-
-/// Particles binned in cells of side 4r (the kernel support), for neighbour sums.
-class NeighbourBins {
-public:
-  NeighbourBins(const std::vector<Vec3>& points, double cell) : points_(points), cell_(cell) {
-    Box3 box;
-    for (const Vec3& p : points)
-      box.extend(p);
-    if (points.empty())
-      box.extend(Vec3::Zero()); // no particle (an object too thin): one block of empty bins, not an empty box's infinities
-    origin_ = box.min() - Vec3::Constant(cell);
-    for (int a = 0; a < 3; ++a)
-      dims_[a] = static_cast<std::int64_t>(std::floor(box.sizes()[a] / cell)) + 3;
-    std::vector<std::uint64_t> keys(points.size());
-    for (std::size_t i = 0; i < points.size(); ++i)
-      keys[i] = linear(binOf(points[i]));
-    order_ = radixSortedOrder(keys);
-    start_.assign(static_cast<std::size_t>(dims_[0] * dims_[1] * dims_[2]) + 1, 0);
-    for (std::uint64_t k : keys)
-      ++start_[k + 1];
-    for (std::size_t i = 1; i < start_.size(); ++i)
-      start_[i] += start_[i - 1];
-  }
-  template <class F> void forNeighbours(const Vec3& p, const F& f) const {
-    const auto c = binOf(p);
-    for (std::int64_t k = c[2] - 1; k <= c[2] + 1; ++k)
-      for (std::int64_t j = c[1] - 1; j <= c[1] + 1; ++j)
-        for (std::int64_t i = c[0] - 1; i <= c[0] + 1; ++i) {
-          const std::uint64_t b = linear({i, j, k});
-          for (std::uint32_t n = start_[b]; n < start_[b + 1]; ++n)
-            f(order_[n]);
-        }
-  }
-
-private:
-  std::array<std::int64_t, 3> binOf(const Vec3& p) const {
-    std::array<std::int64_t, 3> c;
-    for (int a = 0; a < 3; ++a)
-      c[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((p[a] - origin_[a]) / cell_)), 1,
-                                      dims_[a] - 2);
-    return c;
-  }
-  std::uint64_t linear(const std::array<std::int64_t, 3>& c) const {
-    return static_cast<std::uint64_t>((c[2] * dims_[1] + c[1]) * dims_[0] + c[0]);
-  }
-  const std::vector<Vec3>& points_;
-  double cell_;
-  Vec3 origin_;
-  std::array<std::int64_t, 3> dims_;
-  BufferVector<std::uint32_t> order_;
-  std::vector<std::uint32_t> start_;
-};
-
 /// Interior: the kernel support of a particle lies in the sampled region (its
 /// centre's domain shrunk by the support less the clearance already kept).
 bool isInterior(const Vec3& p, const VolumeDomain& domain, double support, VolumeDomain::SideMemo& memo) {
@@ -314,35 +242,6 @@ std::vector<char> interiorFlags(const std::vector<Vec3>& positions, const Volume
   return interior;
 }
 
-std::vector<double> densities(const std::vector<Vec3>& x, const NeighbourBins& bins, const CubicSpline& w,
-                              double mass) {
-  std::vector<double> rho(x.size());
-  parallelFor(0, x.size(), [&](std::size_t i0, std::size_t i1) {
-    for (std::size_t i = i0; i < i1; ++i) {
-      double sum = 0.0;
-      bins.forNeighbours(x[i], [&](std::uint32_t j) { sum += w.value((x[i] - x[j]).norm()); });
-      rho[i] = mass * sum;
-    }
-  }, 256);
-  return rho;
-}
-
-DensityStatistics statistics(const std::vector<double>& rho, const std::vector<char>& interior) {
-  DensityStatistics s;
-  double sum = 0.0, sum2 = 0.0;
-  for (std::size_t i = 0; i < rho.size(); ++i)
-    if (interior[i]) {
-      ++s.interior;
-      sum += rho[i];
-      sum2 += rho[i] * rho[i];
-    }
-  if (s.interior) {
-    s.mean = sum / s.interior;
-    s.relativeSpread = std::sqrt(std::max(0.0, sum2 / s.interior - s.mean * s.mean)) / s.mean;
-  }
-  return s;
-}
-
 /// Gradient descent on sum_i (rho_i - target)^2 over the interior particles'
 /// SPH densities, with the particles near the boundary held in place as the
 /// wall (so the packing does not collapse onto the surface). Moves are capped
@@ -350,14 +249,16 @@ DensityStatistics statistics(const std::vector<double>& rho, const std::vector<c
 /// then dropped, so every particle keeps its clearance; a move that would
 /// bring two particles closer than 2r is undone, so the minimum distance holds. Jacobi updates: the
 /// result does not depend on the thread count.
-void relax(std::vector<Vec3>& x, const VolumeDomain& domain, const CubicSpline& w, double mass, int iterations,
+void relax(std::vector<Vec3>& x, const VolumeDomain& domain, const SphMeasure& measure, int iterations,
            const std::vector<char>& interior, const Progress& progress) {
   const double r = domain.options().radius;
   const double cap = 0.1 * r;
+  const CubicSplineKernel w = measure.kernel();
+  const double mass = measure.mass();
   std::vector<Vec3> step(x.size());
   for (int it = 0; it < iterations; ++it) {
     const NeighbourBins bins(x, w.support());
-    const std::vector<double> rho = densities(x, bins, w, mass);
+    const std::vector<double> rho = sphDensities(x, bins, measure);
     double target = 0.0;
     std::size_t n = 0;
     for (std::size_t i = 0; i < x.size(); ++i)
@@ -440,24 +341,27 @@ void relax(std::vector<Vec3>& x, const VolumeDomain& domain, const CubicSpline& 
 
 } // namespace
 
+VolumeDomainOptions makeDomainOptions(const VolumeBlueNoiseOptions& options) {
+  VolumeDomainOptions domain;
+  domain.radius = options.radius;
+  domain.surfaceClearance = options.surfaceClearance;
+  domain.invert = options.invert;
+  domain.boxPadding = options.boxPadding;
+  domain.obstacles = options.obstacles;
+  return domain;
+}
+
 DensityStatistics sphDensity(const std::vector<Vec3>& positions, const VolumeDomain& domain, double restDensity) {
-  const double r = domain.options().radius;
-  const CubicSpline w(r);
-  const NeighbourBins bins(positions, w.support());
-  const std::vector<char> interior = interiorFlags(positions, domain, w.support());
-  return statistics(densities(positions, bins, w, restDensity * 8.0 * r * r * r), interior);
+  const SphMeasure measure{2.0 * domain.options().radius, restDensity};
+  const double support = measure.kernel().support();
+  const NeighbourBins bins(positions, support);
+  return densityStatistics(sphDensities(positions, bins, measure), interiorFlags(positions, domain, support));
 }
 
 VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, const VolumeBlueNoiseOptions& options,
                                              const Progress& progress) {
   validate(options);
-  VolumeDomainOptions domainOptions;
-  domainOptions.radius = options.radius;
-  domainOptions.surfaceClearance = options.surfaceClearance;
-  domainOptions.invert = options.invert;
-  domainOptions.boxPadding = options.boxPadding;
-  domainOptions.obstacles = options.obstacles;
-  const VolumeDomain domain(field, domainOptions);
+  const VolumeDomain domain(field, makeDomainOptions(options));
   const double r = options.radius, d = 2.0 * r;
 
   VolumeBlueNoiseSamples result;
@@ -597,17 +501,17 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
   });
 
   const auto t3 = Clock::now();
-  const CubicSpline w(r);
-  const double mass = options.restDensity * d * d * d;
+  const SphMeasure measure{d, options.restDensity};
+  const double support = measure.kernel().support();
   withThreads(options.threads, [&] {
-    const std::vector<char> interior = interiorFlags(result.positions, domain, w.support());
-    result.stats.before = statistics(densities(result.positions, NeighbourBins(result.positions, w.support()), w, mass),
-                                     interior);
+    const std::vector<char> interior = interiorFlags(result.positions, domain, support);
+    result.stats.before =
+        densityStatistics(sphDensities(result.positions, NeighbourBins(result.positions, support), measure), interior);
     result.stats.after = result.stats.before;
     if (options.relax && options.relaxIterations > 0 && !result.positions.empty()) {
-      relax(result.positions, domain, w, mass, options.relaxIterations, interior, progress.sub(0.9, 0.99));
-      result.stats.after = statistics(
-          densities(result.positions, NeighbourBins(result.positions, w.support()), w, mass), interior);
+      relax(result.positions, domain, measure, options.relaxIterations, interior, progress.sub(0.9, 0.99));
+      result.stats.after = densityStatistics(
+          sphDensities(result.positions, NeighbourBins(result.positions, support), measure), interior);
       result.stats.minimumDistanceAfterRelax =
           PointGrid(result.positions, d).minimumPairDistance(2 * d) / d;
     }

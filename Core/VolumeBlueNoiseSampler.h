@@ -16,6 +16,7 @@
 
 #include "MeshPreparation.h"
 #include "Progress.h"
+#include "SphDensity.h"
 #include "VolumeDomain.h"
 
 #include <cstdint>
@@ -42,19 +43,13 @@ struct VolumeBlueNoiseOptions {
   bool maximal = true;           ///< after the trials, fill every gap (maximal Poisson-disk packing)
   bool relax = false;            ///< move particles toward uniform SPH density
   int relaxIterations = 30;
-  double restDensity = 1000.0;   ///< rho_0: SPH particle mass is rho_0 * (2r)^3
+  /// rho_0 of the SPH statistics (SphDensity.h: spacing 2r, mass rho_0 (2r)^3); 0 (none given): they are
+  /// relative, rho / rho_0, and suggestedMass is 0. Relaxation does not depend on it.
+  double restDensity = 0.0;
   std::uint64_t maximumParticles = 250'000'000; ///< refuse above this (estimated from the volume)
   int threads = 0;               ///< 0 = all
   AxisAlignedMap toPrepared;     ///< the field's preparation (input -> prepared frame), for outputFrame
   OutputFrame outputFrame = OutputFrame::Prepared;
-};
-
-/// SPH density (cubic spline, support 4r, mass rho_0 (2r)^3) of the interior
-/// particles: those whose kernel support lies inside the sampled region.
-struct DensityStatistics {
-  std::size_t interior = 0;
-  double mean = 0.0;
-  double relativeSpread = 0.0; ///< standard deviation / mean
 };
 
 struct VolumeBlueNoiseSamples {
@@ -69,7 +64,10 @@ struct VolumeBlueNoiseSamples {
     int fillRounds = 0;
     double volume = 0.0;            ///< sampled region's volume without obstacles (prepared frame)
     double latticeRatio = 0.0;      ///< count / (volume / (2r)^3): 1 = a simple cubic lattice's count
-    DensityStatistics before, after;///< SPH density before and after relaxation (after = before without it)
+    /// SPH density (SphDensity.h, spacing 2r) of the interior particles (the cube of
+    /// half-side 4r - clearance around them is in the domain), before and after relaxation
+    /// (after = before without it); relative to rho_0 without a rest density.
+    DensityStatistics before, after;
     double minimumDistanceAfterRelax = 0.0; ///< smallest pair distance / 2r after relaxation (0 without it)
     double suggestedMass = 0.0;     ///< rho_0 * volume / count: the mass that puts this packing at rest density
     double secondsSetup = 0.0, secondsTrials = 0.0, secondsFill = 0.0, secondsRelax = 0.0;
@@ -82,7 +80,11 @@ struct VolumeBlueNoiseSamples {
 VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, const VolumeBlueNoiseOptions& options,
                                              const Progress& progress = {});
 
-/// SPH density statistics of \p positions (prepared frame) in \p domain.
+/// The domain sampleVolumeBlueNoise() uses for \p options.
+VolumeDomainOptions makeDomainOptions(const VolumeBlueNoiseOptions& options);
+
+/// SPH density statistics of \p positions (prepared frame) in \p domain, with
+/// the measure of SphDensity.h for spacing 2r (r of the domain).
 DensityStatistics sphDensity(const std::vector<Vec3>& positions, const VolumeDomain& domain, double restDensity);
 
 } // namespace leaven

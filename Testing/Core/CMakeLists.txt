@@ -7,7 +7,10 @@ set(LEAVEN_SHARED_MESHES "${CMAKE_SOURCE_DIR}/../shared/meshes" CACHE PATH "Opti
 
 add_executable(LeavenCoreTests
   TestMeshFoundation.cxx
+  TestParticleVolume.cxx
+  TestSamplingQuality.cxx
   TestSignedDistanceField.cxx
+  TestSphDensity.cxx
   TestSurfaceSampler.cxx
   TestVolumeBlueNoiseSampler.cxx
   TestVolumeDomain.cxx
