@@ -81,7 +81,9 @@ VolumeDomain probeDomain(const SignedDistanceField& field, const std::vector<Vec
                          double r, double clearance) {
   VolumeDomainOptions o;
   o.radius = r;
-  o.surfaceClearance = clearance;
+  // A relative 1e-6 of slack: a particle touching the clearance surface, whose
+  // radius came through a float array, is still in the domain.
+  o.surfaceClearance = clearance * (1.0 - 1e-6);
   o.invert = kind == ParticleSetKind::InvertedVolume;
   if (o.invert) {
     // The padded box that holds the particles' box grown by the clearance.

@@ -75,7 +75,9 @@ struct SamplingQualityOptions {
   std::size_t probes = 100000;   ///< random probes for the largest gap (with a mesh only)
   std::uint64_t seed = 0;        ///< of the probes
   ParticleSetKind kind = ParticleSetKind::Automatic;
-  double surfaceClearance = 1.0; ///< volume probes: at least surfaceClearance * r from the surface (the samplers' rule)
+  /// Volume probes (and fractionInDomain): at least surfaceClearance * r from the surface, the
+  /// samplers' rule, less a relative 1e-6 (radii read from float arrays).
+  double surfaceClearance = 1.0;
   int threads = 0;               ///< 0 = all
 };
 

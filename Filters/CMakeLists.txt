@@ -9,6 +9,7 @@ set(classes
   vtkLeavenAlgorithm
   vtkLeavenMeshAlgorithm
   vtkLeavenVolumeAlgorithm
+  vtkSamplingQuality
   vtkSignedDistanceField
   vtkSurfaceSampler
   vtkVolumeBlueNoiseSampler

@@ -342,6 +342,44 @@ void AddConstantPointArray(vtkPolyData* output, const char* name, float value)
 }
 
 //------------------------------------------------------------------------------
+void AddPointArray(vtkDataSet* output, const char* name, const std::vector<double>& values)
+{
+  vtkNew<vtkDoubleArray> array;
+  array->SetName(name);
+  array->SetNumberOfTuples(static_cast<vtkIdType>(values.size()));
+  for (std::size_t i = 0; i < values.size(); ++i)
+  {
+    array->SetValue(static_cast<vtkIdType>(i), values[i]);
+  }
+  output->GetPointData()->AddArray(array);
+}
+
+//------------------------------------------------------------------------------
+void AddParticleVolumes(vtkPolyData* output, const ParticleVolumes& volumes, double restDensity, double lengthUnit)
+{
+  AddPointArray(output, "Volume", volumes.volume);
+  if (restDensity > 0.0)
+  {
+    AddPointArray(output, "Mass", particleMasses(volumes.volume, restDensity));
+  }
+  vtkFieldData* fd = output->GetFieldData();
+  AddField(fd, "VolumeMethod", volumes.method);
+  AddField(fd, "VolumeKernel", volumes.kernel.empty() ? std::string("None") : volumes.kernel);
+  AddField(fd, "VolumeSmoothingLength", volumes.smoothingLength * lengthUnit);
+  AddField(fd, "VolumeSupport", volumes.support * lengthUnit);
+  AddField(fd, "VolumeSum", volumes.sum);
+  AddField(fd, "RestDensity", restDensity);
+  if (volumes.method == "SphNumberDensity")
+  {
+    AddField(fd, "VolumeTarget", volumes.target);
+    AddField(fd, "VolumeRawSum", volumes.rawSum);
+    AddField(fd, "VolumeFirstLayer", static_cast<long long>(volumes.boundaryParticles));
+    AddField(fd, "VolumeFirstLayerFactor", volumes.scale);
+  }
+  AddField(fd, "SecondsVolume", volumes.seconds);
+}
+
+//------------------------------------------------------------------------------
 void AddSourceCellArray(vtkPolyData* output, const char* name,
   const std::vector<std::int32_t>& triangles, const InputMesh& input)
 {

@@ -19,6 +19,7 @@
 #define vtkLeavenMeshConversion_h
 
 #include "MeshPreparation.h"
+#include "ParticleVolume.h"
 #include "Progress.h"
 #include "TriangleMesh.h"
 
@@ -89,6 +90,17 @@ void SetPointsAndVertices(vtkPolyData* output, const std::vector<Vec3>& position
 void AddPointNormals(vtkPolyData* output, const char* name, const std::vector<Vec3>& normals);
 /// Adds a float point array holding \p value at every point.
 void AddConstantPointArray(vtkPolyData* output, const char* name, float value);
+/// Adds a double point array with one value per point.
+void AddPointArray(vtkDataSet* output, const char* name, const std::vector<double>& values);
+/**
+ * Adds what a simulator reads per particle: the point array "Volume" and, when
+ * \p restDensity > 0, "Mass" = restDensity * Volume (both double), with field
+ * data saying how they were made: VolumeMethod, VolumeKernel, VolumeSupport
+ * (output frame; 0 for a lattice), VolumeSum, RestDensity, and for blue noise
+ * VolumeTarget, VolumeRawSum, VolumeFirstLayer and VolumeFirstLayerFactor.
+ * \p lengthUnit converts the prepared frame's lengths to the output's.
+ */
+void AddParticleVolumes(vtkPolyData* output, const ParticleVolumes& volumes, double restDensity, double lengthUnit);
 /// Adds an int point array: for each point, the input cell of core triangle triangles[i].
 void AddSourceCellArray(vtkPolyData* output, const char* name,
   const std::vector<std::int32_t>& triangles, const InputMesh& input);

@@ -12,6 +12,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
   "${CMAKE_CURRENT_SOURCE_DIR}/MeshPreparationProperties.xml")
 
 set(leaven_filter_xmls
+  SamplingQuality
   SignedDistanceField
   SurfaceSampler
   VolumeBlueNoiseSampler

@@ -32,3 +32,11 @@ vtk_module_autoinit(TARGETS TestVolumeGridSamplerFilter
   MODULES Leaven::Filters VTK::FiltersSources)
 add_test(NAME Filters.TestVolumeGridSampler COMMAND TestVolumeGridSamplerFilter)
 set_tests_properties(Filters.TestVolumeGridSampler PROPERTIES LABELS "filters" TIMEOUT 300)
+
+add_executable(TestSamplingQualityFilter TestSamplingQuality.cxx)
+target_link_libraries(TestSamplingQualityFilter PRIVATE
+  Leaven::Filters VTK::CommonCore VTK::CommonDataModel VTK::FiltersSources)
+vtk_module_autoinit(TARGETS TestSamplingQualityFilter
+  MODULES Leaven::Filters VTK::FiltersSources)
+add_test(NAME Filters.TestSamplingQuality COMMAND TestSamplingQualityFilter)
+set_tests_properties(Filters.TestSamplingQuality PROPERTIES LABELS "filters" TIMEOUT 300)

@@ -28,11 +28,13 @@ add_test(NAME Python.VolumeBlueNoiseSamplerPlugin
   COMMAND "${LEAVEN_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestVolumeBlueNoiseSamplerPlugin.py" "${leaven_plugin}")
 add_test(NAME Python.VolumeGridSamplerPlugin
   COMMAND "${LEAVEN_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestVolumeGridSamplerPlugin.py" "${leaven_plugin}")
+add_test(NAME Python.SamplingQualityPlugin
+  COMMAND "${LEAVEN_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestSamplingQualityPlugin.py" "${leaven_plugin}")
 
 set(leaven_python_tests
   Python.SurfaceSamplerPlugin Python.SurfaceSamplerProgress Python.SampleSharedMeshes Python.ImportLeaven
   Python.PluginDefaults Python.SignedDistanceFieldPlugin
-  Python.VolumeBlueNoiseSamplerPlugin Python.VolumeGridSamplerPlugin)
+  Python.VolumeBlueNoiseSamplerPlugin Python.VolumeGridSamplerPlugin Python.SamplingQualityPlugin)
 set_tests_properties(${leaven_python_tests} PROPERTIES
   ENVIRONMENT "${leaven_env};DISPLAY=;LEAVEN_EXPECTED_PREFIX=${LEAVEN_PYTHONPATH}"
   LABELS "python"

@@ -3,7 +3,8 @@
 For each proxy of the "filters" group whose class is a Leaven class, the XML
 defaults equal the C++ defaults (a fresh leaven.<class>(), that is the core's
 defaults), every property is documented, the XML's setters exist and the
-filter is in the Leaven menu (LeavenProxyChecks.check_proxy). A filter added
+filter is in the Leaven menu (LeavenProxyChecks.check_proxy); the filters
+that prepare a mesh have the shared preparation properties. A filter added
 to the plugin is covered without editing this test; the expected list below
 makes sure none disappears.
 
@@ -31,7 +32,7 @@ LoadPlugin(sys.argv[1], remote=False, ns=globals())
 
 proxies = leaven_filter_proxies()
 classes = {cls for _, cls in proxies}
-for required in ("vtkSurfaceSampler", "vtkSignedDistanceField"):
+for required in ("vtkSurfaceSampler", "vtkSignedDistanceField", "vtkSamplingQuality"):
     check(required in classes, "the plugin has no proxy for %s (found %s)" % (required, sorted(classes)))
 
 manager = servermanager.ProxyManager()
@@ -40,9 +41,12 @@ for name, cls in proxies:
     check(smproxy is not None, "cannot create the proxy %s" % name)
     if smproxy is None:
         continue
-    names = check_proxy(smproxy, getattr(leaven, cls)(), check, name)
-    check({"NormalizeMesh", "Scale", "OutputFrame"} <= names,
-          "%s lacks the shared mesh-preparation properties: %s" % (name, sorted(names)))
+    vtk_object = getattr(leaven, cls)()
+    names = check_proxy(smproxy, vtk_object, check, name)
+    # The filters that prepare a mesh (vtkLeavenAlgorithm); Sampling Quality takes particles.
+    if isinstance(vtk_object, leaven.vtkLeavenAlgorithm):
+        check({"NormalizeMesh", "Scale", "OutputFrame"} <= names,
+              "%s lacks the shared mesh-preparation properties: %s" % (name, sorted(names)))
     print("%s (%s): %d properties checked" % (name, cls, len(names)))
 
 if failures:
