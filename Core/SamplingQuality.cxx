@@ -2,10 +2,10 @@
 
 #include "Errors.h"
 #include "Parallel.h"
-#include "RadixSort.h"
 #include "SignedDistanceField.h"
 #include "VolumeDomain.h"
 
+#include <array>
 #include <chrono>
 #include <limits>
 
@@ -45,18 +45,40 @@ std::vector<double> spacingRatios(const std::vector<Vec3>& x, const NeighbourBin
 }
 
 /// Exact signed distance of every particle: the unsigned distance from the
-/// AABB tree (hinted by the previous particle of the block), the side from
-/// the field where its value clears its error bound, else from its robust sign.
+/// AABB tree (hinted by the previous particle of the block); the side from a
+/// recent particle of the block whose surface-free ball (radius its distance)
+/// holds this one, when the mesh is closed (its side is constant there), else
+/// from the field where its value clears its error bound, else from the
+/// robust sign. Particles in cell order (the samplers') make both pay.
 std::vector<double> signedDistances(const std::vector<Vec3>& x, const SignedDistanceField& field) {
+  const bool closed = field.stats().unboundedLeaves == 0;
   std::vector<double> sd(x.size());
   parallelFor(0, x.size(), [&](std::size_t i0, std::size_t i1) {
     MeshDistance::Closest hint;
+    struct Ball {
+      Vec3 centre;
+      double radius2 = -1.0;
+      bool inside = false;
+    };
+    std::array<Ball, 4> recent{};
+    int next = 0;
     for (std::size_t i = i0; i < i1; ++i) {
       hint = field.exact().closest(x[i], hint);
-      double bound = 0.0;
-      const double v = field.valueAndBound(x[i], bound);
-      const bool inside = std::abs(v) > bound ? v < 0.0 : field.exactInside(x[i], hint);
       const double u = std::sqrt(hint.squaredDistance);
+      int known = -1;
+      for (int k = 0; k < 4 && closed && known < 0; ++k)
+        if ((x[i] - recent[k].centre).squaredNorm() < recent[k].radius2)
+          known = k;
+      bool inside;
+      if (known >= 0) {
+        inside = recent[known].inside;
+      } else {
+        double bound = 0.0;
+        const double v = field.valueAndBound(x[i], bound);
+        inside = std::abs(v) > bound ? v < 0.0 : field.exactInside(x[i], hint);
+        recent[next] = {x[i], u * u * (1.0 - 1e-12), inside};
+        next = (next + 1) % 4;
+      }
       sd[i] = inside ? -u : u;
     }
   }, 256);
@@ -99,62 +121,58 @@ VolumeDomain probeDomain(const SignedDistanceField& field, const std::vector<Vec
   return VolumeDomain(field, o);
 }
 
-/// Candidate i of the volume probes: stream i of the seed, uniform in \p box.
-Vec3 volumeCandidate(const Box3& box, std::uint64_t seed, std::size_t i) {
-  RandomStream rng(seed, i);
-  const double u = rng.uniform(), v = rng.uniform(), w = rng.uniform();
-  return box.min() + box.sizes().cwiseProduct(Vec3(u, v, w));
-}
-
-/// Which of candidates [first, last) lie in the domain. They are classified
-/// in the order of their cells (of side \p cell), so that each task's memo
-/// serves nearby queries; the answers do not depend on the order.
-std::vector<char> inDomain(const VolumeDomain& domain, std::uint64_t seed, std::size_t first, std::size_t last,
-                           double cell) {
+/// Largest distance from a probe to its nearest particle, over \p n probes
+/// drawn uniformly in the domain's sampling box (probe i from stream i of the
+/// seed) that lie in the domain. Cheap first: every probe's gap (nearest
+/// particle) and the field's verdict alone (a point box: no exact query); the
+/// largest gap of the probes the field puts inside is a lower bound, and only
+/// the undecided probes with a larger gap are tested exactly, largest first,
+/// until one passes. O(n) nearest searches and field values, plus the exact
+/// tests. NaN when no probe lies in the domain; infinity without particles.
+double largestVolumeGap(const VolumeDomain& domain, std::size_t n, std::uint64_t seed, const std::vector<Vec3>& x,
+                        const NeighbourBins& bins) {
   const Box3& box = domain.samplingBox();
-  const std::size_t n = last - first;
-  std::vector<Vec3> p(n);
-  std::vector<std::uint64_t> keys(n);
-  std::int64_t dims[3];
-  for (int a = 0; a < 3; ++a)
-    dims[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(box.sizes()[a] / cell) + 1, 1, 1 << 20);
+  std::vector<double> gap(n);
+  std::vector<char> region(n);
   parallelFor(0, n, [&](std::size_t i0, std::size_t i1) {
     for (std::size_t i = i0; i < i1; ++i) {
-      p[i] = volumeCandidate(box, seed, first + i);
-      std::int64_t c[3];
-      for (int a = 0; a < 3; ++a)
-        c[a] = std::clamp<std::int64_t>(cellIndex(p[i][a], box.min()[a], box.sizes()[a] / dims[a]), 0, dims[a] - 1);
-      keys[i] = static_cast<std::uint64_t>((c[2] * dims[1] + c[1]) * dims[0] + c[0]);
+      RandomStream rng(seed, i);
+      const double u = rng.uniform(), v = rng.uniform(), w = rng.uniform();
+      const Vec3 p = box.min() + box.sizes().cwiseProduct(Vec3(u, v, w));
+      region[i] = static_cast<char>(domain.classify(Box3(p, p)));
+      const std::int64_t j = bins.nearest(p);
+      gap[i] = j < 0 ? std::numeric_limits<double>::infinity() : (x[static_cast<std::size_t>(j)] - p).norm();
     }
-  }, 4096);
-  const BufferVector<std::uint32_t> order = radixSortedOrder(std::move(keys));
-  std::vector<char> inside(n);
-  parallelFor(0, n, [&](std::size_t k0, std::size_t k1) {
-    VolumeDomain::SideMemo memo;
-    for (std::size_t k = k0; k < k1; ++k)
-      inside[order[k]] = domain.contains(p[order[k]], memo);
-  }, 256);
-  return inside;
+  }, 1024);
+  double best = -1.0;
+  std::vector<std::size_t> undecided;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto r = static_cast<VolumeDomain::Region>(region[i]);
+    if (r == VolumeDomain::Region::Inside)
+      best = std::max(best, gap[i]);
+    else if (r == VolumeDomain::Region::Mixed)
+      undecided.push_back(i);
+  }
+  undecided.erase(std::remove_if(undecided.begin(), undecided.end(), [&](std::size_t i) { return gap[i] <= best; }),
+                  undecided.end());
+  std::sort(undecided.begin(), undecided.end(),
+            [&](std::size_t a, std::size_t b) { return gap[a] > gap[b] || (gap[a] == gap[b] && a < b); });
+  for (std::size_t i : undecided) {
+    RandomStream rng(seed, i);
+    const double u = rng.uniform(), v = rng.uniform(), w = rng.uniform();
+    if (domain.contains(box.min() + box.sizes().cwiseProduct(Vec3(u, v, w)))) {
+      best = gap[i];
+      break;
+    }
+  }
+  return best < 0.0 ? kNaN : best;
 }
 
-/// The first \p n candidates (in index order) that lie in the domain; fewer
-/// when none of the first 16 n (at least 4096) does, or 1000 n were drawn.
-std::vector<Vec3> volumeProbes(const VolumeDomain& domain, std::size_t n, std::uint64_t seed, double cell) {
-  std::vector<Vec3> out;
-  std::size_t drawn = 0, batch = n;
-  const std::size_t emptyAfter = std::max<std::size_t>(16 * n, 4096), limit = 1000 * n;
-  while (out.size() < n && drawn < limit && !(out.empty() && drawn >= emptyAfter)) {
-    batch = std::min(batch, limit - drawn);
-    const std::vector<char> inside = inDomain(domain, seed, drawn, drawn + batch, cell);
-    for (std::size_t i = 0; i < batch && out.size() < n; ++i)
-      if (inside[i])
-        out.push_back(volumeCandidate(domain.samplingBox(), seed, drawn + i));
-    drawn += batch;
-    // Enough for the rest at the acceptance seen so far, with a margin.
-    const double rate = static_cast<double>(std::max<std::size_t>(out.size(), 1)) / static_cast<double>(drawn);
-    batch = static_cast<std::size_t>(1.2 * static_cast<double>(n - out.size()) / rate) + 256;
-  }
-  return out;
+/// The probes to draw in the sampling box so that about \p n fall in the domain.
+std::size_t probesInBox(const VolumeDomain& domain, std::size_t n) {
+  const double box = domain.samplingBox().volume(), volume = domain.volume();
+  const double draw = volume > 0.0 ? static_cast<double>(n) * box / volume : 0.0;
+  return static_cast<std::size_t>(std::min(draw, 100.0 * static_cast<double>(n)));
 }
 
 /// Largest distance from a probe to its nearest particle (infinite without particles, NaN without probes).
@@ -228,9 +246,8 @@ std::vector<char> measureAgainstMesh(SamplingQualityReport& q, const std::vector
     }, 256);
     for (char c : ok)
       inDomain += c;
-    const std::vector<Vec3> probes = volumeProbes(domain, o.probes, o.seed, s);
-    q.probes = probes.size();
-    q.largestGap = largestGap(probes, x, bins);
+    q.probes = probesInBox(domain, o.probes);
+    q.largestGap = largestVolumeGap(domain, q.probes, o.seed, x, bins);
     q.interiorDepth = 2.0 * s; // the kernel's support
     interior = interiorFlags(x, q.signedDistance, q.kind, domain, q.interiorDepth);
   }
