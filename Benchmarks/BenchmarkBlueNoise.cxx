@@ -46,9 +46,7 @@ int main(int argc, char** argv) {
               "trials", "fill", "relax", "particles", "trials", "latt", "minDist", "cover", "MiB");
   for (const auto& c : cases) {
     const TriangleMesh mesh = readMesh(c.path);
-    PreparationOptions prep;
-    prep.scale = Vec3::Constant(c.scale);
-    const PreparedMesh prepared = prepareMesh(mesh, prep);
+    const PreparedMesh prepared = prepareMesh(mesh, normalisedPreparation(c.scale));
     for (int threads : threadCounts) {
       SdfOptions so;
       so.tolerance = kBlueNoiseFieldTolerance;

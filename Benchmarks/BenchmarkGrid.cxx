@@ -37,9 +37,7 @@ struct Built {
 
 Built build(const bench::Case& c, const SdfOptions& sdf) {
   Built b;
-  PreparationOptions prep;
-  prep.scale = Vec3::Constant(c.scale);
-  b.prepared = prepareMesh(readMesh(c.path), prep);
+  b.prepared = prepareMesh(readMesh(c.path), normalisedPreparation(c.scale));
   const double t0 = bench::now();
   b.field = std::make_shared<const SignedDistanceField>(b.prepared.mesh, sdf);
   b.seconds = bench::now() - t0;

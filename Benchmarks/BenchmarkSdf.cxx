@@ -275,7 +275,7 @@ void accuracyTable(const Options& opt) {
       std::printf("%-18s (missing: %s)\n", name, path.c_str());
       continue;
     }
-    const TriangleMesh mesh = prepareMesh(readMesh(path), {}).mesh;
+    const TriangleMesh mesh = prepareMesh(readMesh(path), normalisedPreparation()).mesh;
     if (!validateMesh(mesh).isCleanClosed())
       std::printf("%-18s (note: not clean and closed by validateMesh)\n", name);
     SdfOptions so;
@@ -380,7 +380,7 @@ void signTable(const Options& opt) {
       std::printf("%-16s (missing: %s)\n", name, path.c_str());
       continue;
     }
-    const TriangleMesh mesh = prepareMesh(readMesh(path), {}).mesh;
+    const TriangleMesh mesh = prepareMesh(readMesh(path), normalisedPreparation()).mesh;
     SdfOptions so;
     so.tolerance = opt.tolerance;
     const double t0 = now();

@@ -33,7 +33,8 @@ int main(int argc, char** argv) {
         SurfaceOptions o;
         o.norm = norm;
         o.threads = threads;
-        o.preparation.scale = Vec3::Constant(c.scale);
+        o.preparation = normalisedPreparation(c.scale);
+        o.minimumDistance = 0.02;
         // The same seed gives the same samples every run: one result is kept.
         SurfaceSamples s;
         std::vector<std::pair<double, SurfaceSamples::Stats>> timed;

@@ -2,6 +2,9 @@
 
 #include "Errors.h"
 
+#include <cmath>
+#include <sstream>
+
 namespace leaven {
 
 PreparedMesh prepareMesh(const TriangleMesh& input, const PreparationOptions& options) {
@@ -28,6 +31,26 @@ PreparedMesh prepareMesh(const TriangleMesh& input, const PreparationOptions& op
   for (Vec3& v : prepared.mesh.vertices)
     v = map.apply(v);
   return prepared;
+}
+
+double resolveLength(double value, const Box3& preparedBox, const char* name) {
+  if (!std::isfinite(value) || value < 0.0) {
+    std::ostringstream message;
+    message << name << " must be positive, or 0 for automatic (" << kAutomaticLengthFraction
+            << " of the longest bounding-box side); got " << value;
+    throw InvalidInput(message.str());
+  }
+  if (value > 0.0)
+    return value;
+  const double longest = preparedBox.isEmpty() ? 0.0 : preparedBox.sizes().maxCoeff();
+  if (!(longest > 0.0))
+    throw InvalidInput(std::string(name) + " is automatic, but the mesh's bounding box has zero size");
+  return kAutomaticLengthFraction * longest;
+}
+
+Box3 mapBox(const Box3& inputBox, const AxisAlignedMap& toPrepared) {
+  // The scale factors are positive, so the corners map to corners in order.
+  return Box3(toPrepared.apply(inputBox.min()), toPrepared.apply(inputBox.max()));
 }
 
 void mapToFrame(std::vector<Vec3>& points, const AxisAlignedMap& toPrepared, OutputFrame frame) {

@@ -4,15 +4,28 @@
 /// box at the origin and scale uniformly so its longest side is 1), then scale
 /// uniformly or per axis. Samplers work in this "prepared" frame and can map
 /// their output back to the input's own units.
+///
+/// By default nothing is normalised and the output is in the input's units, so
+/// lengths are the input's; normalisation is the paper's workflow (section 4:
+/// lengths as fractions of the longest side, Table 1's d = r = 0.02).
 
 #include "TriangleMesh.h"
 
 namespace leaven {
 
 struct PreparationOptions {
-  bool normalize = true;      ///< centre and scale so the longest bounding-box side is 1
+  bool normalize = false;     ///< centre and scale so the longest bounding-box side is 1
   Vec3 scale = Vec3::Ones();  ///< per-axis factor applied after normalisation (all > 0)
 };
+
+/// The paper's preparation (section 4, Table 1): normalise, then scale
+/// uniformly by \p scale (bunny 2, squirrel 3, armadillo 6, dragon 12).
+inline PreparationOptions normalisedPreparation(double scale = 1.0) {
+  PreparationOptions options;
+  options.normalize = true;
+  options.scale = Vec3::Constant(scale);
+  return options;
+}
 
 /// Where sampler output is expressed.
 enum class OutputFrame {
@@ -34,6 +47,19 @@ struct PreparedMesh {
   TriangleMesh mesh;         ///< in the prepared frame
   AxisAlignedMap toPrepared; ///< input frame -> prepared frame
 };
+
+/// A sampler's length option set to 0 means "automatic": this fraction of the
+/// longest side of the prepared mesh's bounding box (0.02 after normalisation,
+/// the paper's Table 1 setting).
+constexpr double kAutomaticLengthFraction = 0.02;
+
+/// \p value when it is positive; kAutomaticLengthFraction times the longest
+/// side of \p preparedBox when it is 0 (automatic).
+/// \throw InvalidInput naming \p name when \p value is negative or not finite.
+double resolveLength(double value, const Box3& preparedBox, const char* name);
+
+/// Bounding box of the image of \p inputBox under \p toPrepared.
+Box3 mapBox(const Box3& inputBox, const AxisAlignedMap& toPrepared);
 
 /// \throw InvalidInput for an empty mesh, a zero-size bounding box or a scale
 /// factor that is not finite and positive.

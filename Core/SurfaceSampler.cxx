@@ -88,8 +88,7 @@ struct CellKey {
 };
 
 void validate(const SurfaceOptions& o) {
-  if (!(o.minimumDistance > 0.0) || !std::isfinite(o.minimumDistance))
-    throw InvalidInput("MinimumDistance must be positive, got " + std::to_string(o.minimumDistance));
+  resolveLength(o.minimumDistance, Box3(Vec3::Zero(), Vec3::Ones()), "MinimumDistance"); // sign and finiteness
   if (!(o.density > 0.0) || !std::isfinite(o.density))
     throw InvalidInput("Density must be positive, got " + std::to_string(o.density));
   if (o.trials < 1)
@@ -580,10 +579,11 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
   validate(options);
   const PreparedMesh prepared = prepareMesh(input, options.preparation);
   const TriangleMesh& mesh = prepared.mesh;
-  const double d = options.minimumDistance;
+  const double d = resolveLength(options.minimumDistance, mesh.bounds(), "MinimumDistance");
 
   SurfaceSamples result;
   result.toPrepared = prepared.toPrepared;
+  result.minimumDistance = d;
 
   std::vector<double> areas(mesh.triangles.size());
   std::vector<Vec3> normals(mesh.triangles.size());

@@ -19,7 +19,7 @@ enum class DistanceNorm {
 };
 
 struct SurfaceOptions {
-  double minimumDistance = 0.02; ///< d, in the prepared frame; also the particle radius written out
+  double minimumDistance = 0.0;  ///< d, in the prepared frame; 0 = automatic (kAutomaticLengthFraction of the longest side)
   double density = 40.0;         ///< rho_S: candidates = rho_S * area / (pi d^2)
   int trials = 10;               ///< n: candidates tried per cell
   DistanceNorm norm = DistanceNorm::Euclidean;
@@ -27,13 +27,14 @@ struct SurfaceOptions {
   bool fillGaps = true;          ///< after the trials, fill every gap (maximal sampling)
   int threads = 0;               ///< 0 = all
   PreparationOptions preparation;
-  OutputFrame outputFrame = OutputFrame::Prepared;
+  OutputFrame outputFrame = OutputFrame::InputUnits;
 };
 
 struct SurfaceSamples {
   std::vector<Vec3> positions;          ///< in the output frame
   std::vector<Vec3> normals;            ///< unit normal of the triangle each sample lies on
   std::vector<std::int32_t> triangles;  ///< input triangle id of each sample
+  double minimumDistance = 0.0;         ///< d used, in the prepared frame (resolved when automatic)
   double radius = 0.0;                  ///< d expressed in the output frame (uniform scale; else prepared d)
   AxisAlignedMap toPrepared;            ///< input frame -> prepared frame
 

@@ -46,7 +46,7 @@ struct VolumeBlueNoiseOptions {
   std::uint64_t maximumParticles = 250'000'000; ///< refuse above this (estimated from the volume)
   int threads = 0;               ///< 0 = all
   AxisAlignedMap toPrepared;     ///< the field's preparation (input -> prepared frame), for outputFrame
-  OutputFrame outputFrame = OutputFrame::Prepared;
+  OutputFrame outputFrame = OutputFrame::InputUnits;
 };
 
 /// SPH density (cubic spline, support 4r, mass rho_0 (2r)^3) of the interior

@@ -102,7 +102,7 @@ struct VolumeGridOptions {
   std::uint64_t maximumParticles = 250'000'000;
   int threads = 0;                  ///< 0 = all
   AxisAlignedMap toPrepared;        ///< the field's preparation (input -> prepared frame), for outputFrame
-  OutputFrame outputFrame = OutputFrame::Prepared;
+  OutputFrame outputFrame = OutputFrame::InputUnits;
 };
 
 struct VolumeGridSamples {

@@ -25,8 +25,7 @@ vtkLeavenAlgorithm::vtkLeavenAlgorithm()
   {
     this->Scale[i] = defaults.scale[i];
   }
-  // Each subclass overrides this with the default of its own core options.
-  this->OutputFrame = PREPARED;
+  this->OutputFrame = static_cast<int>(leaven::OutputFrame::InputUnits);
 }
 
 //------------------------------------------------------------------------------
@@ -36,6 +35,17 @@ vtkLeavenAlgorithm::~vtkLeavenAlgorithm() = default;
 const char* vtkLeavenAlgorithm::GetOutputFrameAsString() const
 {
   return this->OutputFrame == INPUT_UNITS ? "InputUnits" : "Prepared";
+}
+
+//------------------------------------------------------------------------------
+const char* vtkLeavenAlgorithm::GetLengthUnitAsString() const
+{
+  if (this->NormalizeMesh)
+  {
+    return "NormalizedLongestSide";
+  }
+  const bool scaled = this->Scale[0] != 1.0 || this->Scale[1] != 1.0 || this->Scale[2] != 1.0;
+  return scaled ? "ScaledInputUnits" : "InputUnits";
 }
 
 //------------------------------------------------------------------------------

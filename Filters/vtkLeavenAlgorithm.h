@@ -10,9 +10,16 @@
  * and which the ParaView plugin exposes through one shared XML block
  * (Plugin/MeshPreparationProperties.xml):
  *
- * - NormalizeMesh: centre the bounding box and scale its longest side to 1.
+ * - NormalizeMesh: centre the bounding box and scale its longest side to 1
+ *   (off by default: lengths are in the input's units).
  * - Scale: per-axis factors applied after normalisation (all > 0).
- * - OutputFrame: write results in the prepared frame or in the input's units.
+ * - OutputFrame: write results in the input's units (default) or in the
+ *   prepared frame.
+ *
+ * Lengths (a minimum distance, a radius) are measured in the prepared frame:
+ * with the defaults that is the input's own units, so the output overlays
+ * the input; with NormalizeMesh they are fractions of the longest side, the
+ * paper's workflow. GetLengthUnitAsString() names the unit.
  *
  * The output type is the subclass's (FillOutputPortInformation()):
  * vtkLeavenMeshAlgorithm is the base of the filters that make particles
@@ -57,7 +64,8 @@ public:
   /**
    * Centre the mesh's bounding box at the origin and scale it uniformly so
    * that its longest side is 1 before anything else. Lengths such as a
-   * minimum distance are then fractions of that side. Default on.
+   * minimum distance are then fractions of that side (the paper's workflow).
+   * Default off: lengths are in the input's units.
    */
   vtkSetMacro(NormalizeMesh, vtkTypeBool);
   vtkGetMacro(NormalizeMesh, vtkTypeBool);
@@ -75,9 +83,9 @@ public:
 
   ///@{
   /**
-   * Express the output in the prepared frame (PREPARED, the default) or map it
-   * back to the input's coordinates (INPUT_UNITS). Lengths written out are
-   * scaled with the points when the map is uniform.
+   * Map the output back to the input's coordinates (INPUT_UNITS, the default:
+   * it overlays the input) or leave it in the prepared frame (PREPARED).
+   * Lengths written out are scaled with the points when the map is uniform.
    */
   vtkSetClampMacro(OutputFrame, int, PREPARED, INPUT_UNITS);
   vtkGetMacro(OutputFrame, int);
@@ -85,6 +93,14 @@ public:
   void SetOutputFrameToInputUnits() { this->SetOutputFrame(INPUT_UNITS); }
   const char* GetOutputFrameAsString() const;
   ///@}
+
+  /**
+   * The unit the length properties are measured in: "InputUnits",
+   * "ScaledInputUnits" (input units times a Scale other than 1) or
+   * "NormalizedLongestSide" (fractions of the longest bounding-box side,
+   * then scaled). Recorded as the field "LengthUnit".
+   */
+  const char* GetLengthUnitAsString() const;
 
   /// Dispatches the pipeline passes to the Request*() methods below.
   vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputVector,

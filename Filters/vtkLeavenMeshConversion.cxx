@@ -342,6 +342,13 @@ void AddConstantPointArray(vtkPolyData* output, const char* name, float value)
 }
 
 //------------------------------------------------------------------------------
+void AddParticleSizeArrays(vtkPolyData* output, double radius, double spacing)
+{
+  AddConstantPointArray(output, "Radius", static_cast<float>(radius));
+  AddConstantPointArray(output, "Spacing", static_cast<float>(spacing));
+}
+
+//------------------------------------------------------------------------------
 void AddSourceCellArray(vtkPolyData* output, const char* name,
   const std::vector<std::int32_t>& triangles, const InputMesh& input)
 {
@@ -416,6 +423,7 @@ void RecordPreparation(vtkFieldData* fd, vtkLeavenAlgorithm* self,
   const double* scale = self->GetScale();
   AddField(fd, "Scale", Vec3(scale[0], scale[1], scale[2]));
   AddField(fd, "OutputFrame", std::string(self->GetOutputFrameAsString()));
+  AddField(fd, "LengthUnit", std::string(self->GetLengthUnitAsString()));
   AddField(fd, "ToPreparedScale", toPrepared.scale);
   AddField(fd, "ToPreparedTranslation", toPrepared.translation);
   AddField(fd, "InputTriangles", static_cast<long long>(input.mesh.triangles.size()));

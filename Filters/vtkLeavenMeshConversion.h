@@ -89,6 +89,13 @@ void SetPointsAndVertices(vtkPolyData* output, const std::vector<Vec3>& position
 void AddPointNormals(vtkPolyData* output, const char* name, const std::vector<Vec3>& normals);
 /// Adds a float point array holding \p value at every point.
 void AddConstantPointArray(vtkPolyData* output, const char* name, float value);
+/**
+ * The two size arrays every sampler writes, in the output frame, with one
+ * meaning each: "Radius", the radius of the simulation particle the sampling
+ * is meant for, and "Spacing", the guaranteed minimum distance between two
+ * centres (spheres of diameter Spacing touch without overlapping).
+ */
+void AddParticleSizeArrays(vtkPolyData* output, double radius, double spacing);
 /// Adds an int point array: for each point, the input cell of core triangle triangles[i].
 void AddSourceCellArray(vtkPolyData* output, const char* name,
   const std::vector<std::int32_t>& triangles, const InputMesh& input);

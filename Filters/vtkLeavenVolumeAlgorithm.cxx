@@ -37,7 +37,7 @@ vtkLeavenVolumeAlgorithm::vtkLeavenVolumeAlgorithm()
 {
   this->SetNumberOfInputPorts(2);
   const leaven::VolumeDomainOptions domain;
-  this->Radius = domain.radius;
+  this->Radius = 0.0; // automatic (leaven::resolveLength); the core's field-based API takes an explicit r
   this->SurfaceClearance = domain.surfaceClearance;
   this->Invert = domain.invert;
   this->BoxPadding = domain.boxPadding;
@@ -198,6 +198,13 @@ int vtkLeavenVolumeAlgorithm::RequestData(vtkInformation* vtkNotUsed(request),
 
     return this->Sample(fields, output, progress.sub(sampleFrom, 1.0));
   });
+}
+
+//------------------------------------------------------------------------------
+double vtkLeavenVolumeAlgorithm::ResolveRadius(const leaven::filters::VolumeFields& fields) const
+{
+  const leaven::filters::CachedField& mesh = *fields.mesh;
+  return leaven::resolveLength(this->Radius, leaven::mapBox(mesh.bounds, mesh.toPrepared), "Radius");
 }
 
 //------------------------------------------------------------------------------

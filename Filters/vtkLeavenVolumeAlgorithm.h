@@ -50,10 +50,12 @@ public:
 
   ///@{
   /**
-   * Particle radius r in the prepared frame; no two particle centres are
-   * closer than 2r. Clamped to a tiny positive minimum. Default 0.02.
+   * Particle radius r, in the input's units (with NormalizeMesh: a fraction
+   * of the normalised box's longest side); no two particle centres are closer
+   * than 2r. 0 (the default) is automatic: 0.02 times the longest side of
+   * the prepared mesh's bounding box. Negative values are an error.
    */
-  vtkSetClampMacro(Radius, double, 1e-9, VTK_DOUBLE_MAX);
+  vtkSetMacro(Radius, double);
   vtkGetMacro(Radius, double);
   ///@}
 
@@ -169,16 +171,20 @@ protected:
   /// The core field options these properties stand for.
   leaven::SdfOptions MakeSdfOptions();
 
-  /// Radius, SurfaceClearance, Invert and BoxPadding into a sampler's core
-  /// options (they carry the leaven::VolumeDomainOptions fields).
+  /// Radius (resolved when automatic, against the mesh of \p fields),
+  /// SurfaceClearance, Invert and BoxPadding into a sampler's core options
+  /// (they carry the leaven::VolumeDomainOptions fields).
   template <class Options>
-  void CopyDomainOptions(Options& options) const
+  void CopyDomainOptions(Options& options, const leaven::filters::VolumeFields& fields) const
   {
-    options.radius = this->Radius;
+    options.radius = this->ResolveRadius(fields);
     options.surfaceClearance = this->SurfaceClearance;
     options.invert = this->Invert != 0;
     options.boxPadding = this->BoxPadding;
   }
+
+  /// The radius r in the prepared frame: Radius, or the automatic one.
+  double ResolveRadius(const leaven::filters::VolumeFields& fields) const;
 
   /**
    * The subclass's work: sample the mesh's field (obstacles and frame map in

@@ -89,7 +89,6 @@ vtkSignedDistanceField::vtkSignedDistanceField()
   this->Padding = defaults.padding;
   this->Invert = false;
   this->NumberOfThreads = defaults.threads;
-  this->OutputFrame = static_cast<int>(leaven::OutputFrame::Prepared);
 }
 
 //------------------------------------------------------------------------------

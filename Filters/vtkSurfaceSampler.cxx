@@ -94,13 +94,15 @@ int vtkSurfaceSampler::RequestData(vtkInformation* vtkNotUsed(request),
       leaven::sampleSurface(mesh.mesh, options, lf::MakeProgress(this));
 
     lf::SetPointsAndVertices(output, samples.positions);
-    lf::AddConstantPointArray(output, "Radius", static_cast<float>(samples.radius));
+    lf::AddParticleSizeArrays(output, samples.radius, samples.radius);
     lf::AddPointNormals(output, "Normals", samples.normals);
     lf::AddSourceCellArray(output, "TriangleId", samples.triangles, mesh);
 
     vtkFieldData* fd = output->GetFieldData();
     lf::RecordPreparation(fd, this, samples.toPrepared, mesh);
-    lf::AddField(fd, "MinimumDistance", options.minimumDistance);
+    lf::AddField(fd, "MinimumDistance", samples.minimumDistance);
+    lf::AddField(fd, "MinimumDistanceAutomatic",
+      static_cast<long long>(options.minimumDistance == 0.0 ? 1 : 0));
     lf::AddField(fd, "Radius", samples.radius);
     lf::AddField(fd, "Density", options.density);
     lf::AddField(fd, "Trials", static_cast<long long>(options.trials));

@@ -10,13 +10,16 @@
  * vertex and line cells are ignored with a warning) or any other vtkDataSet,
  * whose surface is extracted first. The mesh is prepared as set by the
  * vtkLeavenMeshAlgorithm properties (NormalizeMesh, Scale), and
- * MinimumDistance is measured in that prepared frame: with normalisation on,
- * it is a fraction of the longest bounding-box side.
+ * MinimumDistance is measured in that prepared frame: the input's units by
+ * default, a fraction of the longest bounding-box side with NormalizeMesh.
  *
  * Output: a vtkPolyData with one vertex cell per sample, double-precision
  * points in the chosen OutputFrame, and point arrays
- * - "Radius" (float): d expressed in the output frame (in input units after a
- *   non-uniform Scale: d over the largest factor, a lower bound of the spacing);
+ * - "Radius" (float): the radius of the boundary particle these samples are
+ *   meant for, d (the paper's rule for walls: spacing = particle radius);
+ * - "Spacing" (float): the guaranteed minimum distance between samples, d;
+ *   both in the output frame (in input units after a non-uniform Scale: d
+ *   over the largest factor, a lower bound of the spacing);
  * - "Normals" (float, the point normals): unit normal of the sample's triangle,
  *   in the output frame;
  * - "TriangleId" (int): the input cell the sample lies on, in the input's own
@@ -63,11 +66,12 @@ public:
 
   ///@{
   /**
-   * Minimum distance d between samples, in the prepared frame; also the
-   * particle radius written out. Clamped to a tiny positive minimum.
-   * Default 0.02.
+   * Minimum distance d between samples, in the input's units (with
+   * NormalizeMesh: a fraction of the normalised box's longest side); also the
+   * particle radius written out. 0 (the default) is automatic: 0.02 times the
+   * longest side of the prepared mesh's bounding box. Negative is an error.
    */
-  vtkSetClampMacro(MinimumDistance, double, 1e-9, VTK_DOUBLE_MAX);
+  vtkSetMacro(MinimumDistance, double);
   vtkGetMacro(MinimumDistance, double);
   ///@}
 

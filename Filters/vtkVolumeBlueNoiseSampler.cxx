@@ -33,10 +33,12 @@ vtkVolumeBlueNoiseSampler::vtkVolumeBlueNoiseSampler()
 vtkVolumeBlueNoiseSampler::~vtkVolumeBlueNoiseSampler() = default;
 
 //------------------------------------------------------------------------------
-leaven::VolumeBlueNoiseOptions vtkVolumeBlueNoiseSampler::MakeOptions()
+leaven::VolumeBlueNoiseOptions vtkVolumeBlueNoiseSampler::MakeOptions(const leaven::filters::VolumeFields& fields)
 {
   leaven::VolumeBlueNoiseOptions options;
-  this->CopyDomainOptions(options);
+  this->CopyDomainOptions(options, fields);
+  options.toPrepared = fields.mesh->toPrepared;
+  options.obstacles = fields.obstacles;
   options.density = this->Density;
   options.trials = this->Trials;
   options.seed = static_cast<std::uint64_t>(this->Seed);
@@ -57,20 +59,19 @@ int vtkVolumeBlueNoiseSampler::Sample(const leaven::filters::VolumeFields& field
   namespace lf = leaven::filters;
   const lf::CachedField& mesh = *fields.mesh;
 
-  leaven::VolumeBlueNoiseOptions options = this->MakeOptions();
-  options.toPrepared = mesh.toPrepared;
-  options.obstacles = fields.obstacles;
+  const leaven::VolumeBlueNoiseOptions options = this->MakeOptions(fields);
   const leaven::VolumeBlueNoiseSamples samples =
     leaven::sampleVolumeBlueNoise(*mesh.field, options, progress);
   const leaven::VolumeBlueNoiseSamples::Stats& stats = samples.stats;
 
   lf::SetPointsAndVertices(output, samples.positions);
-  lf::AddConstantPointArray(output, "Radius", static_cast<float>(samples.radius));
+  lf::AddParticleSizeArrays(output, samples.radius, 2.0 * samples.radius);
 
   vtkFieldData* fd = output->GetFieldData();
   lf::RecordPreparation(fd, this, mesh.toPrepared, mesh.input);
   // Parameters.
   lf::AddField(fd, "Radius", options.radius);
+  lf::AddField(fd, "RadiusAutomatic", static_cast<long long>(this->Radius == 0.0 ? 1 : 0));
   lf::AddField(fd, "OutputRadius", samples.radius);
   lf::AddField(fd, "Density", options.density);
   lf::AddField(fd, "Trials", static_cast<long long>(options.trials));

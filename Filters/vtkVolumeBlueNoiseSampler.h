@@ -140,8 +140,9 @@ protected:
   ~vtkVolumeBlueNoiseSampler() override;
 
 #ifndef __VTK_WRAP__
-  /// The core sampling options these properties stand for (without obstacles and frame map).
-  leaven::VolumeBlueNoiseOptions MakeOptions();
+  /// The core sampling options these properties stand for, on \p fields
+  /// (the resolved radius, the obstacles and the frame map).
+  leaven::VolumeBlueNoiseOptions MakeOptions(const leaven::filters::VolumeFields& fields);
   /// Samples the mesh's field (see vtkLeavenVolumeAlgorithm::Sample()).
   int Sample(const leaven::filters::VolumeFields& fields, vtkPolyData* output,
     const leaven::Progress& progress) override;

@@ -51,10 +51,12 @@ const char* vtkVolumeGridSampler::GetLatticeOriginAsString() const
 }
 
 //------------------------------------------------------------------------------
-leaven::VolumeGridOptions vtkVolumeGridSampler::MakeOptions()
+leaven::VolumeGridOptions vtkVolumeGridSampler::MakeOptions(const leaven::filters::VolumeFields& fields)
 {
   leaven::VolumeGridOptions options;
-  this->CopyDomainOptions(options);
+  this->CopyDomainOptions(options, fields);
+  options.toPrepared = fields.mesh->toPrepared;
+  options.obstacles = fields.obstacles;
   options.lattice = static_cast<leaven::Lattice>(this->Lattice);
   options.origin = static_cast<leaven::LatticeOrigin>(this->LatticeOrigin);
   options.maximumParticles = static_cast<std::uint64_t>(this->MaximumParticles);
@@ -70,15 +72,13 @@ int vtkVolumeGridSampler::Sample(const leaven::filters::VolumeFields& fields, vt
   namespace lf = leaven::filters;
   const lf::CachedField& mesh = *fields.mesh;
 
-  leaven::VolumeGridOptions options = this->MakeOptions();
-  options.toPrepared = mesh.toPrepared;
-  options.obstacles = fields.obstacles;
+  const leaven::VolumeGridOptions options = this->MakeOptions(fields);
   const leaven::VolumeGridSamples samples =
     leaven::sampleVolumeGrid(*mesh.field, options, progress);
   const leaven::VolumeGridSamples::Stats& stats = samples.stats;
 
   lf::SetPointsAndVertices(output, samples.positions);
-  lf::AddConstantPointArray(output, "Radius", static_cast<float>(samples.radius));
+  lf::AddParticleSizeArrays(output, samples.radius, 2.0 * samples.radius);
   {
     // The field's value, in the output frame's length unit when that is one.
     const bool rescale = options.outputFrame == leaven::OutputFrame::InputUnits &&
@@ -97,6 +97,7 @@ int vtkVolumeGridSampler::Sample(const leaven::filters::VolumeFields& fields, vt
   vtkFieldData* fd = output->GetFieldData();
   lf::RecordPreparation(fd, this, mesh.toPrepared, mesh.input);
   lf::AddField(fd, "Radius", options.radius);
+  lf::AddField(fd, "RadiusAutomatic", static_cast<long long>(this->Radius == 0.0 ? 1 : 0));
   lf::AddField(fd, "OutputRadius", samples.radius);
   lf::AddField(fd, "Lattice", std::string(this->GetLatticeAsString()));
   lf::AddField(fd, "LatticeOrigin", std::string(this->GetLatticeOriginAsString()));

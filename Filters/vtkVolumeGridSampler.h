@@ -113,8 +113,9 @@ protected:
   ~vtkVolumeGridSampler() override;
 
 #ifndef __VTK_WRAP__
-  /// The core sampling options these properties stand for (without obstacles and frame).
-  leaven::VolumeGridOptions MakeOptions();
+  /// The core sampling options these properties stand for, on \p fields
+  /// (the resolved radius, the obstacles and the frame map).
+  leaven::VolumeGridOptions MakeOptions(const leaven::filters::VolumeFields& fields);
   /// Samples the mesh's field (see vtkLeavenVolumeAlgorithm::Sample()).
   int Sample(const leaven::filters::VolumeFields& fields, vtkPolyData* output,
     const leaven::Progress& progress) override;

@@ -3,13 +3,15 @@
       <IntVectorProperty name="NormalizeMesh"
                          command="SetNormalizeMesh"
                          number_of_elements="1"
-                         default_values="1">
+                         default_values="0">
         <BooleanDomain name="bool" />
         <Documentation>
-          Centre the mesh's bounding box at the origin and scale it uniformly so that its
-          longest side is 1 before anything else. Lengths such as a minimum distance or a
-          radius are then fractions of that side, whatever the units of the input. Off:
-          lengths are in the input's units (times Scale).
+          The paper's workflow: centre the mesh's bounding box at the origin and scale it
+          uniformly so that its longest side is 1 before anything else. Lengths such as a
+          minimum distance or a radius are then fractions of that side, whatever the units of
+          the input (the paper's Table 1 uses 0.02). When you turn this on, set those lengths
+          again as fractions: the default value was computed in the input's units. Off (the
+          default): lengths are in the input's units (times Scale).
         </Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="Scale"
@@ -25,18 +27,19 @@
       <IntVectorProperty name="OutputFrame"
                          command="SetOutputFrame"
                          number_of_elements="1"
-                         default_values="0">
+                         default_values="1">
         <EnumerationDomain name="enum">
           <Entry value="0" text="Prepared" />
           <Entry value="1" text="Input Units" />
         </EnumerationDomain>
         <Documentation>
-          Where the output is expressed. Prepared: the normalised and scaled frame the
-          filter's lengths refer to. Input Units: mapped back onto the input mesh's
-          coordinates, with radii and distances scaled accordingly (when Scale is uniform).
+          Where the output is expressed. Input Units (the default): mapped back onto the input
+          mesh's coordinates, so the output overlays the input, with radii and distances
+          scaled accordingly (when Scale is uniform). Prepared: the normalised and scaled frame
+          the filter's lengths refer to.
         </Documentation>
       </IntVectorProperty>
-      <PropertyGroup label="Mesh Preparation">
+      <PropertyGroup label="Mesh Preparation (Normalize Mesh: lengths relative to the longest side)">
         <Property name="NormalizeMesh" />
         <Property name="Scale" />
         <Property name="OutputFrame" />

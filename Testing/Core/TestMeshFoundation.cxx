@@ -15,6 +15,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -118,9 +121,33 @@ TEST(MeshReport, FindsSelfIntersections) {
   EXPECT_FALSE(r.selfIntersecting.empty());
 }
 
+TEST(MeshPreparation, AutomaticLengthFollowsTheLongestSide) {
+  const Box3 box(Vec3(10, 20, 30), Vec3(14, 22, 31));
+  EXPECT_DOUBLE_EQ(resolveLength(0.0, box, "Radius"), kAutomaticLengthFraction * 4.0);
+  EXPECT_DOUBLE_EQ(resolveLength(0.25, box, "Radius"), 0.25);
+  for (double bad : {-1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    try {
+      resolveLength(bad, box, "Radius");
+      ADD_FAILURE() << "no error for " << bad;
+    } catch (const InvalidInput& e) {
+      EXPECT_NE(std::string(e.what()).find("Radius must be positive, or 0 for automatic"), std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_THROW(resolveLength(0.0, Box3(Vec3::Ones(), Vec3::Ones()), "Radius"), InvalidInput);
+  AxisAlignedMap map;
+  map.scale = Vec3(2, 3, 4);
+  map.translation = Vec3(1, 1, 1);
+  const Box3 mapped = mapBox(box, map);
+  EXPECT_TRUE(mapped.min().isApprox(Vec3(21, 61, 121)));
+  EXPECT_TRUE(mapped.max().isApprox(Vec3(29, 67, 125)));
+}
+
 TEST(MeshPreparation, NormalisesAndScales) {
   const TriangleMesh m = shapes::box({10, 20, 30}, {14, 22, 31});
   PreparationOptions o;
+  EXPECT_FALSE(o.normalize); // by default lengths stay in the input's units
+  o.normalize = true;
   PreparedMesh p = prepareMesh(m, o);
   const Box3 b = p.mesh.bounds();
   EXPECT_NEAR(b.sizes().maxCoeff(), 1.0, 1e-12);

@@ -492,7 +492,7 @@ TEST(SignedDistanceField, RealMeshBoundsHold) {
   const std::string path = leaven::testing::sharedMesh("bunny.obj");
   if (path.empty())
     GTEST_SKIP() << "shared meshes absent";
-  const TriangleMesh bunny = prepareMesh(readMesh(path), {}).mesh;
+  const TriangleMesh bunny = prepareMesh(readMesh(path), normalisedPreparation()).mesh;
   const SignedDistanceField f(bunny, withTolerance(1e-3));
   EXPECT_EQ(f.stats().sign, SignMethod::PseudoNormal);
   const double D = f.meshBounds().diagonal().norm();

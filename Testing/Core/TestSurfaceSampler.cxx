@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 using namespace leaven;
 using namespace leaven::testing;
 
@@ -99,9 +101,30 @@ TEST(SurfaceSampler, GeodesicNormKeepsGeodesicSpacingOnAThinPlate) {
     ASSERT_LT(dist.distance(p), 1e-9);
 }
 
+TEST(SurfaceSampler, DefaultsAreInInputUnitsWithAnAutomaticSpacing) {
+  // A sphere of diameter 20 far from the origin: the default output overlays
+  // it, and the automatic d is 0.02 of its longest side.
+  const TriangleMesh sphere = shapes::sphere(10.0, 3, Vec3(500, 0, 0));
+  const SurfaceSamples s = sampleSurface(sphere, SurfaceOptions{});
+  EXPECT_DOUBLE_EQ(s.minimumDistance, 0.02 * sphere.bounds().sizes().maxCoeff());
+  EXPECT_DOUBLE_EQ(s.radius, s.minimumDistance);
+  const MeshDistance dist(sphere);
+  for (const Vec3& p : s.positions)
+    ASSERT_LT(dist.distance(p), 1e-9 * 500);
+  EXPECT_GE(minimumDistanceRatio(s.positions, s.radius), 1.0 - 1e-12);
+  // The same count as the normalised run at d = 0.02 (same shape, scaled).
+  SurfaceOptions normalised;
+  normalised.preparation.normalize = true;
+  normalised.minimumDistance = 0.02;
+  const SurfaceSamples n = sampleSurface(sphere, normalised);
+  const double ratio = static_cast<double>(s.positions.size()) / static_cast<double>(n.positions.size());
+  EXPECT_NEAR(ratio, 1.0, 0.03);
+}
+
 TEST(SurfaceSampler, SharpCubeAndInputUnits) {
   const TriangleMesh cube = shapes::box({100, 200, 300}, {102, 202, 302}, 2);
-  SurfaceOptions o; // normalised: the cube becomes [-0.5, 0.5]^3
+  SurfaceOptions o;
+  o.preparation.normalize = true; // the cube becomes [-0.5, 0.5]^3
   o.minimumDistance = 0.05;
   o.outputFrame = OutputFrame::InputUnits;
   const SurfaceSamples s = sampleSurface(cube, o);
@@ -116,7 +139,9 @@ TEST(SurfaceSampler, SharpCubeAndInputUnits) {
 TEST(SurfaceSampler, RejectsBadInput) {
   const TriangleMesh sphere = shapes::sphere(1.0, 1);
   SurfaceOptions o;
-  o.minimumDistance = 0;
+  o.minimumDistance = -0.1;
+  EXPECT_THROW(sampleSurface(sphere, o), InvalidInput);
+  o.minimumDistance = std::nan("");
   EXPECT_THROW(sampleSurface(sphere, o), InvalidInput);
   o = SurfaceOptions{};
   o.trials = 0;
@@ -152,8 +177,10 @@ TEST(SurfaceSampler, RealMeshBunny) {
   if (path.empty())
     GTEST_SKIP() << "shared meshes not present";
   const TriangleMesh bunny = readMesh(path);
-  SurfaceOptions o;
-  o.preparation.scale = Vec3::Constant(2.0);
+  SurfaceOptions o; // the paper's Table 1 setting
+  o.preparation = normalisedPreparation(2.0);
+  o.minimumDistance = 0.02;
+  o.outputFrame = OutputFrame::Prepared;
   const SurfaceSamples s = sampleSurface(bunny, o);
   EXPECT_GE(minimumDistanceRatio(s.positions, o.minimumDistance), 1.0);
   const PreparedMesh p = prepareMesh(bunny, o.preparation);

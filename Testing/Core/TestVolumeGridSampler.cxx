@@ -367,7 +367,9 @@ TEST(VolumeGridSampler, IdenticalToBruteForceOnSharedMeshes) {
     const std::string path = leaven::testing::sharedMesh(name);
     if (path.empty())
       GTEST_SKIP() << "shared meshes not found at " << LEAVEN_SHARED_MESHES;
-    const auto prepared = leaven::prepareMesh(leaven::readMesh(path), leaven::PreparationOptions{});
+    leaven::PreparationOptions normalised;
+    normalised.normalize = true;
+    const auto prepared = leaven::prepareMesh(leaven::readMesh(path), normalised);
     const auto field = makeField(prepared.mesh);
     for (Lattice lattice : {Lattice::SimpleCubic, Lattice::HexagonalClosePacked}) {
       const auto o = options(0.025, lattice);
@@ -483,10 +485,12 @@ TEST(VolumeGridSampler, OneAndTwoThreadsGiveIdenticalOutput) {
 TEST(VolumeGridSampler, InputUnitsMapBackThroughThePreparation) {
   const TriangleMesh input = leaven::shapes::sphere(3.0, 3, Vec3(10, 20, 30));
   leaven::PreparationOptions prep;
+  prep.normalize = true;
   prep.scale = Vec3::Constant(2.0);
   const auto prepared = leaven::prepareMesh(input, prep);
   const auto field = makeField(prepared.mesh);
   auto o = options(0.03, Lattice::FaceCenteredCubic);
+  o.outputFrame = leaven::OutputFrame::Prepared;
   const auto inPrepared = leaven::sampleVolumeGrid(*field, o);
   o.toPrepared = prepared.toPrepared;
   o.outputFrame = leaven::OutputFrame::InputUnits;

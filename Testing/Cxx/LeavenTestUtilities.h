@@ -39,6 +39,16 @@ int failures = 0;
     }                                                                                              \
   } while (false)
 
+/// The paper's workflow on a Leaven filter: lengths relative to the normalised
+/// box (so an automatic length is 0.02), output in that prepared frame. The
+/// defaults (input units) have tests of their own.
+template <class Filter>
+void UsePaperWorkflow(Filter* filter)
+{
+  filter->NormalizeMeshOn();
+  filter->SetOutputFrameToPrepared();
+}
+
 /// Counts the warnings and errors an algorithm emits and keeps the last text.
 class MessageCounter
 {

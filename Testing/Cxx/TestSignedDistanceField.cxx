@@ -159,6 +159,7 @@ void TestSphere()
 {
   auto sphere = MakeSphere(0.5, 0.0, 0.0, 0.0); // bounding box [-0.5, 0.5]^3: the prepared frame is the input's
   vtkNew<vtkSignedDistanceField> filter;
+  UsePaperWorkflow(filter.GetPointer());
   MessageCounter messages(filter);
   filter->SetInputConnection(sphere->GetOutputPort());
   filter->SetResolution(32);
@@ -288,6 +289,7 @@ void TestCache()
 {
   auto sphere = MakeSphere(0.5, 0.0, 0.0, 0.0);
   vtkNew<vtkSignedDistanceField> filter;
+  UsePaperWorkflow(filter.GetPointer());
   MessageCounter messages(filter);
   filter->SetInputConnection(sphere->GetOutputPort());
   filter->SetResolution(24);
@@ -373,6 +375,7 @@ void TestInputUnits()
   const double c[3] = { 1.0, 2.0, 3.0 };
   auto sphere = MakeSphere(2.0, c[0], c[1], c[2]); // longest side 4: prepared = (input - c) / 4
   vtkNew<vtkSignedDistanceField> filter;
+  UsePaperWorkflow(filter.GetPointer());
   filter->SetInputConnection(sphere->GetOutputPort());
   filter->SetResolution(24);
   int status = 0;
@@ -422,6 +425,7 @@ void TestExtentCorrection()
   box->SetYLength(1.0);
   box->SetZLength(0.5);
   vtkNew<vtkSignedDistanceField> filter;
+  UsePaperWorkflow(filter.GetPointer());
   filter->SetResolution(16);
   filter->SetTolerance(1e-2);
   filter->SetInputConnection(sphere->GetOutputPort());
@@ -445,6 +449,7 @@ void TestOpenMesh()
   auto sphere = MakeSphere(0.5, 0.0, 0.0, 0.0);
   sphere->SetEndPhi(160.0); // a hole around the south pole
   vtkNew<vtkSignedDistanceField> filter;
+  UsePaperWorkflow(filter.GetPointer());
   MessageCounter messages(filter);
   filter->SetInputConnection(sphere->GetOutputPort());
   filter->SetResolution(16);
@@ -486,6 +491,7 @@ void TestProgressAndAbort()
 {
   auto sphere = MakeSphere(0.5, 0.0, 0.0, 0.0);
   vtkNew<vtkSignedDistanceField> filter;
+  UsePaperWorkflow(filter.GetPointer());
   MessageCounter messages(filter);
   filter->SetInputConnection(sphere->GetOutputPort());
   filter->SetResolution(40);
@@ -535,6 +541,7 @@ void TestErrors()
 {
   auto sphere = MakeSphere(0.5, 0.0, 0.0, 0.0);
   vtkNew<vtkSignedDistanceField> filter;
+  UsePaperWorkflow(filter.GetPointer());
   MessageCounter messages(filter);
   filter->SetInputConnection(sphere->GetOutputPort());
   filter->SetResolution(8);
@@ -556,6 +563,7 @@ void TestErrors()
   verts->InsertNextCell({ 0, 1 });
   cloud->SetVerts(verts);
   vtkNew<vtkSignedDistanceField> empty;
+  UsePaperWorkflow(empty.GetPointer());
   MessageCounter emptyMessages(empty);
   empty->SetInputData(cloud);
   out = Run(empty, &status);

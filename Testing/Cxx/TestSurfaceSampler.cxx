@@ -117,6 +117,9 @@ void TestSphere()
 
   vtkNew<vtkSurfaceSampler> sampler;
   MessageCounter messages(sampler);
+  // The paper's workflow: lengths relative to the normalised box, output in it.
+  sampler->NormalizeMeshOn();
+  sampler->SetOutputFrameToPrepared();
   sampler->SetMinimumDistance(d);
   sampler->SetSeed(7);
   int status = 0;
@@ -148,10 +151,16 @@ void TestSphere()
   {
     return;
   }
+  auto* spacingArray = vtkFloatArray::SafeDownCast(out->GetPointData()->GetArray("Spacing"));
+  CHECK(spacingArray && spacingArray->GetNumberOfTuples() == n, "float Spacing array of size n");
   for (vtkIdType i = 0; i < n; ++i)
   {
     CHECK(radiusArray->GetValue(i) == static_cast<float>(d), "Radius is d in the prepared frame");
+    CHECK(!spacingArray || spacingArray->GetValue(i) == static_cast<float>(d),
+      "Spacing is d in the prepared frame");
   }
+  CHECK(FieldString(out, "LengthUnit") == "NormalizedLongestSide", "LengthUnit recorded");
+  CHECK(FieldValue(out, "MinimumDistanceAutomatic") == 0, "MinimumDistance was given");
 
   // Field data: parameters and counts.
   CHECK(FieldValue(out, "MinimumDistance") == d, "MinimumDistance recorded");
@@ -473,18 +482,26 @@ void TestBadParameters()
   CHECK(sampler->GetSeed() == 0, "Seed clamped to 0");
   sampler->SetDensity(-1.0);
   CHECK(sampler->GetDensity() > 0.0, "Density clamped above 0");
-  sampler->SetMinimumDistance(-1.0);
-  CHECK(sampler->GetMinimumDistance() > 0.0, "MinimumDistance clamped above 0");
 
   const double centre[3] = { 0.0, 0.0, 0.0 };
   vtkSmartPointer<vtkPolyData> sphere = MakeSphere(1.0, centre);
   MessageCounter messages(sampler);
   int status = 1;
 
-  // A clamped but absurd distance: the core refuses it before allocating.
+  // A negative distance is an error that names the property.
   sampler->SetDistanceNormToEuclidean();
   sampler->SetDensity(40.0);
+  sampler->SetMinimumDistance(-1.0);
   vtkSmartPointer<vtkPolyData> out = Run(sampler, sphere, &status);
+  CHECK(status == 0 && messages.Errors == 1, "a negative MinimumDistance must be an error");
+  CHECK(messages.Last.find("MinimumDistance must be positive") != std::string::npos,
+    "error names MinimumDistance: " << messages.Last);
+  CHECK(out->GetNumberOfPoints() == 0, "no output after an error");
+
+  // An absurd distance: the core refuses it before allocating.
+  messages.Reset();
+  sampler->SetMinimumDistance(1e-9);
+  out = Run(sampler, sphere, &status);
   CHECK(status == 0, "a tiny MinimumDistance must fail cleanly");
   CHECK(messages.Errors == 1, "one error for a tiny MinimumDistance");
   CHECK(out->GetNumberOfPoints() == 0, "no output after an error");
@@ -518,12 +535,50 @@ void TestPrintSelf()
     CHECK(os.str().find(name) != std::string::npos, "PrintSelf misses " << name);
   }
   // Defaults as documented (and as the core sets them).
-  CHECK(sampler->GetMinimumDistance() == 0.02 && sampler->GetDensity() == 40.0 &&
+  CHECK(sampler->GetMinimumDistance() == 0.0 && sampler->GetDensity() == 40.0 &&
       sampler->GetTrials() == 10 && sampler->GetSeed() == 0 && sampler->GetFillGaps() == 1 &&
-      sampler->GetNormalizeMesh() == 1 && sampler->GetNumberOfThreads() == 0 &&
+      sampler->GetNormalizeMesh() == 0 && sampler->GetNumberOfThreads() == 0 &&
       sampler->GetDistanceNorm() == vtkSurfaceSampler::EUCLIDEAN &&
-      sampler->GetOutputFrame() == vtkSurfaceSampler::PREPARED,
+      sampler->GetOutputFrame() == vtkSurfaceSampler::INPUT_UNITS,
     "documented defaults");
+}
+
+// --- with its defaults the output overlays the input, in its units -----------
+void TestDefaultsOverlayTheInput()
+{
+  // A sphere of diameter 40 far from the origin, sampled with every default.
+  const double centre[3] = { 1000.0, -50.0, 20.0 };
+  const double radius = 20.0;
+  vtkSmartPointer<vtkPolyData> sphere = MakeSphere(radius, centre);
+  vtkNew<vtkSurfaceSampler> sampler;
+  MessageCounter messages(sampler);
+  int status = 0;
+  vtkSmartPointer<vtkPolyData> out = Run(sampler, sphere, &status);
+  CHECK(status == 1 && messages.Errors == 0 && messages.Warnings == 0, "defaults must sample cleanly");
+  double bounds[6];
+  sphere->GetBounds(bounds);
+  const double longest = std::max({ bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4] });
+  const double d = 0.02 * longest;
+  CHECK(std::abs(FieldValue(out, "MinimumDistance") - d) < 1e-12 * d, "automatic d = 0.02 longest side");
+  CHECK(FieldValue(out, "MinimumDistanceAutomatic") == 1, "automatic recorded");
+  CHECK(FieldString(out, "LengthUnit") == "InputUnits", "lengths in input units");
+  CHECK(FieldString(out, "OutputFrame") == "InputUnits", "output in input units");
+  auto* spacing = vtkFloatArray::SafeDownCast(out->GetPointData()->GetArray("Spacing"));
+  CHECK(spacing && std::abs(spacing->GetValue(0) - d) < 1e-6 * d, "Spacing is d in input units");
+  CHECK(MinimumPairwiseDistance(out->GetPoints()) >= d * (1.0 - 1e-9), "spacing holds in input units");
+  double worst = 0.0;
+  for (vtkIdType i = 0; i < out->GetNumberOfPoints(); ++i)
+  {
+    double p[3];
+    out->GetPoint(i, p);
+    const double r = std::sqrt(vtkMath::Distance2BetweenPoints(p, centre));
+    worst = std::max(worst, std::abs(r - radius));
+  }
+  // The tessellated sphere's chords sit inside the round one by at most a few percent.
+  CHECK(worst < 0.02 * radius, "samples lie on the input sphere (off by " << worst << ")");
+  // About as many samples as the normalised default of the paper (area pi / (pi d^2) scale).
+  const vtkIdType n = out->GetNumberOfPoints();
+  CHECK(n > 1500 && n < 6000, "sample count " << n << " for an automatic d on a sphere");
 }
 
 } // namespace
@@ -537,6 +592,7 @@ int main()
   TestEmptyInput();
   TestBadParameters();
   TestPrintSelf();
+  TestDefaultsOverlayTheInput();
   if (failures > 0)
   {
     std::cerr << failures << " check(s) failed" << std::endl;

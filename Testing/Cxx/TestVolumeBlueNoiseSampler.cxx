@@ -163,6 +163,7 @@ void TestSphere()
   sphere->SetThetaResolution(48);
   sphere->SetPhiResolution(24);
   vtkNew<vtkVolumeBlueNoiseSampler> sampler;
+  UsePaperWorkflow(sampler.GetPointer());
   MessageCounter messages(sampler);
   sampler->SetInputConnection(sphere->GetOutputPort());
   const double r = 0.03;
@@ -296,6 +297,7 @@ void TestFramesInvertRelax()
   sphere->SetThetaResolution(48);
   sphere->SetPhiResolution(24);
   vtkNew<vtkVolumeBlueNoiseSampler> sampler;
+  UsePaperWorkflow(sampler.GetPointer());
   MessageCounter messages(sampler);
   sampler->SetInputConnection(sphere->GetOutputPort());
   const double r = 0.04;
@@ -392,6 +394,8 @@ void TestObstacles()
   small->SetPhiResolution(12);
 
   vtkNew<vtkVolumeBlueNoiseSampler> sampler;
+
+  UsePaperWorkflow(sampler.GetPointer());
   MessageCounter messages(sampler);
   sampler->SetInputConnection(cube->GetOutputPort());
   const double r = 0.025;
@@ -452,6 +456,7 @@ void TestObstacles()
 void TestThinAndBad()
 {
   vtkNew<vtkVolumeBlueNoiseSampler> sampler;
+  UsePaperWorkflow(sampler.GetPointer());
   CheckThinAndBad(sampler);
 }
 

@@ -43,6 +43,7 @@ void TestCubeCount()
   cube->SetZLength(3.0);
   cube->SetCenter(1.0, 2.0, 3.0);
   vtkNew<vtkVolumeGridSampler> sampler;
+  UsePaperWorkflow(sampler.GetPointer());
   MessageCounter messages(sampler);
   sampler->SetInputConnection(cube->GetOutputPort());
   sampler->SetRadius(0.025); // normalised side 1 = 20 cells of 2r
@@ -85,6 +86,7 @@ void TestSphereAndCache()
   sphere->SetThetaResolution(64);
   sphere->SetPhiResolution(32);
   vtkNew<vtkVolumeGridSampler> sampler;
+  UsePaperWorkflow(sampler.GetPointer());
   MessageCounter messages(sampler);
   sampler->SetInputConnection(sphere->GetOutputPort());
   sampler->SetRadius(0.03);
@@ -176,6 +178,7 @@ void TestInvertObstaclesFrames()
   sphere->SetThetaResolution(48);
   sphere->SetPhiResolution(24);
   vtkNew<vtkVolumeGridSampler> sampler;
+  UsePaperWorkflow(sampler.GetPointer());
   MessageCounter messages(sampler);
   sampler->SetInputConnection(sphere->GetOutputPort());
   sampler->SetRadius(0.025);
@@ -207,6 +210,7 @@ void TestInvertObstaclesFrames()
   ball->SetThetaResolution(48);
   ball->SetPhiResolution(24);
   vtkNew<vtkVolumeGridSampler> filler;
+  UsePaperWorkflow(filler.GetPointer());
   filler->SetInputConnection(cube->GetOutputPort());
   filler->SetRadius(0.025);
   CHECK(Update(filler) == 1, "cube without obstacle");
@@ -270,14 +274,56 @@ void TestInvertObstaclesFrames()
 void TestThinAndBad()
 {
   vtkNew<vtkVolumeGridSampler> sampler;
+  UsePaperWorkflow(sampler.GetPointer());
   CheckThinAndBad(sampler);
 }
 
 } // namespace
 
+// --- with its defaults the output overlays the input, in its units -----------
+void TestDefaultsOverlayTheInput()
+{
+  // A cube of side 40 away from the origin: the automatic r is 0.02 * 40 =
+  // 0.8, so 2r = 1.6 divides the side 25 times and 25^3 particles fit.
+  vtkNew<vtkCubeSource> cube;
+  cube->SetXLength(40.0);
+  cube->SetYLength(40.0);
+  cube->SetZLength(40.0);
+  cube->SetCenter(120.0, -20.0, 20.0);
+  vtkNew<vtkVolumeGridSampler> sampler;
+  MessageCounter messages(sampler);
+  sampler->SetInputConnection(cube->GetOutputPort());
+  CHECK(sampler->GetRadius() == 0.0 && sampler->GetNormalizeMesh() == 0 &&
+      sampler->GetOutputFrame() == vtkVolumeGridSampler::INPUT_UNITS,
+    "defaults: automatic radius, input units");
+  CHECK(Update(sampler) == 1 && messages.Errors == 0, "defaults must sample cleanly: " << messages.Last);
+  vtkPolyData* out = sampler->GetOutput();
+  CHECK(out->GetNumberOfPoints() == 25 * 25 * 25, "25^3 particles, got " << out->GetNumberOfPoints());
+  CHECK(std::abs(FieldValue(out, "Radius") - 0.8) < 1e-12, "automatic r recorded: " << FieldValue(out, "Radius"));
+  CHECK(FieldValue(out, "RadiusAutomatic") == 1, "automatic recorded");
+  CHECK(FieldString(out, "LengthUnit") == "InputUnits", "lengths in input units");
+  auto* radius = vtkFloatArray::SafeDownCast(out->GetPointData()->GetArray("Radius"));
+  auto* spacing = vtkFloatArray::SafeDownCast(out->GetPointData()->GetArray("Spacing"));
+  CHECK(radius && std::abs(radius->GetValue(0) - 0.8f) < 1e-6, "Radius array is r");
+  CHECK(spacing && std::abs(spacing->GetValue(0) - 1.6f) < 1e-6, "Spacing array is 2r");
+  double bounds[6];
+  out->GetBounds(bounds);
+  const double lo[3] = { 100.0, -40.0, 0.0 };
+  for (int a = 0; a < 3; ++a)
+  {
+    CHECK(bounds[2 * a] >= lo[a] + 0.8 - 1e-9 && bounds[2 * a + 1] <= lo[a] + 40.0 - 0.8 + 1e-9,
+      "spheres inside the input cube, axis " << a);
+  }
+  sampler->SetRadius(-1.0);
+  messages.Reset();
+  CHECK(Update(sampler) == 0 && messages.Errors == 1, "a negative Radius is an error");
+  CHECK(messages.Last.find("Radius must be positive") != std::string::npos, "names Radius: " << messages.Last);
+}
+
 int main()
 {
   TestCubeCount();
+  TestDefaultsOverlayTheInput();
   TestSphereAndCache();
   TestInvertObstaclesFrames();
   TestThinAndBad();

@@ -94,6 +94,12 @@ check(again.shape == points.shape and np.array_equal(again, points), "thread cou
 
 # --- XML defaults == C++ defaults; documentation; domains ------------------
 fresh_proxy = SurfaceSampler(Input=sphere)  # noqa: F821
+bounds = sphere.GetDataInformation().GetBounds()
+longest = max(bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4])
+check(abs(fresh_proxy.MinimumDistance - 0.02 * longest) < 1e-9 * longest,
+      "MinimumDistance default follows the input's bounds: %s vs %s" % (fresh_proxy.MinimumDistance, 0.02 * longest))
+check(fresh_proxy.NormalizeMesh == 0 and fresh_proxy.OutputFrame == "Input Units",
+      "defaults: input units (%s, %s)" % (fresh_proxy.NormalizeMesh, fresh_proxy.OutputFrame))
 names = check_proxy(fresh_proxy.SMProxy, leaven.vtkSurfaceSampler(), check, "SurfaceSampler")
 expected = {"MinimumDistance", "Density", "Trials", "DistanceNorm", "Seed", "FillGaps",
             "NormalizeMesh", "Scale", "OutputFrame", "NumberOfThreads"}

@@ -45,7 +45,10 @@ check("VolumeBlueNoiseSampler" in globals(), "LoadPlugin must define VolumeBlueN
 R, centre = 2.0, np.array([1.0, -2.0, 3.0])
 sphere = Sphere(Radius=R, Center=list(centre), ThetaResolution=48, PhiResolution=24)
 sampler = VolumeBlueNoiseSampler(Input=sphere)  # noqa: F821 (defined by LoadPlugin)
+# The GUI default follows the input's size: 0.02 of its longest side, in its units.
+check(abs(sampler.Radius - 0.02 * 2.0 * R) < 1e-9 * R, "Radius default from the bounds: %s" % sampler.Radius)
 r = 0.04
+sampler.NormalizeMesh = 1  # the paper's workflow: r relative to the longest side
 sampler.Radius = r
 sampler.SurfaceClearance = 1.0
 sampler.Density = 10.0
@@ -145,11 +148,12 @@ for name in names:
 for name in ("Input", "Obstacles"):
     check(fresh_proxy.GetProperty(name).SMProperty.GetDocumentation() is not None, "%s needs a <Documentation>" % name)
 check(hasattr(fresh_vtk, "RemoveAllObstacles"), "the Obstacles clean command exists")
-# Core defaults reach the class (VolumeBlueNoiseOptions{}, SdfOptions{} and kBlueNoiseFieldTolerance).
-core_defaults = {"Radius": 0.02, "Density": 10.0, "Trials": 10, "Seed": 0, "SurfaceClearance": 1.0, "Invert": 0,
+# Core defaults reach the class (VolumeBlueNoiseOptions{}, SdfOptions{} and kBlueNoiseFieldTolerance;
+# Radius 0 = automatic, OutputFrame 1 = input units).
+core_defaults = {"Radius": 0.0, "Density": 10.0, "Trials": 10, "Seed": 0, "SurfaceClearance": 1.0, "Invert": 0,
                  "BoxPadding": 1.0, "Maximal": 1, "Relax": 0, "RelaxIterations": 30, "RestDensity": 1000.0,
                  "SdfTolerance": 1e-2, "SdfMaximumDepth": 10, "SdfMaximumDegree": 6,
-                 "MaximumParticles": 250000000, "NumberOfThreads": 0, "OutputFrame": 0}
+                 "MaximumParticles": 250000000, "NumberOfThreads": 0, "OutputFrame": 1}
 for name, value in core_defaults.items():
     check(getattr(fresh_vtk, "Get" + name)() == value,
           "%s: C++ default %s, core default %s" % (name, getattr(fresh_vtk, "Get" + name)(), value))
