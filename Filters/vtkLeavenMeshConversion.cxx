@@ -342,6 +342,13 @@ void AddConstantPointArray(vtkPolyData* output, const char* name, float value)
 }
 
 //------------------------------------------------------------------------------
+void AddParticleSizeArrays(vtkPolyData* output, double radius, double spacing)
+{
+  AddConstantPointArray(output, "Radius", static_cast<float>(radius));
+  AddConstantPointArray(output, "Spacing", static_cast<float>(spacing));
+}
+
+//------------------------------------------------------------------------------
 void AddPointArray(vtkDataSet* output, const char* name, const std::vector<double>& values)
 {
   vtkNew<vtkDoubleArray> array;
@@ -454,6 +461,7 @@ void RecordPreparation(vtkFieldData* fd, vtkLeavenAlgorithm* self,
   const double* scale = self->GetScale();
   AddField(fd, "Scale", Vec3(scale[0], scale[1], scale[2]));
   AddField(fd, "OutputFrame", std::string(self->GetOutputFrameAsString()));
+  AddField(fd, "LengthUnit", std::string(self->GetLengthUnitAsString()));
   AddField(fd, "ToPreparedScale", toPrepared.scale);
   AddField(fd, "ToPreparedTranslation", toPrepared.translation);
   AddField(fd, "InputTriangles", static_cast<long long>(input.mesh.triangles.size()));

@@ -90,6 +90,13 @@ void SetPointsAndVertices(vtkPolyData* output, const std::vector<Vec3>& position
 void AddPointNormals(vtkPolyData* output, const char* name, const std::vector<Vec3>& normals);
 /// Adds a float point array holding \p value at every point.
 void AddConstantPointArray(vtkPolyData* output, const char* name, float value);
+/**
+ * The two size arrays every sampler writes, in the output frame, with one
+ * meaning each: "Radius", the radius of the simulation particle the sampling
+ * is meant for, and "Spacing", the guaranteed minimum distance between two
+ * centres (spheres of diameter Spacing touch without overlapping).
+ */
+void AddParticleSizeArrays(vtkPolyData* output, double radius, double spacing);
 /// Adds a double point array with one value per point.
 void AddPointArray(vtkDataSet* output, const char* name, const std::vector<double>& values);
 /**
