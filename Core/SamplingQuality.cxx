@@ -123,11 +123,11 @@ VolumeDomain probeDomain(const SignedDistanceField& field, const std::vector<Vec
 
 /// Largest distance from a probe to its nearest particle, over \p n probes
 /// drawn uniformly in the domain's sampling box (probe i from stream i of the
-/// seed) that lie in the domain. Cheap first: every probe's gap (nearest
-/// particle) and the field's verdict alone (a point box: no exact query); the
-/// largest gap of the probes the field puts inside is a lower bound, and only
-/// the undecided probes with a larger gap are tested exactly, largest first,
-/// until one passes. O(n) nearest searches and field values, plus the exact
+/// seed) that lie in the domain. Cheap first: the field's verdict alone on
+/// every probe (a point box: no exact query), and the gap (nearest particle)
+/// of those it does not put outside; the largest gap of the probes the field
+/// puts inside is a lower bound, and only the undecided probes with a larger
+/// gap are tested exactly, largest first, until one passes. O(n) nearest searches and field values, plus the exact
 /// tests. NaN when no probe lies in the domain; infinity without particles.
 double largestVolumeGap(const VolumeDomain& domain, std::size_t n, std::uint64_t seed, const std::vector<Vec3>& x,
                         const NeighbourBins& bins) {
@@ -140,6 +140,8 @@ double largestVolumeGap(const VolumeDomain& domain, std::size_t n, std::uint64_t
       const double u = rng.uniform(), v = rng.uniform(), w = rng.uniform();
       const Vec3 p = box.min() + box.sizes().cwiseProduct(Vec3(u, v, w));
       region[i] = static_cast<char>(domain.classify(Box3(p, p)));
+      if (region[i] == static_cast<char>(VolumeDomain::Region::Outside))
+        continue; // no search from far outside: it would sweep the empty bins around it
       const std::int64_t j = bins.nearest(p);
       gap[i] = j < 0 ? std::numeric_limits<double>::infinity() : (x[static_cast<std::size_t>(j)] - p).norm();
     }

@@ -1,12 +1,17 @@
 #include "vtkLeavenMeshAlgorithm.h"
 
+#include "ParticleVolume.h"
+
 #include "vtkDataObject.h"
 #include "vtkExecutive.h"
 #include "vtkInformation.h"
 #include "vtkPolyData.h"
 
 //------------------------------------------------------------------------------
-vtkLeavenMeshAlgorithm::vtkLeavenMeshAlgorithm() = default;
+vtkLeavenMeshAlgorithm::vtkLeavenMeshAlgorithm()
+  : RestDensity(leaven::ParticleVolumeOptions{}.restDensity)
+{
+}
 
 //------------------------------------------------------------------------------
 vtkLeavenMeshAlgorithm::~vtkLeavenMeshAlgorithm() = default;
@@ -38,4 +43,5 @@ int vtkLeavenMeshAlgorithm::FillOutputPortInformation(int vtkNotUsed(port), vtkI
 void vtkLeavenMeshAlgorithm::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
+  os << indent << "RestDensity: " << this->RestDensity << "\n";
 }

@@ -8,6 +8,11 @@
  * class adds the output side of vtkPolyDataAlgorithm (GetOutput(),
  * SetOutput()) to vtkLeavenAlgorithm; everything about the input and its
  * preparation lives in vtkLeavenAlgorithm only.
+ *
+ * It also holds what every sampler's particles share for a simulator:
+ * RestDensity. Every sampler writes a "Volume" point array (the volume each
+ * particle stands for, leaven/ParticleVolume.h) and, when RestDensity is
+ * positive, "Mass" = RestDensity * Volume.
  */
 
 #ifndef vtkLeavenMeshAlgorithm_h
@@ -25,6 +30,16 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{
+  /**
+   * Rest density rho_0 of the material the particles stand for (mass per
+   * volume, in the output's units). When positive, the output has a "Mass"
+   * point array, rho_0 times "Volume". 0 (default): none given, no Mass.
+   */
+  vtkSetClampMacro(RestDensity, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(RestDensity, double);
+  ///@}
+
+  ///@{
   /// The particles.
   vtkPolyData* GetOutput();
   vtkPolyData* GetOutput(int port);
@@ -37,6 +52,8 @@ protected:
 
   /// A vtkPolyData.
   int FillOutputPortInformation(int port, vtkInformation* info) override;
+
+  double RestDensity;
 
 private:
   vtkLeavenMeshAlgorithm(const vtkLeavenMeshAlgorithm&) = delete;

@@ -362,8 +362,12 @@ void AddPointArray(vtkDataSet* output, const char* name, const std::vector<doubl
 }
 
 //------------------------------------------------------------------------------
-void AddParticleVolumes(vtkPolyData* output, const ParticleVolumes& volumes, double restDensity, double lengthUnit)
+void AddParticleVolumes(vtkPolyData* output, const ParticleVolumes& volumes, double restDensity,
+  const AxisAlignedMap& toPrepared, OutputFrame frame)
 {
+  // Lengths map back with a uniform scale only (as the Radius array's).
+  const double lengthUnit =
+    frame == OutputFrame::InputUnits && toPrepared.isUniform() ? 1.0 / toPrepared.scale.x() : 1.0;
   AddPointArray(output, "Volume", volumes.volume);
   if (restDensity > 0.0)
   {

@@ -102,12 +102,13 @@ void AddPointArray(vtkDataSet* output, const char* name, const std::vector<doubl
 /**
  * Adds what a simulator reads per particle: the point array "Volume" and, when
  * \p restDensity > 0, "Mass" = restDensity * Volume (both double), with field
- * data saying how they were made: VolumeMethod, VolumeKernel, VolumeSupport
- * (output frame; 0 for a lattice), VolumeSum, RestDensity, and for blue noise
+ * data saying how they were made: VolumeMethod, VolumeKernel,
+ * VolumeSmoothingLength and VolumeSupport (output frame's lengths, 0 for a
+ * lattice), VolumeSum, RestDensity, SecondsVolume, and for blue noise
  * VolumeTarget, VolumeRawSum, VolumeFirstLayer and VolumeFirstLayerFactor.
- * \p lengthUnit converts the prepared frame's lengths to the output's.
  */
-void AddParticleVolumes(vtkPolyData* output, const ParticleVolumes& volumes, double restDensity, double lengthUnit);
+void AddParticleVolumes(vtkPolyData* output, const ParticleVolumes& volumes, double restDensity,
+  const AxisAlignedMap& toPrepared, OutputFrame frame);
 /// Adds an int point array: for each point, the input cell of core triangle triangles[i].
 void AddSourceCellArray(vtkPolyData* output, const char* name,
   const std::vector<std::int32_t>& triangles, const InputMesh& input);

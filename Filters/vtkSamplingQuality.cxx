@@ -38,6 +38,9 @@ namespace
 
 /// The value of a constant point array \p name of \p input: NaN when absent,
 /// infinity when it varies (by more than a relative 1e-6) or is not a number.
+/// From a float array (the samplers' Radius and Spacing), the lower end of the
+/// values its float could stand for (a relative 2^-24 less): a set exactly at
+/// its spacing then reads a spacing ratio of at least 1, not 0.9999999.
 double ConstantPointArray(vtkPointSet* input, const char* name)
 {
   vtkDataArray* array = input->GetPointData()->GetArray(name);
@@ -51,7 +54,7 @@ double ConstantPointArray(vtkPointSet* input, const char* name)
   {
     return std::numeric_limits<double>::infinity();
   }
-  return range[0];
+  return array->GetDataType() == VTK_FLOAT ? range[0] * (1.0 - 0x1.0p-24) : range[0];
 }
 
 std::vector<leaven::Vec3> Positions(vtkPointSet* input)

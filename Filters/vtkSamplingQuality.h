@@ -20,7 +20,9 @@
  *   input's "Radius" array when it is constant, else s / 2).
  *
  * The spacing is the Spacing property, or when it is 0 the input's "Spacing"
- * point array (which the samplers write; it must be constant). Field data
+ * point array (which the samplers write; it must be constant; a float
+ * array's value is taken at the lower end of its rounding, a relative 6e-8,
+ * so that a set exactly at its spacing reads a ratio of at least 1). Field data
  * records the parameters (Quality*) and the summaries: MinimumSpacingRatio,
  * MeanSpacingRatio, DensityParticles, DensityMean, DensitySpread (standard
  * deviation / mean) and DensityInteriorDepth; with a mesh also ParticleSet

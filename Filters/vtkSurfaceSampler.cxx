@@ -1,6 +1,7 @@
 #include "vtkSurfaceSampler.h"
 
 #include "Parallel.h"
+#include "ParticleVolume.h"
 #include "SurfaceSampler.h"
 #include "vtkLeavenMeshConversion.h"
 
@@ -97,6 +98,10 @@ int vtkSurfaceSampler::RequestData(vtkInformation* vtkNotUsed(request),
     lf::AddParticleSizeArrays(output, samples.radius, samples.radius);
     lf::AddPointNormals(output, "Normals", samples.normals);
     lf::AddSourceCellArray(output, "TriangleId", samples.triangles, mesh);
+    lf::AddParticleVolumes(output,
+      leaven::boundaryVolumes(samples.positions, samples.minimumDistance, samples.toPrepared,
+        options.outputFrame, options.threads),
+      this->RestDensity, samples.toPrepared, options.outputFrame);
 
     vtkFieldData* fd = output->GetFieldData();
     lf::RecordPreparation(fd, this, samples.toPrepared, mesh);

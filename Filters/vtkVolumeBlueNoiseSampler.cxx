@@ -1,5 +1,6 @@
 #include "vtkVolumeBlueNoiseSampler.h"
 
+#include "ParticleVolume.h"
 #include "VolumeBlueNoiseSampler.h"
 #include "vtkLeavenFieldCache.h"
 #include "vtkLeavenMeshConversion.h"
@@ -22,7 +23,6 @@ vtkVolumeBlueNoiseSampler::vtkVolumeBlueNoiseSampler()
   this->Maximal = defaults.maximal;
   this->Relax = defaults.relax;
   this->RelaxIterations = defaults.relaxIterations;
-  this->RestDensity = defaults.restDensity;
   this->MaximumParticles = static_cast<vtkIdType>(defaults.maximumParticles);
   this->NumberOfThreads = defaults.threads;
   this->OutputFrame = static_cast<int>(defaults.outputFrame);
@@ -66,6 +66,10 @@ int vtkVolumeBlueNoiseSampler::Sample(const leaven::filters::VolumeFields& field
 
   lf::SetPointsAndVertices(output, samples.positions);
   lf::AddParticleSizeArrays(output, samples.radius, 2.0 * samples.radius);
+  lf::AddParticleVolumes(output,
+    leaven::blueNoiseVolumes(samples.positions, *mesh.field, leaven::makeDomainOptions(options),
+      options.toPrepared, options.outputFrame, options.threads),
+    options.restDensity, options.toPrepared, options.outputFrame);
 
   vtkFieldData* fd = output->GetFieldData();
   lf::RecordPreparation(fd, this, mesh.toPrepared, mesh.input);
@@ -79,7 +83,6 @@ int vtkVolumeBlueNoiseSampler::Sample(const leaven::filters::VolumeFields& field
   lf::AddField(fd, "Maximal", static_cast<long long>(options.maximal ? 1 : 0));
   lf::AddField(fd, "Relax", static_cast<long long>(options.relax ? 1 : 0));
   lf::AddField(fd, "RelaxIterations", static_cast<long long>(options.relaxIterations));
-  lf::AddField(fd, "RestDensity", options.restDensity);
   this->AddFieldOptionFields(fd, fields);
   // Results.
   lf::AddField(fd, "Particles", static_cast<long long>(samples.positions.size()));
@@ -123,5 +126,4 @@ void vtkVolumeBlueNoiseSampler::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Maximal: " << (this->Maximal ? "On" : "Off") << "\n";
   os << indent << "Relax: " << (this->Relax ? "On" : "Off") << "\n";
   os << indent << "RelaxIterations: " << this->RelaxIterations << "\n";
-  os << indent << "RestDensity: " << this->RestDensity << "\n";
 }

@@ -123,15 +123,6 @@ public:
   vtkGetMacro(RelaxIterations, int);
   ///@}
 
-  ///@{
-  /**
-   * rho_0: rest density of the SPH statistics; a particle's mass is
-   * rho_0 * (2r)^3. Default 1000.
-   */
-  vtkSetClampMacro(RestDensity, double, 1e-12, VTK_DOUBLE_MAX);
-  vtkGetMacro(RestDensity, double);
-  ///@}
-
   // SdfTolerance, SdfMaximumDepth, SdfMaximumDegree, MaximumParticles,
   // NumberOfThreads, the obstacles and GetSdfBuilds(): see vtkLeavenVolumeAlgorithm.
 
@@ -154,7 +145,6 @@ protected:
   vtkTypeBool Maximal;
   vtkTypeBool Relax;
   int RelaxIterations;
-  double RestDensity;
 
 private:
   vtkVolumeBlueNoiseSampler(const vtkVolumeBlueNoiseSampler&) = delete;

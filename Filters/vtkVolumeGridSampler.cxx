@@ -1,5 +1,6 @@
 #include "vtkVolumeGridSampler.h"
 
+#include "ParticleVolume.h"
 #include "VolumeGridSampler.h"
 #include "vtkLeavenFieldCache.h"
 #include "vtkLeavenMeshConversion.h"
@@ -79,6 +80,10 @@ int vtkVolumeGridSampler::Sample(const leaven::filters::VolumeFields& fields, vt
 
   lf::SetPointsAndVertices(output, samples.positions);
   lf::AddParticleSizeArrays(output, samples.radius, 2.0 * samples.radius);
+  lf::AddParticleVolumes(output,
+    leaven::latticeVolumes(samples.positions.size(), samples.lattice.volumePerPoint(),
+      options.toPrepared, options.outputFrame),
+    this->RestDensity, options.toPrepared, options.outputFrame);
   {
     // The field's value, in the output frame's length unit when that is one.
     const bool rescale = options.outputFrame == leaven::OutputFrame::InputUnits &&

@@ -6,10 +6,14 @@
 # Shared XML blocks: every Leaven filter takes a mesh and prepares it the same
 # way, so the properties of vtkLeavenAlgorithm are written once, in
 # MeshPreparationProperties.xml, and pasted into each filter's XML where it says
-# @LEAVEN_MESH_PREPARATION_PROPERTIES@.
+# @LEAVEN_MESH_PREPARATION_PROPERTIES@; the samplers' particle properties of
+# vtkLeavenMeshAlgorithm (RestDensity) likewise, in ParticleProperties.xml at
+# @LEAVEN_PARTICLE_PROPERTIES@.
 file(READ "${CMAKE_CURRENT_SOURCE_DIR}/MeshPreparationProperties.xml" LEAVEN_MESH_PREPARATION_PROPERTIES)
+file(READ "${CMAKE_CURRENT_SOURCE_DIR}/ParticleProperties.xml" LEAVEN_PARTICLE_PROPERTIES)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-  "${CMAKE_CURRENT_SOURCE_DIR}/MeshPreparationProperties.xml")
+  "${CMAKE_CURRENT_SOURCE_DIR}/MeshPreparationProperties.xml"
+  "${CMAKE_CURRENT_SOURCE_DIR}/ParticleProperties.xml")
 
 set(leaven_filter_xmls
   SamplingQuality
