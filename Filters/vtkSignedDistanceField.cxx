@@ -5,6 +5,7 @@
 #include "vtkLeavenFieldCache.h"
 #include "vtkLeavenMeshConversion.h"
 
+#include "vtkAlgorithmOutput.h"
 #include "vtkDataObject.h"
 #include "vtkDataSet.h"
 #include "vtkDoubleArray.h"
@@ -136,6 +137,37 @@ int vtkSignedDistanceField::FillOutputPortInformation(int vtkNotUsed(port), vtkI
 }
 
 //------------------------------------------------------------------------------
+vtkDataSet* vtkSignedDistanceField::GetInputForExtent(vtkInformationVector** inputVector)
+{
+  vtkDataSet* input = vtkDataSet::GetData(inputVector[0], 0);
+  if (input && input->GetNumberOfPoints() > 0)
+  {
+    return input;
+  }
+  // On a fresh pipeline the input has not executed yet, but the image's whole
+  // extent depends on the mesh's bounds: bring the input up to date now (the
+  // whole mesh, as RequestUpdateExtent() asks for it anyway), so that
+  // downstream slices and contours see the true extent before the first
+  // update. The later data pass finds the input current and does not run it
+  // again.
+  vtkAlgorithmOutput* connection = this->GetNumberOfInputConnections(0) > 0
+    ? this->GetInputConnection(0, 0)
+    : nullptr;
+  vtkAlgorithm* producer = connection ? connection->GetProducer() : nullptr;
+  if (!producer)
+  {
+    return input;
+  }
+  const int port = connection->GetIndex();
+  vtkInformation* info = producer->GetOutputInformation(port);
+  info->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), 0);
+  info->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), 1);
+  info->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
+  producer->Update(port);
+  return vtkDataSet::GetData(inputVector[0], 0);
+}
+
+//------------------------------------------------------------------------------
 int vtkSignedDistanceField::RequestInformation(vtkInformation* vtkNotUsed(request),
   vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
@@ -150,7 +182,7 @@ int vtkSignedDistanceField::RequestInformation(vtkInformation* vtkNotUsed(reques
   {
     bounds = this->Cache->Current().bounds;
   }
-  else if (vtkDataSet* input = vtkDataSet::GetData(inputVector[0], 0))
+  else if (vtkDataSet* input = this->GetInputForExtent(inputVector))
   {
     if (input->GetNumberOfPoints() > 0)
     {

@@ -41,10 +41,12 @@
  * Progress is reported as ProgressEvent; setting AbortExecute stops the run at
  * the next report with an empty output (clear it before the next run).
  *
- * The image extent is announced in RequestInformation() from what is known
- * before the mesh is read (the cached field, or the input's current bounds);
- * when RequestData() finds another extent (a new input), it corrects the
- * output's WHOLE_EXTENT and UPDATE_EXTENT.
+ * The image extent is announced in RequestInformation() from the mesh's
+ * bounds (the cached field's, or the input's: on a fresh pipeline the input
+ * is brought up to date first, so that slices and contours downstream see
+ * the true extent before the first update); when RequestData() finds another
+ * extent (an input changed in between), it corrects the output's
+ * WHOLE_EXTENT and UPDATE_EXTENT.
  */
 
 #ifndef vtkSignedDistanceField_h
@@ -55,6 +57,7 @@
 
 #include <memory> // for std::unique_ptr
 
+class vtkDataSet;
 class vtkImageData;
 
 #ifndef __VTK_WRAP__
@@ -163,6 +166,10 @@ protected:
   /// A vtkImageData.
   int FillOutputPortInformation(int port, vtkInformation* info) override;
   /// Announces the image's extent, origin and spacing.
+  /// The input mesh for the image's extent: the current input, or, on a
+  /// fresh pipeline, the input brought up to date first.
+  vtkDataSet* GetInputForExtent(vtkInformationVector** inputVector);
+
   int RequestInformation(vtkInformation* request, vtkInformationVector** inputVector,
     vtkInformationVector* outputVector) override;
   int RequestData(vtkInformation* request, vtkInformationVector** inputVector,

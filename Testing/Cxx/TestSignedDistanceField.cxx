@@ -443,6 +443,29 @@ void TestExtentCorrection()
   CHECK(filter->GetOutput()->GetMTime() == stamp, "a second Update() must not execute again");
 }
 
+// --- a fresh pipeline announces the true extent before the first update -------
+void TestExtentOnAFreshPipeline()
+{
+  vtkNew<vtkCubeSource> box; // never updated before the filter asks for information
+  box->SetXLength(2.0);
+  box->SetYLength(1.0);
+  box->SetZLength(0.5);
+  vtkNew<vtkSignedDistanceField> filter;
+  UsePaperWorkflow(filter.GetPointer());
+  filter->SetResolution(16);
+  filter->SetTolerance(1e-2);
+  filter->SetInputConnection(box->GetOutputPort());
+  filter->UpdateInformation();
+  int extent[6];
+  filter->GetOutputInformation(0)->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent);
+  CHECK(extent[0] == 0 && extent[1] == 16 && extent[3] == 10 && extent[5] == 6,
+    "whole extent before the first update " << extent[1] << " " << extent[3] << " " << extent[5]);
+  const vtkMTimeType boxStamp = box->GetOutput()->GetMTime();
+  filter->Update();
+  CHECK(box->GetOutput()->GetMTime() == boxStamp, "the input does not execute a second time");
+  CHECK(PipelineExtentMatches(filter), "the data matches the announced extent");
+}
+
 // --- an open mesh: winding-number sign, suspect triangles -----------------------
 void TestOpenMesh()
 {
