@@ -101,8 +101,9 @@ def main():
     parser.add_argument("--plugin", required=True, help="path to the built Leaven.so")
     parser.add_argument("--output", default="out", help="folder for samples.vtp and samples.png")
     parser.add_argument("--mesh", help="mesh to sample (default: a generated super-toroid)")
-    parser.add_argument("--distance", type=float, default=0.015,
-                        help="minimum distance, as a fraction of the longest bounding-box side")
+    parser.add_argument("--distance", type=float, default=0.0,
+                        help="minimum distance d in the mesh's units; 0 (default) = automatic, "
+                             "0.02 of the longest bounding-box side")
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
 
@@ -111,8 +112,8 @@ def main():
 
     mesh = open_mesh(args.mesh) if args.mesh else default_shape()
     name = os.path.basename(args.mesh) if args.mesh else "super-toroid (generated)"
-    sampler = SurfaceSampler(Input=mesh, MinimumDistance=args.distance, Seed=args.seed,  # noqa: F821
-                             OutputFrame="Input Units")
+    # Leaven's defaults: lengths and output in the mesh's own units.
+    sampler = SurfaceSampler(Input=mesh, MinimumDistance=args.distance, Seed=args.seed)  # noqa: F821
     sampler.UpdatePipeline()
     vtp = os.path.join(args.output, "samples.vtp")
     SaveData(vtp, proxy=sampler, DataMode="Binary", CompressorType="ZLib")
@@ -122,18 +123,19 @@ def main():
     if n == 0:
         sys.exit("no samples: is %s a surface?" % name)
     fd = samples.GetFieldData()
-    radius = samples.GetPointData().GetArray("Radius").GetValue(0)
+    d = samples.GetPointData().GetArray("Spacing").GetValue(0)
     spacing = minimum_spacing(samples.GetPoints())
     print("mesh:            %s (%d input triangles)" % (name, fd.GetArray("InputTriangles").GetValue(0)))
     print("samples:         %d (%d after the trials, %d fill rounds)"
           % (n, fd.GetArray("AfterTrials").GetValue(0), fd.GetArray("FillRounds").GetValue(0)))
-    print("min distance d:  %g prepared = %g in input units; closest pair %g"
-          % (args.distance, radius, spacing))
+    print("min distance d:  %g (%s, %s); closest pair %g"
+          % (d, fd.GetAbstractArray("LengthUnit").GetValue(0),
+             "automatic" if fd.GetArray("MinimumDistanceAutomatic").GetValue(0) else "given", spacing))
     print("time:            %.3f s trials + %.3f s fill"
           % (fd.GetArray("SecondsTrials").GetValue(0), fd.GetArray("SecondsFill").GetValue(0)))
     print("wrote           ", vtp)
 
-    # --- picture: particles as shaded spheres of radius d/2 over the mesh -----
+    # --- picture: particles as shaded spheres of diameter d over the mesh -----
     view = CreateView("RenderView")
     view.ViewSize = [1024, 768]
     view.OrientationAxesVisibility = 0
@@ -151,13 +153,13 @@ def main():
     particles = Show(sampler, view)
     particles.SetRepresentationType("Point Gaussian")
     particles.ShaderPreset = "Sphere"
-    particles.GaussianRadius = 0.5 * radius
+    particles.GaussianRadius = 0.5 * d
     ColorBy(particles, ("POINTS", "Normals", "Y"))
     lut = GetColorTransferFunction("Normals")
     lut.ApplyPreset("Viridis (matplotlib)", True)
     lut.RescaleTransferFunction(-1.0, 1.0)
 
-    caption = Text(Text="%s\n%d particles, d = %g" % (name, n, args.distance))
+    caption = Text(Text="%s\n%d particles, d = %.3g" % (name, n, d))
     label = Show(caption, view)
     label.WindowLocation = "Upper Left Corner"
     label.FontSize = 16
