@@ -128,9 +128,8 @@ def main():
     print("mesh:            %s (%d input triangles)" % (name, fd.GetArray("InputTriangles").GetValue(0)))
     print("samples:         %d (%d after the trials, %d fill rounds)"
           % (n, fd.GetArray("AfterTrials").GetValue(0), fd.GetArray("FillRounds").GetValue(0)))
-    print("min distance d:  %g (%s, %s); closest pair %g"
-          % (d, fd.GetAbstractArray("LengthUnit").GetValue(0),
-             "automatic" if fd.GetArray("MinimumDistanceAutomatic").GetValue(0) else "given", spacing))
+    print("min distance d:  %g (%s); closest pair %g"
+          % (d, fd.GetAbstractArray("LengthUnit").GetValue(0), spacing))
     print("time:            %.3f s trials + %.3f s fill"
           % (fd.GetArray("SecondsTrials").GetValue(0), fd.GetArray("SecondsFill").GetValue(0)))
     print("wrote           ", vtp)
