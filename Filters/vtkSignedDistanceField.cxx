@@ -137,6 +137,24 @@ int vtkSignedDistanceField::FillOutputPortInformation(int vtkNotUsed(port), vtkI
 }
 
 //------------------------------------------------------------------------------
+void vtkSignedDistanceField::RequestedSubExtent(
+  vtkInformation* outInfo, const int wholeExtent[6], int subExtent[6])
+{
+  std::copy(wholeExtent, wholeExtent + 6, subExtent);
+  if (!outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT()))
+  {
+    return;
+  }
+  int requested[6];
+  outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), requested);
+  for (int a = 0; a < 3; ++a)
+  {
+    subExtent[2 * a] = std::max(requested[2 * a], wholeExtent[2 * a]);
+    subExtent[2 * a + 1] = std::min(requested[2 * a + 1], wholeExtent[2 * a + 1]);
+  }
+}
+
+//------------------------------------------------------------------------------
 vtkDataSet* vtkSignedDistanceField::GetInputForExtent(vtkInformationVector** inputVector)
 {
   vtkDataSet* input = vtkDataSet::GetData(inputVector[0], 0);
@@ -226,6 +244,8 @@ int vtkSignedDistanceField::RequestInformation(vtkInformation* vtkNotUsed(reques
     spacing[a] = inputUnits ? grid.spacing / toPrepared.scale[a] : grid.spacing;
   }
   outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
+  // Pieces are blocks of the image (vtkExtentTranslator), each sampled alone.
+  outInfo->Set(vtkAlgorithm::CAN_PRODUCE_SUB_EXTENT(), 1);
   outInfo->Set(vtkDataObject::ORIGIN(), origin, 3);
   outInfo->Set(vtkDataObject::SPACING(), spacing, 3);
   vtkDataObject::SetPointDataActiveScalarInfo(outInfo, VTK_DOUBLE, 1);
@@ -244,11 +264,6 @@ int vtkSignedDistanceField::RequestData(vtkInformation* vtkNotUsed(request),
     vtkErrorMacro(<< "no output image");
     return 0;
   }
-  if (!IsWorkingPiece(outputVector))
-  {
-    return 1; // piece 0 computes the whole image; this one stays empty
-  }
-
   return lf::RunReportingErrors(this, output, [&]() -> int {
     const leaven::SdfOptions options = this->MakeOptions();
     const leaven::PreparationOptions preparation = lf::MakePreparationOptions(this);
@@ -274,7 +289,6 @@ int vtkSignedDistanceField::RequestData(vtkInformation* vtkNotUsed(request),
     const leaven::Vec3 spacing = inputUnits
       ? leaven::Vec3(leaven::Vec3::Constant(grid.spacing).cwiseQuotient(toPrepared.scale))
       : leaven::Vec3::Constant(grid.spacing);
-    output->SetExtent(extent);
     output->SetOrigin(origin.x(), origin.y(), origin.z());
     output->SetSpacing(spacing.x(), spacing.y(), spacing.z());
     vtkInformation* outInfo = outputVector->GetInformationObject(0);
@@ -285,6 +299,16 @@ int vtkSignedDistanceField::RequestData(vtkInformation* vtkNotUsed(request),
       outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
       outInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), extent, 6);
     }
+    // Only the requested part: in a parallel pipeline each process samples its
+    // own block of the image (the executive splits the whole extent into one
+    // block per piece); the field itself covers the whole mesh everywhere.
+    int piece[6];
+    RequestedSubExtent(outInfo, extent, piece);
+    output->SetExtent(piece);
+    if (piece[0] > piece[1] || piece[2] > piece[3] || piece[4] > piece[5])
+    {
+      return 1; // an empty piece (more pieces than image slabs)
+    }
 
     // Values in the output frame's unit when it has one, and the gradient as
     // the derivative of the written values along the image's axes.
@@ -292,9 +316,9 @@ int vtkSignedDistanceField::RequestData(vtkInformation* vtkNotUsed(request),
     const double factor = (this->Invert ? -1.0 : 1.0) * unit;
     const leaven::Vec3 chain = inputUnits ? toPrepared.scale : leaven::Vec3::Ones();
 
-    const vtkIdType nx = extent[1] + 1;
-    const vtkIdType ny = extent[3] + 1;
-    const vtkIdType nz = extent[5] + 1;
+    const vtkIdType nx = piece[1] - piece[0] + 1;
+    const vtkIdType ny = piece[3] - piece[2] + 1;
+    const vtkIdType nz = piece[5] - piece[4] + 1;
     const vtkIdType count = nx * ny * nz;
     vtkNew<vtkDoubleArray> distance;
     distance->SetName("SignedDistance");
@@ -315,8 +339,9 @@ int vtkSignedDistanceField::RequestData(vtkInformation* vtkNotUsed(request),
           {
             const auto n = static_cast<vtkIdType>(id);
             const leaven::Vec3 p = grid.origin +
-              grid.spacing * leaven::Vec3(static_cast<double>(n % nx),
-                               static_cast<double>((n / nx) % ny), static_cast<double>(n / (nx * ny)));
+              grid.spacing * leaven::Vec3(static_cast<double>(piece[0] + n % nx),
+                               static_cast<double>(piece[2] + (n / nx) % ny),
+                               static_cast<double>(piece[4] + n / (nx * ny)));
             leaven::Vec3 df;
             const double value = field.value(p, df);
             d[id] = factor * value;

@@ -49,7 +49,10 @@ if (LEAVEN_PVBATCH AND LEAVEN_MPIEXEC)
   add_test(NAME Python.SignedDistanceFieldMpi
     COMMAND "${LEAVEN_MPIEXEC}" --oversubscribe -np 2 "${LEAVEN_PVBATCH}"
             "${CMAKE_CURRENT_SOURCE_DIR}/TestSignedDistanceFieldMpi.py" "${leaven_plugin}")
-  set_tests_properties(Python.SurfaceSamplerMpi Python.SignedDistanceFieldMpi PROPERTIES
+  add_test(NAME Python.SignedDistanceFieldMpi3
+    COMMAND "${LEAVEN_MPIEXEC}" --oversubscribe -np 3 "${LEAVEN_PVBATCH}"
+            "${CMAKE_CURRENT_SOURCE_DIR}/TestSignedDistanceFieldMpi.py" "${leaven_plugin}")
+  set_tests_properties(Python.SurfaceSamplerMpi Python.SignedDistanceFieldMpi Python.SignedDistanceFieldMpi3 PROPERTIES
     ENVIRONMENT "${leaven_env};DISPLAY=;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
     PROCESSORS 2
     LABELS "python;mpi"

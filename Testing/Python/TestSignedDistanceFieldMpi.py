@@ -1,10 +1,10 @@
-"""pvbatch on 2 MPI processes: Signed Distance Field builds the field of the whole mesh once.
+"""pvbatch on 2 MPI processes: Signed Distance Field samples one block of the image per process.
 
 Sphere() is a parallel source (each process makes a piece of it). The filter
-asks for the whole mesh, process 0 builds the field and samples the image, the
-other process's piece is empty, and the fetched image equals a serial run's.
+asks for the whole mesh, every process builds the field and samples its own
+block of the image, and the blocks together equal a serial run's image.
 
-Usage: mpiexec -np 2 pvbatch TestSignedDistanceFieldMpi.py <Leaven.so>
+Usage: mpiexec -np N pvbatch TestSignedDistanceFieldMpi.py <Leaven.so>  (N >= 2)
 """
 
 import sys
@@ -28,14 +28,12 @@ def check(condition, message):
 
 LoadPlugin(sys.argv[1], remote=False, ns=globals())
 ranks = servermanager.vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
-check(ranks == 2, "expected 2 MPI processes, got %d" % ranks)
+check(ranks >= 2, "expected 2 or more MPI processes, got %d" % ranks)
 
 field = SignedDistanceField(Input=Sphere(ThetaResolution=48, PhiResolution=24), Resolution=24)  # noqa: F821
 field.UpdatePipeline()
 info = field.GetDataInformation()
-check(info.GetNumberOfPoints() == 25 ** 3, "%d points over both processes, not 25^3" % info.GetNumberOfPoints())
 check(tuple(info.GetExtent()) == (0, 24, 0, 24, 0, 24), "extent %s" % (info.GetExtent(),))
-parallel = servermanager.Fetch(field)
 
 sphere = vtkSphereSource()
 sphere.SetThetaResolution(48)
@@ -45,15 +43,26 @@ serial_filter.SetInputConnection(sphere.GetOutputPort())
 serial_filter.SetResolution(24)
 serial_filter.Update()
 serial = serial_filter.GetOutput()
+serial_values = vtk_to_numpy(serial.GetPointData().GetArray("SignedDistance")).reshape(25, 25, 25)
 
-check(parallel.GetDimensions() == serial.GetDimensions(),
-      "dimensions %s on 2 processes, %s serially" % (parallel.GetDimensions(), serial.GetDimensions()))
-check(np.allclose(parallel.GetOrigin(), serial.GetOrigin(), rtol=0, atol=1e-12), "same origin")
-a = vtk_to_numpy(parallel.GetPointData().GetArray("SignedDistance"))
-b = vtk_to_numpy(serial.GetPointData().GetArray("SignedDistance"))
-check(a.shape == b.shape and np.array_equal(a, b), "the values must equal the serial ones")
-
+# Each process samples its own block of the image; together they cover it,
+# and every value equals the serial one at the same index.
+covered = np.zeros((25, 25, 25), dtype=bool)
+for rank in range(ranks):
+    piece = servermanager.Fetch(field, rank)
+    e = piece.GetExtent()
+    check(e[1] - e[0] < 24 or e[3] - e[2] < 24 or e[5] - e[4] < 24,
+          "process %d sampled the whole image %s instead of its block" % (rank, e))
+    check(np.allclose(piece.GetOrigin(), serial.GetOrigin(), rtol=0, atol=1e-12), "same origin on %d" % rank)
+    values = vtk_to_numpy(piece.GetPointData().GetArray("SignedDistance"))
+    values = values.reshape(e[5] - e[4] + 1, e[3] - e[2] + 1, e[1] - e[0] + 1)
+    expected = serial_values[e[4]:e[5] + 1, e[2]:e[3] + 1, e[0]:e[1] + 1]
+    check(values.shape == expected.shape and np.array_equal(values, expected),
+          "process %d: the values of block %s must equal the serial ones" % (rank, e))
+    covered[e[4]:e[5] + 1, e[2]:e[3] + 1, e[0]:e[1] + 1] = True
+check(covered.all(), "the blocks must cover the whole image")
+a = serial_values
 if failures:
     print("%d failure(s)" % len(failures))
     sys.exit(1)
-print("MPI test passed: %d points on %d processes" % (len(a), ranks))
+print("MPI test passed: %d points on %d processes" % (a.size, ranks))
