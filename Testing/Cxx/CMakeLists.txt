@@ -40,3 +40,11 @@ vtk_module_autoinit(TARGETS TestSamplingQualityFilter
   MODULES Leaven::Filters VTK::FiltersSources)
 add_test(NAME Filters.TestSamplingQuality COMMAND TestSamplingQualityFilter)
 set_tests_properties(Filters.TestSamplingQuality PROPERTIES LABELS "filters" TIMEOUT 300)
+
+add_executable(TestParticleVolumeArraysFilter TestParticleVolumeArrays.cxx)
+target_link_libraries(TestParticleVolumeArraysFilter PRIVATE
+  Leaven::Filters VTK::CommonCore VTK::CommonDataModel VTK::FiltersSources)
+vtk_module_autoinit(TARGETS TestParticleVolumeArraysFilter
+  MODULES Leaven::Filters VTK::FiltersSources)
+add_test(NAME Filters.TestParticleVolumeArrays COMMAND TestParticleVolumeArraysFilter)
+set_tests_properties(Filters.TestParticleVolumeArrays PROPERTIES LABELS "filters" TIMEOUT 300)

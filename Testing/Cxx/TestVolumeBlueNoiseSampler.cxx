@@ -229,7 +229,7 @@ void TestSphere()
   // The inscribed polyhedron's volume: a little less than the ball's 0.5236.
   CHECK(volume > 0.51 && volume < 0.5236, "volume " << volume);
   CHECK(std::abs(FieldValue(out, "LatticeRatio") - n * 8 * r * r * r / volume) < 1e-9, "lattice ratio definition");
-  CHECK(std::abs(FieldValue(out, "SuggestedMass") - 1000.0 * volume / n) < 1e-9, "suggested mass definition");
+  CHECK(FieldValue(out, "SuggestedMass") == 0.0, "no rest density given, no suggested mass");
   CHECK(FieldValue(out, "InteriorParticles") > 0 && FieldValue(out, "InteriorParticles") < n, "interior count");
   CHECK(FieldValue(out, "DensityMeanBefore") > 0 && FieldValue(out, "DensityMeanAfter") == FieldValue(out, "DensityMeanBefore"),
     "density statistics without relaxation");

@@ -101,7 +101,7 @@ check(abs(fresh_proxy.MinimumDistance - 0.02 * longest) < 1e-9 * longest,
 check(fresh_proxy.NormalizeMesh == 0 and fresh_proxy.OutputFrame == "Input Units",
       "defaults: input units (%s, %s)" % (fresh_proxy.NormalizeMesh, fresh_proxy.OutputFrame))
 names = check_proxy(fresh_proxy.SMProxy, leaven.vtkSurfaceSampler(), check, "SurfaceSampler")
-expected = {"MinimumDistance", "Density", "Trials", "DistanceNorm", "Seed", "FillGaps",
+expected = {"RestDensity", "MinimumDistance", "Density", "Trials", "DistanceNorm", "Seed", "FillGaps",
             "NormalizeMesh", "Scale", "OutputFrame", "NumberOfThreads"}
 check(names == expected, "property set differs: %s" % sorted(names ^ expected))
 advanced = advanced_properties(fresh_proxy.SMProxy)

@@ -126,7 +126,7 @@ expected = {"Radius", "Density", "Trials", "Seed", "SurfaceClearance", "Invert",
             "Relax", "RelaxIterations", "RestDensity", "NormalizeMesh", "Scale", "OutputFrame",
             "SdfTolerance", "SdfMaximumDepth", "SdfMaximumDegree", "MaximumParticles", "NumberOfThreads"}
 check(set(names) == expected, "property set differs: %s" % sorted(set(names) ^ expected))
-advanced_names = {"Density", "Trials", "Seed", "RestDensity", "SdfTolerance", "SdfMaximumDepth",
+advanced_names = {"Density", "Trials", "Seed", "SdfTolerance", "SdfMaximumDepth",
                   "SdfMaximumDegree", "MaximumParticles", "NumberOfThreads"}
 for name in names:
     smprop = fresh_proxy.GetProperty(name).SMProperty
@@ -151,7 +151,7 @@ check(hasattr(fresh_vtk, "RemoveAllObstacles"), "the Obstacles clean command exi
 # Core defaults reach the class (VolumeBlueNoiseOptions{}, SdfOptions{} and kBlueNoiseFieldTolerance;
 # Radius 0 = automatic, OutputFrame 1 = input units).
 core_defaults = {"Radius": 0.0, "Density": 10.0, "Trials": 10, "Seed": 0, "SurfaceClearance": 1.0, "Invert": 0,
-                 "BoxPadding": 1.0, "Maximal": 1, "Relax": 0, "RelaxIterations": 30, "RestDensity": 1000.0,
+                 "BoxPadding": 1.0, "Maximal": 1, "Relax": 0, "RelaxIterations": 30, "RestDensity": 0.0,
                  "SdfTolerance": 1e-2, "SdfMaximumDepth": 10, "SdfMaximumDegree": 6,
                  "MaximumParticles": 250000000, "NumberOfThreads": 0, "OutputFrame": 1}
 for name, value in core_defaults.items():

@@ -91,7 +91,7 @@ check(servermanager.Fetch(sampler).GetNumberOfPoints() == 1000, "removing the ob
 fresh_proxy = VolumeGridSampler(Input=cube)  # noqa: F821
 fresh_vtk = leaven.vtkVolumeGridSampler()
 names = [p for p in fresh_proxy.ListProperties() if p not in ("Input", "Obstacles")]
-expected = {"Radius", "Lattice", "SurfaceClearance", "Invert", "BoxPadding", "LatticeOrigin",
+expected = {"RestDensity", "Radius", "Lattice", "SurfaceClearance", "Invert", "BoxPadding", "LatticeOrigin",
             "NormalizeMesh", "Scale", "OutputFrame", "SdfTolerance", "SdfMaximumDepth",
             "SdfMaximumDegree", "MaximumParticles", "NumberOfThreads"}
 check(set(names) == expected, "property set differs: %s" % sorted(set(names) ^ expected))
