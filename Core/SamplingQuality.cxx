@@ -2,8 +2,9 @@
 
 #include "Errors.h"
 #include "Parallel.h"
+#include "ParticleVolume.h"
+#include "RadixSort.h"
 #include "SignedDistanceField.h"
-#include "VolumeDomain.h"
 
 #include <array>
 #include <chrono>
@@ -44,43 +45,56 @@ std::vector<double> spacingRatios(const std::vector<Vec3>& x, const NeighbourBin
   return ratio;
 }
 
-/// Exact signed distance of every particle: the unsigned distance from the
-/// AABB tree (hinted by the previous particle of the block); the side from a
-/// recent particle of the block whose surface-free ball (radius its distance)
-/// holds this one, when the mesh is closed (its side is constant there), else
-/// from the field where its value clears its error bound, else from the
-/// robust sign. Particles in cell order (the samplers') make both pay.
+/// Exact signed distances of points visited in order, by one task: the
+/// unsigned distance from the AABB tree, hinted by the previous point's
+/// closest point; the side from a recent point whose surface-free ball
+/// (radius its distance) holds this one when the mesh is closed (its side is
+/// constant there), else from the field where its value clears its error
+/// bound, else from the robust sign. Coherent orders (the samplers' cell
+/// order, or points sorted by cell) make both shortcuts pay.
+class SignedDistanceWalk {
+public:
+  explicit SignedDistanceWalk(const SignedDistanceField& field)
+      : field_(field), closed_(field.stats().unboundedLeaves == 0) {}
+
+  double operator()(const Vec3& p) {
+    hint_ = field_.exact().closest(p, hint_);
+    const double u = std::sqrt(hint_.squaredDistance);
+    for (int k = 0; k < kBalls && closed_; ++k)
+      if ((p - recent_[k].centre).squaredNorm() < recent_[k].radius2)
+        return recent_[k].inside ? -u : u;
+    double bound = 0.0;
+    const double v = field_.valueAndBound(p, bound);
+    const bool inside = std::abs(v) > bound ? v < 0.0 : field_.exactInside(p, hint_);
+    recent_[next_] = {p, u * u * (1.0 - 1e-12), inside};
+    next_ = (next_ + 1) % kBalls;
+    return inside ? -u : u;
+  }
+
+  /// True when the signed distance is 1-Lipschitz (a closed mesh).
+  bool closed() const { return closed_; }
+
+private:
+  static constexpr int kBalls = 4;
+  struct Ball {
+    Vec3 centre = Vec3::Zero();
+    double radius2 = -1.0;
+    bool inside = false;
+  };
+  const SignedDistanceField& field_;
+  bool closed_;
+  MeshDistance::Closest hint_;
+  std::array<Ball, kBalls> recent_{};
+  int next_ = 0;
+};
+
+/// Exact signed distance of every particle (SignedDistanceWalk per block).
 std::vector<double> signedDistances(const std::vector<Vec3>& x, const SignedDistanceField& field) {
-  const bool closed = field.stats().unboundedLeaves == 0;
   std::vector<double> sd(x.size());
   parallelFor(0, x.size(), [&](std::size_t i0, std::size_t i1) {
-    MeshDistance::Closest hint;
-    struct Ball {
-      Vec3 centre;
-      double radius2 = -1.0;
-      bool inside = false;
-    };
-    std::array<Ball, 4> recent{};
-    int next = 0;
-    for (std::size_t i = i0; i < i1; ++i) {
-      hint = field.exact().closest(x[i], hint);
-      const double u = std::sqrt(hint.squaredDistance);
-      int known = -1;
-      for (int k = 0; k < 4 && closed && known < 0; ++k)
-        if ((x[i] - recent[k].centre).squaredNorm() < recent[k].radius2)
-          known = k;
-      bool inside;
-      if (known >= 0) {
-        inside = recent[known].inside;
-      } else {
-        double bound = 0.0;
-        const double v = field.valueAndBound(x[i], bound);
-        inside = std::abs(v) > bound ? v < 0.0 : field.exactInside(x[i], hint);
-        recent[next] = {x[i], u * u * (1.0 - 1e-12), inside};
-        next = (next + 1) % 4;
-      }
-      sd[i] = inside ? -u : u;
-    }
+    SignedDistanceWalk walk(field);
+    for (std::size_t i = i0; i < i1; ++i)
+      sd[i] = walk(x[i]);
   }, 256);
   return sd;
 }
@@ -98,83 +112,131 @@ ParticleSetKind resolveKind(ParticleSetKind kind, const std::vector<double>& sd,
   return 2 * inside >= sd.size() ? ParticleSetKind::Volume : ParticleSetKind::InvertedVolume;
 }
 
-/// The domain volume probes are drawn in: where the set's sampler may put a centre.
-VolumeDomain probeDomain(const SignedDistanceField& field, const std::vector<Vec3>& x, ParticleSetKind kind,
-                         double r, double clearance) {
-  VolumeDomainOptions o;
-  o.radius = r;
-  // A relative 1e-6 of slack: a particle touching the clearance surface, whose
-  // radius came through a float array, is still in the domain.
-  o.surfaceClearance = clearance * (1.0 - 1e-6);
-  o.invert = kind == ParticleSetKind::InvertedVolume;
-  if (o.invert) {
-    // The padded box that holds the particles' box grown by the clearance.
-    Box3 box;
-    for (const Vec3& p : x)
-      box.extend(p);
-    const Box3& mesh = field.meshBounds();
-    double pad = 0.0;
-    for (int a = 0; a < 3; ++a)
-      pad = std::max({pad, mesh.min()[a] - box.min()[a], box.max()[a] - mesh.max()[a]});
-    o.boxPadding = (pad + clearance * r) / r;
+/// Where a volume set's particles may go: on their side of the mesh, at least
+/// the clearance from it (inverted: also within the particles' bounding box,
+/// which stands for the sampler's box and walls). Volume probes are drawn in
+/// the mesh's bounding box (inverted: the particles' box).
+struct ProbeDomain {
+  bool inverted = false;
+  double clearance = 0.0; ///< less a relative 1e-6: radii read from float arrays
+  Box3 box;               ///< where probes are drawn
+  Box3 walls;             ///< inverted: where a centre may go
+
+  bool holds(const Vec3& p, double sd) const {
+    return inverted ? sd >= clearance && walls.contains(p) : (clearance > 0.0 ? sd <= -clearance : sd < 0.0);
   }
-  return VolumeDomain(field, o);
+};
+
+ProbeDomain probeDomain(const SignedDistanceField& field, const std::vector<Vec3>& x, ParticleSetKind kind,
+                        double clearance) {
+  ProbeDomain d;
+  d.inverted = kind == ParticleSetKind::InvertedVolume;
+  d.clearance = clearance * (1.0 - 1e-6);
+  for (const Vec3& p : x)
+    d.walls.extend(p);
+  d.box = d.inverted ? Box3(d.walls.min() - Vec3::Constant(clearance), d.walls.max() + Vec3::Constant(clearance))
+                     : field.meshBounds();
+  return d;
 }
 
-/// Largest distance from a probe to its nearest particle, over \p n probes
-/// drawn uniformly in the domain's sampling box (probe i from stream i of the
-/// seed) that lie in the domain. Cheap first: the field's verdict alone on
-/// every probe (a point box: no exact query), and the gap (nearest particle)
-/// of those it does not put outside; the largest gap of the probes the field
-/// puts inside is a lower bound, and only the undecided probes with a larger
-/// gap are tested exactly, largest first, until one passes. O(n) nearest searches and field values, plus the exact
-/// tests. NaN when no probe lies in the domain; infinity without particles.
-double largestVolumeGap(const VolumeDomain& domain, std::size_t n, std::uint64_t seed, const std::vector<Vec3>& x,
-                        const NeighbourBins& bins) {
-  const Box3& box = domain.samplingBox();
-  std::vector<double> gap(n);
-  std::vector<char> region(n);
+/// Cell coordinates (below 2^21 each) interleaved: nearby cells get nearby keys in all three directions.
+std::uint64_t mortonKey(const std::int64_t c[3]) {
+  std::uint64_t key = 0;
+  for (int bit = 0; bit < 21; ++bit)
+    for (int a = 0; a < 3; ++a)
+      key |= ((static_cast<std::uint64_t>(c[a]) >> bit) & 1u) << (3 * bit + a);
+  return key;
+}
+
+Vec3 volumeCandidate(const Box3& box, std::uint64_t seed, std::size_t i) {
+  RandomStream rng(seed, i);
+  const double u = rng.uniform(), v = rng.uniform(), w = rng.uniform();
+  return box.min() + box.sizes().cwiseProduct(Vec3(u, v, w));
+}
+
+/// Which of candidates [first, last) lie in the domain. They are visited in
+/// the Morton order of their cells (of side \p cell) by blocks. A candidate
+/// needs no exact query when one of the last four exactly measured ones of
+/// the block is farther from the clearance threshold than from it (the signed
+/// distance of a closed mesh is 1-Lipschitz), or when the field's value is
+/// farther from the threshold than its error bound: exact queries are made
+/// only near the clearance surface (on the bunny x2 at r = 0.02, 7 % of the
+/// candidates). The answers do not depend on the order or the blocks.
+std::vector<char> inProbeDomain(const ProbeDomain& domain, const SignedDistanceField& field, std::uint64_t seed,
+                                std::size_t first, std::size_t last, double cell) {
+  const std::size_t n = last - first;
+  std::vector<Vec3> p(n);
+  std::vector<std::uint64_t> keys(n);
+  std::int64_t dims[3];
+  for (int a = 0; a < 3; ++a)
+    dims[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(domain.box.sizes()[a] / cell) + 1, 1, 1 << 20);
   parallelFor(0, n, [&](std::size_t i0, std::size_t i1) {
     for (std::size_t i = i0; i < i1; ++i) {
-      RandomStream rng(seed, i);
-      const double u = rng.uniform(), v = rng.uniform(), w = rng.uniform();
-      const Vec3 p = box.min() + box.sizes().cwiseProduct(Vec3(u, v, w));
-      region[i] = static_cast<char>(domain.classify(Box3(p, p)));
-      if (region[i] == static_cast<char>(VolumeDomain::Region::Outside))
-        continue; // no search from far outside: it would sweep the empty bins around it
-      const std::int64_t j = bins.nearest(p);
-      gap[i] = j < 0 ? std::numeric_limits<double>::infinity() : (x[static_cast<std::size_t>(j)] - p).norm();
+      p[i] = volumeCandidate(domain.box, seed, first + i);
+      std::int64_t c[3];
+      for (int a = 0; a < 3; ++a)
+        c[a] = std::clamp<std::int64_t>(cellIndex(p[i][a], domain.box.min()[a], domain.box.sizes()[a] / dims[a]), 0,
+                                        dims[a] - 1);
+      keys[i] = mortonKey(c);
     }
-  }, 1024);
-  double best = -1.0;
-  std::vector<std::size_t> undecided;
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto r = static_cast<VolumeDomain::Region>(region[i]);
-    if (r == VolumeDomain::Region::Inside)
-      best = std::max(best, gap[i]);
-    else if (r == VolumeDomain::Region::Mixed)
-      undecided.push_back(i);
-  }
-  undecided.erase(std::remove_if(undecided.begin(), undecided.end(), [&](std::size_t i) { return gap[i] <= best; }),
-                  undecided.end());
-  std::sort(undecided.begin(), undecided.end(),
-            [&](std::size_t a, std::size_t b) { return gap[a] > gap[b] || (gap[a] == gap[b] && a < b); });
-  for (std::size_t i : undecided) {
-    RandomStream rng(seed, i);
-    const double u = rng.uniform(), v = rng.uniform(), w = rng.uniform();
-    if (domain.contains(box.min() + box.sizes().cwiseProduct(Vec3(u, v, w)))) {
-      best = gap[i];
-      break;
+  }, 4096);
+  const BufferVector<std::uint32_t> order = radixSortedOrder(std::move(keys));
+  std::vector<char> inside(n);
+  const double threshold = domain.inverted ? domain.clearance : -domain.clearance;
+  parallelFor(0, n, [&](std::size_t k0, std::size_t k1) {
+    SignedDistanceWalk walk(field);
+    // The last exactly measured candidates of the block, a ring.
+    constexpr int kKept = 4;
+    std::array<Vec3, kKept> kept;
+    kept.fill(Vec3::Constant(std::numeric_limits<double>::infinity()));
+    std::array<double, kKept> keptSd{};
+    int next = 0;
+    for (std::size_t k = k0; k < k1; ++k) {
+      const Vec3& q = p[order[k]];
+      double sd = 0.0, bound = 0.0;
+      int known = -1;
+      for (int m = 0; m < kKept && walk.closed() && known < 0; ++m)
+        if (std::abs(keptSd[m] - threshold) > (q - kept[m]).norm())
+          known = m;
+      if (known >= 0) {
+        sd = keptSd[known]; // farther from the threshold than from q: q is on its side
+      } else if (sd = field.valueAndBound(q, bound); std::abs(sd - threshold) > bound) {
+        // the field's value is on the right side of the threshold
+      } else {
+        sd = walk(q);
+        kept[next] = q;
+        keptSd[next] = sd;
+        next = (next + 1) % kKept;
+      }
+      inside[order[k]] = domain.holds(q, sd);
     }
-  }
-  return best < 0.0 ? kNaN : best;
+  }, 256);
+  return inside;
 }
 
-/// The probes to draw in the sampling box so that about \p n fall in the domain.
-std::size_t probesInBox(const VolumeDomain& domain, std::size_t n) {
-  const double box = domain.samplingBox().volume(), volume = domain.volume();
-  const double draw = volume > 0.0 ? static_cast<double>(n) * box / volume : 0.0;
-  return static_cast<std::size_t>(std::min(draw, 100.0 * static_cast<double>(n)));
+/// The first \p n candidates (in index order) in the domain; fewer when none
+/// of the first 16 n (at least 4096) is, or 1000 n were drawn.
+std::vector<Vec3> volumeProbes(const ProbeDomain& domain, const SignedDistanceField& field, std::size_t n,
+                               std::uint64_t seed, double cell) {
+  std::vector<Vec3> out;
+  // A first batch for the acceptance the mesh's volume predicts, with a margin.
+  const double mesh = enclosedVolume(field.exact().mesh()), box = domain.box.volume();
+  const double inside = domain.inverted ? box - mesh : mesh;
+  const double expected = inside > 0.0 && box > 0.0 ? std::clamp(inside / box, 0.01, 1.0) : 1.0;
+  std::size_t drawn = 0, batch = static_cast<std::size_t>(1.1 * static_cast<double>(n) / expected) + 256;
+  const std::size_t emptyAfter = std::max<std::size_t>(16 * n, 4096), limit = 1000 * n;
+  while (out.size() < n && drawn < limit && !(out.empty() && drawn >= emptyAfter)) {
+    batch = std::min(batch, limit - drawn);
+    const std::vector<char> inside = inProbeDomain(domain, field, seed, drawn, drawn + batch, cell);
+    for (std::size_t i = 0; i < batch && out.size() < n; ++i)
+      if (inside[i])
+        out.push_back(volumeCandidate(domain.box, seed, drawn + i));
+    drawn += batch;
+    // Enough for the rest at the acceptance seen so far, with a margin.
+    const double rate = static_cast<double>(std::max<std::size_t>(out.size(), 1)) / static_cast<double>(drawn);
+    batch = static_cast<std::size_t>(1.2 * static_cast<double>(n - out.size()) / rate) + 256;
+  }
+  return out;
 }
 
 /// Largest distance from a probe to its nearest particle (infinite without particles, NaN without probes).
@@ -192,13 +254,13 @@ double largestGap(const std::vector<Vec3>& probes, const std::vector<Vec3>& x, c
   return worst;
 }
 
-/// Interior particles of a volume set: at least \p depth inside their side, and (inverted) from the box's walls.
-std::vector<char> interiorFlags(const std::vector<Vec3>& x, const std::vector<double>& sd, ParticleSetKind kind,
-                                const VolumeDomain& domain, double depth) {
+/// Interior particles of a volume set: at least \p depth inside their side, and (inverted) from the walls.
+std::vector<char> interiorFlags(const std::vector<Vec3>& x, const std::vector<double>& sd, const ProbeDomain& domain,
+                                double depth) {
   std::vector<char> interior(x.size());
-  const Box3& box = domain.samplingBox();
+  const Box3& box = domain.box; // the walls grown by the clearance: the sampler's box
   for (std::size_t i = 0; i < x.size(); ++i) {
-    if (kind == ParticleSetKind::Volume)
+    if (!domain.inverted)
       interior[i] = -sd[i] >= depth;
     else
       interior[i] = sd[i] >= depth && (x[i] - box.min()).minCoeff() >= depth && (box.max() - x[i]).minCoeff() >= depth;
@@ -239,19 +301,14 @@ std::vector<char> measureAgainstMesh(SamplingQualityReport& q, const std::vector
     q.probes = probes.size();
     q.largestGap = largestGap(probes, x, bins);
   } else {
-    const VolumeDomain domain = probeDomain(field, x, q.kind, r, o.surfaceClearance);
-    std::vector<char> ok(x.size());
-    parallelFor(0, x.size(), [&](std::size_t i0, std::size_t i1) {
-      VolumeDomain::SideMemo memo;
-      for (std::size_t i = i0; i < i1; ++i)
-        ok[i] = domain.contains(x[i], memo);
-    }, 256);
-    for (char c : ok)
-      inDomain += c;
-    q.probes = probesInBox(domain, o.probes);
-    q.largestGap = largestVolumeGap(domain, q.probes, o.seed, x, bins);
+    const ProbeDomain domain = probeDomain(field, x, q.kind, o.surfaceClearance * r);
+    for (std::size_t i = 0; i < x.size(); ++i)
+      inDomain += domain.holds(x[i], q.signedDistance[i]);
+    const std::vector<Vec3> probes = volumeProbes(domain, field, o.probes, o.seed, s);
+    q.probes = probes.size();
+    q.largestGap = largestGap(probes, x, bins);
     q.interiorDepth = 2.0 * s; // the kernel's support
-    interior = interiorFlags(x, q.signedDistance, q.kind, domain, q.interiorDepth);
+    interior = interiorFlags(x, q.signedDistance, domain, q.interiorDepth);
   }
   q.secondsProbes = secondsSince(t0);
   for (std::size_t i = 0; i < x.size(); ++i) {

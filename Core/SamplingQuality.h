@@ -72,8 +72,8 @@ struct SamplingQualityOptions {
   double spacing = 0.0;          ///< s: the intended minimum distance between centres; required (> 0)
   double radius = 0.0;           ///< r, for Clearance and the volume probes' depth; 0 = s / 2
   double restDensity = 0.0;      ///< rho_0 of the densities; 0: relative densities rho / rho_0
-  /// Random probes for the largest gap (with a mesh only): on the surface for a surface set; for a
-  /// volume set drawn uniformly in the domain's sampling box, as many as put about this many in the domain.
+  /// Random probes for the largest gap (with a mesh only): on the surface for a surface set, or
+  /// where a centre may go for a volume set (uniform candidates in a box, the first this many inside).
   std::size_t probes = 100000;
   std::uint64_t seed = 0;        ///< of the probes
   ParticleSetKind kind = ParticleSetKind::Automatic;
@@ -93,7 +93,7 @@ struct SamplingQualityReport {
   ParticleSetKind kind = ParticleSetKind::Automatic; ///< as resolved (Automatic without a mesh)
   double minimumSpacingRatio = 0.0;   ///< smallest spacingRatio (>= 1: the spacing holds); NaN below 2 particles
   double meanSpacingRatio = 0.0;
-  std::size_t probes = 0;             ///< probes drawn (0 without a mesh; volume sets: in the sampling box)
+  std::size_t probes = 0;             ///< probes used (0 without a mesh, or when no candidate lies in the domain)
   double largestGap = 0.0;            ///< largest distance from a probe to its nearest particle (NaN without probes)
   double largestGapRatio = 0.0;       ///< largestGap / s: <= 1 for a maximal set
   double fractionInside = 0.0;        ///< particles with signedDistance < 0, over all (with a mesh)
@@ -114,9 +114,10 @@ struct SamplingQualityReport {
 /// Cost: O(n k) for the neighbours and densities (k points in 27 bins of side
 /// 2s), n exact closest-point queries (hinted by the previous particle) and
 /// signs (from the field where its bound decides), and per probe one
-/// nearest-particle search (O(1) bins when the gap is below a few s) and
-/// field verdict, with exact domain tests only for the undecided probes whose
-/// gap would raise the largest one.
+/// nearest-particle search (O(1) bins when the gap is below a few s); volume
+/// probe candidates are sorted by cell and decided by the 1-Lipschitz bound
+/// from the last exactly measured one, so exact queries are made only near
+/// the clearance surface.
 /// \throw InvalidInput for a spacing that is not finite and positive, a
 /// negative or non-finite radius, rest density or clearance, or a non-finite
 /// position; Aborted.

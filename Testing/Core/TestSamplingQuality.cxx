@@ -80,9 +80,8 @@ TEST(SamplingQuality, LatticeBlockInItsCube) {
   EXPECT_EQ(q.fractionInside, 1.0);
   EXPECT_EQ(q.fractionInDomain, 1.0);
   EXPECT_NEAR(q.maximumSurfaceDistance, 0.5 - 0.05, 1e-12);
-  // The domain is [r, 1 - r]^3: the largest gap is a cell's centre, sqrt3 / 2 s
-  // from its 8 particles, which the 72900 probes (of the 1e5 drawn in the
-  // cube: the domain's volume is the cube's) that fall there come within 8 % of.
+  // Probes fill [r, 1 - r]^3: the largest gap is a cell's centre, sqrt3 / 2 s
+  // from its 8 particles, which 1e5 probes come within 8 % of.
   EXPECT_EQ(q.probes, 100000u);
   EXPECT_LE(q.largestGapRatio, std::sqrt(3.0) / 2 + 1e-12);
   EXPECT_GE(q.largestGapRatio, 0.8);
@@ -155,7 +154,7 @@ TEST(SamplingQuality, InvertedSetAroundACube) {
   EXPECT_EQ(q.kind, ParticleSetKind::InvertedVolume);
   EXPECT_EQ(q.fractionInside, 0.0);
   EXPECT_EQ(q.fractionInDomain, 1.0);
-  EXPECT_EQ(q.probes, static_cast<std::size_t>(1e5 * 8.0 / 7.0)); // about 1e5 in the box [-0.5, 1.5]^3 less the cube
+  EXPECT_EQ(q.probes, o.probes);
   EXPECT_LE(q.largestGapRatio, std::sqrt(3.0) / 2 + 1e-9);
   EXPECT_GE(q.largestGapRatio, 0.8);
   for (std::size_t i = 0; i < s.positions.size(); ++i) {
