@@ -50,16 +50,21 @@ std::vector<double> spacingRatios(const std::vector<Vec3>& x, const NeighbourBin
 /// closest point; the side from a recent point whose surface-free ball
 /// (radius its distance) holds this one when the mesh is closed (its side is
 /// constant there), else from the field where its value clears its error
-/// bound, else from the robust sign. Coherent orders (the samplers' cell
-/// order, or points sorted by cell) make both shortcuts pay.
+/// bound, else from the robust sign. A point within 1e-12 of the mesh's
+/// diagonal from it lies on it (a surface sample): its distance is returned
+/// unsigned. Coherent orders (the samplers' cell order, or points sorted by
+/// cell) make the shortcuts pay.
 class SignedDistanceWalk {
 public:
   explicit SignedDistanceWalk(const SignedDistanceField& field)
-      : field_(field), closed_(field.stats().unboundedLeaves == 0) {}
+      : field_(field), closed_(field.stats().unboundedLeaves == 0),
+        onSurface_(1e-12 * field.meshBounds().diagonal().norm()) {}
 
   double operator()(const Vec3& p) {
     hint_ = field_.exact().closest(p, hint_);
     const double u = std::sqrt(hint_.squaredDistance);
+    if (u <= onSurface_)
+      return u; // on the surface (a surface sample): no side to tell
     for (int k = 0; k < kBalls && closed_; ++k)
       if ((p - recent_[k].centre).squaredNorm() < recent_[k].radius2)
         return recent_[k].inside ? -u : u;
@@ -83,6 +88,7 @@ private:
   };
   const SignedDistanceField& field_;
   bool closed_;
+  double onSurface_; ///< 1e-12 of the mesh's diagonal: rounding of a point on a triangle
   MeshDistance::Closest hint_;
   std::array<Ball, kBalls> recent_{};
   int next_ = 0;
