@@ -36,7 +36,7 @@ if (LEAVEN_BUILD_PARAVIEW)
   # the tests use.
   find_package(VTK REQUIRED
     COMPONENTS CommonCore CommonDataModel CommonExecutionModel FiltersCore FiltersGeometry
-               FiltersSources IOXML Python WrappingPythonCore)
+               FiltersSources IOCore IOGeometry IOLegacy IOPLY IOXML Python WrappingPythonCore)
 
   # --- VTK module Leaven::Filters (library LeavenFilters) ---------------------
   set(BUILD_SHARED_LIBS ON)
@@ -96,6 +96,9 @@ if (LEAVEN_BUILD_PARAVIEW)
     LIBRARY_SUBDIRECTORY      "${LEAVEN_PLUGIN_SUBDIRECTORY}"
     PLUGINS_FILE_NAME         "leaven.plugins.xml"
     DISABLE_XML_DOCUMENTATION ON)
+  # --- Command-line tool leaven (build/bin/leaven, <prefix>/bin/leaven) -------
+  add_subdirectory(Apps/leaven)
+
   # Build-tree locations, for the tests and the scripts.
   set(LEAVEN_PLUGIN_DIR "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/${LEAVEN_PLUGIN_SUBDIRECTORY}/Leaven")
   set(LEAVEN_PYTHONPATH "${CMAKE_BINARY_DIR}/${LEAVEN_PYTHON_DESTINATION}")

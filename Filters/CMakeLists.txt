@@ -2,12 +2,19 @@
 # vtkLeavenAlgorithm holds the shared mesh input and preparation properties;
 # vtkLeavenMeshAlgorithm adds a polydata output (the samplers);
 # vtkLeavenVolumeAlgorithm adds the obstacles and cached fields of the volume samplers.
-# Internal (not wrapped, not installed): vtkLeavenMeshConversion (VTK <-> core)
-# and vtkLeavenFieldCache (the signed distance field kept between runs), which
-# every Leaven filter reuses.
+# File I/O shared by the command line and the Python API: vtkLeavenMeshReader
+# (surfaces by extension), vtkLeavenParticleWriter (.vtp .vtk .ply .csv .xyz)
+# and vtkLeavenImageWriter (.vti .vtk), all writing through a temporary file.
+# Internal (not wrapped, not installed): vtkLeavenMeshConversion (VTK <-> core),
+# vtkLeavenFieldCache (the signed distance field kept between runs), which
+# every Leaven filter reuses, and vtkLeavenFileUtilities (what the reader and
+# writers share).
 set(classes
   vtkLeavenAlgorithm
+  vtkLeavenImageWriter
   vtkLeavenMeshAlgorithm
+  vtkLeavenMeshReader
+  vtkLeavenParticleWriter
   vtkLeavenVolumeAlgorithm
   vtkSignedDistanceField
   vtkSurfaceSampler
@@ -16,6 +23,7 @@ set(classes
 
 set(private_classes
   vtkLeavenFieldCache
+  vtkLeavenFileUtilities
   vtkLeavenMeshConversion)
 
 vtk_module_add_module(Leaven::Filters

@@ -11,6 +11,8 @@ packages=(
   libopenmpi-dev openmpi-bin libdouble-conversion-dev liblz4-dev zlib1g-dev libpng-dev
   libjpeg-dev libtiff-dev libfreetype-dev libglew-dev libgl2ps-dev libxml2-dev
   libutfcpp-dev libexpat1-dev liblzma-dev libx11-dev libgl-dev
+  # command-line tool (option parsing)
+  libcli11-dev
   # geometry core
   libcgal-dev libeigen3-dev libtbb-dev libgmp-dev libmpfr-dev
   # rendering pictures without a display; meshes from a registry package for tests/demo

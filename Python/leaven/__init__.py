@@ -13,6 +13,7 @@ that sees ParaView's packages.
 import vtkmodules.vtkCommonCore  # noqa: F401
 import vtkmodules.vtkCommonDataModel  # noqa: F401
 import vtkmodules.vtkCommonExecutionModel  # noqa: F401
+import vtkmodules.vtkIOCore  # noqa: F401  (vtkWriter, base of the Leaven writers)
 
 from . import LeavenFilters as _filters
 from .LeavenFilters import *  # noqa: F401,F403

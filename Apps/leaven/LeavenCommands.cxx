@@ -1,0 +1,294 @@
+// The subcommands of `leaven`: one FilterCommand per Leaven filter. Each
+// option is bound to the filter's getter and setter (LeavenCommand.h), so its
+// default and its accepted range are the filter's own.
+
+#include "LeavenCommands.h"
+
+#include "LeavenCommand.h"
+
+#include "vtkAlgorithmOutput.h"
+#include "vtkDataArray.h"
+#include "vtkFieldData.h"
+#include "vtkImageData.h"
+#include "vtkLeavenVolumeAlgorithm.h"
+#include "vtkPointData.h"
+#include "vtkPolyData.h"
+#include "vtkSignedDistanceField.h"
+#include "vtkSurfaceSampler.h"
+#include "vtkVolumeBlueNoiseSampler.h"
+#include "vtkVolumeGridSampler.h"
+
+namespace leaven
+{
+namespace cli
+{
+namespace
+{
+
+/// The help's words for a length property.
+const char* const LengthUnits =
+  "in the prepared frame: the input's units, or fractions of the longest bounding-box side "
+  "with --normalize";
+
+/// The first value of point array \p name, or NaN.
+double FirstPointValue(vtkDataObject* output, const char* name)
+{
+  auto* data = vtkDataSet::SafeDownCast(output);
+  vtkDataArray* array = data ? data->GetPointData()->GetArray(name) : nullptr;
+  return array && array->GetNumberOfTuples() > 0 ? array->GetComponent(0, 0)
+                                                 : std::numeric_limits<double>::quiet_NaN();
+}
+
+/// "N <what>, spacing S (unit)": the spacing from the Spacing array, or
+/// \p radiusFactor times the Radius array for outputs made before it existed.
+std::string DescribeParticles(vtkDataObject* output, const char* what, double radiusFactor)
+{
+  auto* data = vtkDataSet::SafeDownCast(output);
+  const long long count = data ? data->GetNumberOfPoints() : 0;
+  std::string text = FormatCount(count) + " " + what;
+  double spacing = FirstPointValue(output, "Spacing");
+  if (spacing != spacing)
+  {
+    spacing = radiusFactor * FirstPointValue(output, "Radius");
+  }
+  if (spacing == spacing)
+  {
+    char number[32];
+    std::snprintf(number, sizeof(number), "%.6g", spacing);
+    text += std::string(", spacing ") + number + " (" + Command::LengthUnitOf(output) + ")";
+  }
+  return text;
+}
+
+//------------------------------------------------------------------------------
+class SurfaceCommand : public FilterCommand<vtkSurfaceSampler>
+{
+public:
+  SurfaceCommand()
+    : FilterCommand("surface",
+        "Poisson-disk samples on the surface: no two closer than d, and (with --fill) every "
+        "surface point within d of one",
+        OutputKind::Particles)
+  {
+  }
+
+protected:
+  void BindOptions(Options<Filter>& o) override
+  {
+    o.Number("-d,--min-distance", &Filter::GetMinimumDistance, &Filter::SetMinimumDistance,
+      "LENGTH",
+      std::string("minimum distance d between samples, ") + LengthUnits +
+        "; also the particle radius written out");
+    o.Choice("--norm", &Filter::GetDistanceNorm, &Filter::SetDistanceNorm,
+      { { "euclidean", Filter::EUCLIDEAN }, { "geodesic", Filter::GEODESIC } },
+      "how the distance between two samples is measured: straight line, or Bowers et al.'s "
+      "geodesic approximation from the two face normals");
+    o.Flag("--fill", &Filter::GetFillGaps, &Filter::SetFillGaps,
+      "after the trials, fill every gap so that the sampling is maximal");
+    o.Number("--density", &Filter::GetDensity, &Filter::SetDensity, "FACTOR",
+      "candidate density rho_S: rho_S * area / (pi d^2) candidates are drawn");
+    o.Number("--trials", &Filter::GetTrials, &Filter::SetTrials, "N",
+      "candidates tried per grid cell");
+    o.Number("--seed", &Filter::GetSeed, &Filter::SetSeed, "N",
+      "random seed: the same seed gives the same samples, whatever the number of threads");
+    o.Number("-j,--threads", &Filter::GetNumberOfThreads, &Filter::SetNumberOfThreads, "N",
+      "threads to use; 0: all available");
+  }
+
+  std::string Describe(vtkDataObject* output) override
+  {
+    return DescribeParticles(output, "samples", 1.0);
+  }
+};
+
+//------------------------------------------------------------------------------
+/// What the grid and blue-noise samplers share (vtkLeavenVolumeAlgorithm).
+template <class F>
+class VolumeCommand : public FilterCommand<F>
+{
+protected:
+  using FilterCommand<F>::FilterCommand;
+  using V = vtkLeavenVolumeAlgorithm;
+
+  void BindVolumeOptions(Options<F>& o)
+  {
+    o.Number("-r,--radius", &V::GetRadius, &V::SetRadius, "LENGTH",
+      std::string("particle radius r, ") + LengthUnits + "; no two centres closer than 2r");
+    o.Number("--clearance", &V::GetSurfaceClearance, &V::SetSurfaceClearance, "FACTOR",
+      "minimum distance of a centre from the surface and the obstacles, in units of r "
+      "(1: no sphere pokes through; 0: centres inside)");
+    o.Flag("--invert", &V::GetInvert, &V::SetInvert,
+      "fill the space between the mesh and its bounding box (grown by --box-padding) instead "
+      "of the inside");
+    o.Number("--box-padding", &V::GetBoxPadding, &V::SetBoxPadding, "FACTOR",
+      "with --invert: growth of the bounding box on each side, in units of r");
+    auto obstacles = std::make_shared<std::vector<std::string>>();
+    o.GetApp()
+      .add_option("--obstacle", *obstacles,
+        "a closed mesh no particle may enter or come closer to than --clearance * r, in the "
+        "input's coordinates; repeatable")
+      ->type_name("MESH")
+      ->take_all();
+    this->Obstacles = obstacles;
+    o.Number("--sdf-tolerance", &V::GetSdfTolerance, &V::SetSdfTolerance, "FRACTION",
+      "target error of the signed distance field, relative to the bounding-box diagonal; "
+      "changes the speed, not the particles");
+    o.Number("--sdf-max-depth", &V::GetSdfMaximumDepth, &V::SetSdfMaximumDepth, "N",
+      "octree depth limit of the signed distance field");
+    o.Number("--sdf-max-degree", &V::GetSdfMaximumDegree, &V::SetSdfMaximumDegree, "N",
+      "polynomial degree limit per octree leaf");
+    o.Number("--max-particles", &V::GetMaximumParticles, &V::SetMaximumParticles, "N",
+      "refuse to make more particles than this (an error)");
+    o.Number("-j,--threads", &V::GetNumberOfThreads, &V::SetNumberOfThreads, "N",
+      "threads to use; 0: all available (the particles do not depend on it)");
+  }
+
+  void ConnectInputs(vtkAlgorithmOutput* mesh) override
+  {
+    FilterCommand<F>::ConnectInputs(mesh);
+    F* filter = this->GetTypedFilter();
+    filter->RemoveAllObstacles();
+    this->ObstacleReaders.clear();
+    for (const std::string& path : *this->Obstacles)
+    {
+      this->ObstacleReaders.push_back(Command::ReadMesh(path));
+      filter->AddObstacleConnection(this->ObstacleReaders.back()->GetOutputPort());
+    }
+  }
+
+  std::string Describe(vtkDataObject* output) override
+  {
+    return DescribeParticles(output, "particles", 2.0);
+  }
+
+private:
+  std::shared_ptr<std::vector<std::string>> Obstacles;
+  std::vector<vtkSmartPointer<vtkAlgorithm>> ObstacleReaders;
+};
+
+//------------------------------------------------------------------------------
+class GridCommand : public VolumeCommand<vtkVolumeGridSampler>
+{
+public:
+  GridCommand()
+    : VolumeCommand("grid",
+        "particles on a lattice inside a closed mesh (nearest-neighbour distance 2r), kept "
+        "exactly where their clearance passes",
+        OutputKind::Particles)
+  {
+  }
+
+protected:
+  void BindOptions(Options<Filter>& o) override
+  {
+    this->BindVolumeOptions(o);
+    o.Choice("--lattice", &Filter::GetLattice, &Filter::SetLattice,
+      { { "sc", Filter::SIMPLE_CUBIC }, { "bcc", Filter::BODY_CENTERED_CUBIC },
+        { "fcc", Filter::FACE_CENTERED_CUBIC }, { "hcp", Filter::HEXAGONAL_CLOSE_PACKED } },
+      "simple cubic (spacing 2r), body-centred cubic, face-centred cubic or hexagonal close "
+      "packed (the last two the densest)");
+    o.Choice("--lattice-origin", &Filter::GetLatticeOrigin, &Filter::SetLatticeOrigin,
+      { { "box", Filter::BOUNDING_BOX }, { "world", Filter::WORLD } },
+      "anchor the lattice at the sampling box's corner, or at the prepared frame's origin so "
+      "that separately sampled objects share one lattice");
+  }
+};
+
+//------------------------------------------------------------------------------
+class BlueNoiseCommand : public VolumeCommand<vtkVolumeBlueNoiseSampler>
+{
+public:
+  BlueNoiseCommand()
+    : VolumeCommand("bluenoise",
+        "blue-noise particles inside a closed mesh: dart throwing with minimum distance 2r, "
+        "optionally maximal and SPH-relaxed",
+        OutputKind::Particles)
+  {
+  }
+
+protected:
+  void BindOptions(Options<Filter>& o) override
+  {
+    this->BindVolumeOptions(o);
+    o.Flag("--maximal", &Filter::GetMaximal, &Filter::SetMaximal,
+      "after the trials, fill every gap: every point of the domain within 2r of a particle");
+    o.Flag("--relax", &Filter::GetRelax, &Filter::SetRelax,
+      "move the particles toward uniform SPH density (cubic spline, support 4r), keeping the "
+      "clearance and the 2r spacing");
+    o.Number("--relax-iterations", &Filter::GetRelaxIterations, &Filter::SetRelaxIterations, "N",
+      "relaxation iterations");
+    o.Number("--density", &Filter::GetDensity, &Filter::SetDensity, "FACTOR",
+      "rho_V: candidates per cell of side 2r / sqrt(3)");
+    o.Number("--trials", &Filter::GetTrials, &Filter::SetTrials, "N", "dart-throwing rounds");
+    o.Number("--seed", &Filter::GetSeed, &Filter::SetSeed, "N",
+      "random seed: the same seed gives the same particles, whatever the number of threads");
+    o.Number("--rest-density", &Filter::GetRestDensity, &Filter::SetRestDensity, "DENSITY",
+      "rho_0 of the SPH statistics, in mass per volume of the output's length unit");
+  }
+};
+
+//------------------------------------------------------------------------------
+class SdfCommand : public FilterCommand<vtkSignedDistanceField>
+{
+public:
+  SdfCommand()
+    : FilterCommand("sdf",
+        "the hp-adaptive signed distance field of the mesh (negative inside), sampled with its "
+        "gradient on an image",
+        OutputKind::Image)
+  {
+  }
+
+protected:
+  void BindOptions(Options<Filter>& o) override
+  {
+    o.Number("--resolution", &Filter::GetResolution, &Filter::SetResolution, "N",
+      "image cells along the longest side of the padded box (cubic cells)");
+    o.Number("--tolerance,--sdf-tolerance", &Filter::GetTolerance, &Filter::SetTolerance,
+      "FRACTION", "target error near the surface, relative to the bounding-box diagonal");
+    o.Number("--max-depth,--sdf-max-depth", &Filter::GetMaximumDepth, &Filter::SetMaximumDepth,
+      "N", "octree depth limit");
+    o.Number("--max-degree,--sdf-max-degree", &Filter::GetMaximumDegree,
+      &Filter::SetMaximumDegree, "N", "polynomial degree limit per octree leaf");
+    o.Number("--padding", &Filter::GetPadding, &Filter::SetPadding, "FRACTION",
+      "growth of the bounding box on each side, relative to its longest side: the region the "
+      "field covers and the image shows");
+    o.Flag("--invert", &Filter::GetInvert, &Filter::SetInvert,
+      "flip the sign: the outside becomes negative");
+    o.Number("-j,--threads", &Filter::GetNumberOfThreads, &Filter::SetNumberOfThreads, "N",
+      "threads to use; 0: all available (the field does not depend on it)");
+  }
+
+  std::string Describe(vtkDataObject* output) override
+  {
+    auto* image = vtkImageData::SafeDownCast(output);
+    if (!image)
+    {
+      return "no image";
+    }
+    int dims[3];
+    image->GetDimensions(dims);
+    double spacing[3];
+    image->GetSpacing(spacing);
+    char text[200];
+    std::snprintf(text, sizeof(text), "%d x %d x %d image, spacing %.6g (%s)", dims[0], dims[1],
+      dims[2], spacing[0], Command::LengthUnitOf(output).c_str());
+    return text;
+  }
+};
+
+} // namespace
+
+//------------------------------------------------------------------------------
+std::vector<std::unique_ptr<Command>> MakeCommands()
+{
+  std::vector<std::unique_ptr<Command>> commands;
+  commands.push_back(std::make_unique<SurfaceCommand>());
+  commands.push_back(std::make_unique<GridCommand>());
+  commands.push_back(std::make_unique<BlueNoiseCommand>());
+  commands.push_back(std::make_unique<SdfCommand>());
+  return commands;
+}
+
+} // namespace cli
+} // namespace leaven
