@@ -18,6 +18,28 @@ vtkStandardNewMacro(vtkLeavenImageWriter);
 
 namespace lf = leaven::filters;
 
+namespace
+{
+/// vtkStructuredPointsWriter writes the image's origin and spacing as text
+/// with the stream's default 6 digits; this one with 17, so they read back exactly.
+class PreciseStructuredPointsWriter : public vtkStructuredPointsWriter
+{
+public:
+  static PreciseStructuredPointsWriter* New();
+  vtkTypeMacro(PreciseStructuredPointsWriter, vtkStructuredPointsWriter);
+  ostream* OpenVTKFile() override
+  {
+    ostream* stream = this->Superclass::OpenVTKFile();
+    if (stream)
+    {
+      stream->precision(17);
+    }
+    return stream;
+  }
+};
+vtkStandardNewMacro(PreciseStructuredPointsWriter);
+}
+
 //------------------------------------------------------------------------------
 vtkLeavenImageWriter::vtkLeavenImageWriter() = default;
 
@@ -100,7 +122,7 @@ void vtkLeavenImageWriter::WriteData()
     }
     else
     {
-      vtkNew<vtkStructuredPointsWriter> writer;
+      vtkNew<PreciseStructuredPointsWriter> writer;
       writer->SetInputData(input);
       writer->SetFileTypeToBinary();
       writer->SetFileVersion(vtkDataWriter::VTK_LEGACY_READER_VERSION_4_2);

@@ -9,7 +9,8 @@
  * - .vti: VTK XML image data through vtkXMLImageDataWriter: binary, appended,
  *   raw (neither base64 nor compressed), 64-bit block headers;
  * - .vtk: legacy VTK STRUCTURED_POINTS through vtkStructuredPointsWriter,
- *   binary, file version 4.2 (readable by older readers than VTK 9's 5.1).
+ *   binary, file version 4.2 (readable by older readers than VTK 9's 5.1),
+ *   origin and spacing with 17 digits (VTK writes 6) so they read back exactly.
  *
  * Point, cell and field data are kept. As vtkLeavenParticleWriter does, it
  * writes a temporary file in the destination's folder and renames it onto

@@ -18,6 +18,7 @@
 #include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
 #include "vtkStringArray.h"
+#include "vtkTypeInt64Array.h"
 #include "vtkUnsignedCharArray.h"
 #include "vtkUnstructuredGrid.h"
 #include "vtkUnstructuredGridWriter.h"
@@ -209,6 +210,8 @@ void ChoosePly(Column& column, int type, double lo, double hi)
       return fitsInt ? set("int", &WriteBinary<long, std::int32_t>, 4)
                      : set("double", &WriteBinary<long, double>, 8);
     case VTK_LONG_LONG:
+    case VTK_ID_TYPE:
+      static_assert(sizeof(vtkIdType) == sizeof(long long), "64-bit vtkIdType expected");
       return fitsInt ? set("int", &WriteBinary<long long, std::int32_t>, 4)
                      : set("double", &WriteBinary<long long, double>, 8);
     case VTK_UNSIGNED_LONG:
@@ -544,6 +547,27 @@ public:
     return header + "end_header\n";
   }
 
+  /// The legacy writer (file version 4.2) writes vtkIdType arrays as 32-bit int,
+  /// which would cut 64-bit values: they go as vtkTypeInt64Array views of the same memory.
+  static void AsInt64(vtkFieldData* data)
+  {
+    for (int a = 0; a < data->GetNumberOfArrays(); ++a)
+    {
+      auto* ids = vtkIdTypeArray::SafeDownCast(data->GetAbstractArray(a));
+      if (!ids)
+      {
+        continue;
+      }
+      vtkNew<vtkTypeInt64Array> view;
+      view->SetName(ids->GetName());
+      view->SetNumberOfComponents(ids->GetNumberOfComponents());
+      view->SetArray(reinterpret_cast<vtkTypeInt64*>(ids->GetPointer(0)), ids->GetNumberOfValues(), 1);
+      data->RemoveArray(a);
+      data->AddArray(view);
+      --a; // the array list shifted; AddArray appended the view at the end
+    }
+  }
+
   /// Points, point data and field data as an unstructured grid of VERTEX cells.
   void WriteLegacy()
   {
@@ -578,6 +602,8 @@ public:
     grid->SetCells(types, cells);
     grid->GetPointData()->ShallowCopy(this->Input->GetPointData());
     grid->GetFieldData()->ShallowCopy(this->Input->GetFieldData());
+    AsInt64(grid->GetPointData());
+    AsInt64(grid->GetFieldData());
 
     vtkNew<vtkUnstructuredGridWriter> writer;
     writer->SetInputData(grid);

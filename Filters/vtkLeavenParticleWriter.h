@@ -13,7 +13,9 @@
  *   4.2 (the one older readers know, not VTK 9's 5.1), written by
  *   vtkUnstructuredGridWriter as an UNSTRUCTURED_GRID with one VERTEX cell per
  *   point: the layout SPlisHSPlasH's own particle export uses, which SPH tools
- *   such as splashsurf and every VTK reader read. Point and field data kept.
+ *   such as splashsurf and every VTK reader read. Point and field data kept
+ *   (vtkIdType arrays as 64-bit integers: the 4.2 writer would cut them to
+ *   32 bits).
  * - .ply: PLY 1.0, binary_little_endian, one "vertex" element: double x y z,
  *   then every point array as properties of its own type (char, uchar, short,
  *   ushort, int, uint, float, double; 64-bit integer arrays as int when their
