@@ -1,7 +1,8 @@
 # Install tests: `cmake --install` into build/stage, then use that install the
 # way a user would: a plain VTK C++ application that find_package(Leaven)s
-# (Examples/SampleSurface), `import leaven` from Debian's Python 3, and the
-# plugin auto-loaded through PV_PLUGIN_PATH.
+# (Examples/SampleSurface), `import leaven` from Debian's Python 3, the
+# plugin auto-loaded through PV_PLUGIN_PATH, and the installed `leaven`
+# command running Examples/CLI/sample.sh.
 set(stage "${CMAKE_BINARY_DIR}/stage")
 
 add_test(NAME Install.Stage
@@ -28,7 +29,13 @@ add_test(NAME Install.PluginAutoload
 set_tests_properties(Install.PluginAutoload PROPERTIES
   ENVIRONMENT "PV_PLUGIN_PATH=${stage}/${CMAKE_INSTALL_LIBDIR}/${LEAVEN_PLUGIN_SUBDIRECTORY}/Leaven;DISPLAY=")
 
-set_tests_properties(Install.SampleSurfaceExample Install.ImportLeaven Install.PluginAutoload PROPERTIES
-  FIXTURES_REQUIRED LeavenStage)
+add_test(NAME Install.LeavenCli
+  COMMAND bash "${CMAKE_SOURCE_DIR}/Examples/CLI/sample.sh" "" "${CMAKE_BINARY_DIR}/stage-cli")
+set_tests_properties(Install.LeavenCli PROPERTIES
+  ENVIRONMENT "LEAVEN=${stage}/${CMAKE_INSTALL_BINDIR}/leaven"
+  PASS_REGULAR_EXPRESSION "sample.sh: all checks passed")
+
+set_tests_properties(Install.SampleSurfaceExample Install.ImportLeaven Install.PluginAutoload
+  Install.LeavenCli PROPERTIES FIXTURES_REQUIRED LeavenStage)
 set_tests_properties(Install.Stage Install.SampleSurfaceExample Install.ImportLeaven Install.PluginAutoload
-  PROPERTIES LABELS "install" TIMEOUT 600 RESOURCE_LOCK LeavenStage)
+  Install.LeavenCli PROPERTIES LABELS "install" TIMEOUT 600 RESOURCE_LOCK LeavenStage)

@@ -13,6 +13,10 @@ foreach (pattern
     "include/leaven/vtkSurfaceSampler.h"
     "include/leaven/vtkSignedDistanceField.h"
     "include/leaven/vtkLeavenAlgorithm.h"
+    "include/leaven/vtkLeavenMeshReader.h"
+    "include/leaven/vtkLeavenParticleWriter.h"
+    "include/leaven/vtkLeavenImageWriter.h"
+    "bin/leaven"
     "include/leaven/SignedDistanceField.h"
     "include/leaven/LeavenFiltersModule.h"
     "lib*/libLeavenCore.a"
@@ -27,7 +31,7 @@ foreach (pattern
     list(APPEND missing "${pattern}")
   endif ()
 endforeach ()
-foreach (private vtkLeavenMeshConversion.h vtkLeavenFieldCache.h)
+foreach (private vtkLeavenMeshConversion.h vtkLeavenFieldCache.h vtkLeavenFileUtilities.h)
   if (EXISTS "${PREFIX}/include/leaven/${private}")
     list(APPEND missing "(${private} must stay private)")
   endif ()
