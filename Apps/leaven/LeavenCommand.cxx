@@ -167,21 +167,22 @@ vtkSmartPointer<vtkAlgorithm> Command::ReadMesh(const std::string& path)
 
 std::string Command::LengthUnitOf(vtkDataObject* output)
 {
-  const std::string unit = StringField(output, "LengthUnit");
-  if (unit == "InputUnits")
+  // Lengths written out are in the output frame: the input's units, or the
+  // prepared frame, whose unit LengthUnit names.
+  if (StringField(output, "OutputFrame") == "InputUnits")
   {
     return "input units";
   }
+  const std::string unit = StringField(output, "LengthUnit");
   if (unit == "NormalizedLongestSide")
   {
     return "fractions of the longest side";
   }
-  if (!unit.empty())
+  if (unit == "ScaledInputUnits")
   {
-    return unit;
+    return "scaled input units";
   }
-  const std::string frame = StringField(output, "OutputFrame");
-  return frame == "InputUnits" ? "input units" : "prepared frame";
+  return unit == "InputUnits" ? "input units" : "prepared frame";
 }
 
 /// Fails early, before any work, on an output that cannot be written.

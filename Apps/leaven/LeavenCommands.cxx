@@ -25,10 +25,10 @@ namespace cli
 namespace
 {
 
-/// The help's words for a length property.
+/// The help's words for a length property (0 = automatic: leaven::resolveLength).
 const char* const LengthUnits =
-  "in the prepared frame: the input's units, or fractions of the longest bounding-box side "
-  "with --normalize";
+  "in the input's units (with --normalize: a fraction of the normalised box's longest side); "
+  "0: automatic, 0.02 times the longest side of the prepared mesh's bounding box";
 
 /// The first value of point array \p name, or NaN.
 double FirstPointValue(vtkDataObject* output, const char* name)
