@@ -37,6 +37,10 @@
  *   form: the plain point-cloud format every tool reads; use .csv or .ply for
  *   the arrays.
  *
+ * Names: spaces, commas and quotes in an array name become '_'. The text and
+ * PLY formats are written in one pass over the points, buffered (O(points x
+ * components) time, a few MiB of memory beyond the input).
+ *
  * Every format is written to a temporary file in the destination's folder,
  * renamed onto FileName only when everything was written: an error (a full
  * disk, an abort) leaves no partial file and an existing file untouched.
