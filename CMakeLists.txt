@@ -69,11 +69,20 @@ if (LEAVEN_BUILD_PARAVIEW)
   # lib/pythonX.Y/site-packages/leaven/ -> lib/
   set_target_properties(LeavenFiltersPython PROPERTIES
     INSTALL_RPATH "$ORIGIN/../../..")
-  configure_file(Python/leaven/__init__.py
-    "${CMAKE_BINARY_DIR}/${LEAVEN_PYTHON_DESTINATION}/leaven/__init__.py" @ONLY)
-  install(FILES "${CMAKE_BINARY_DIR}/${LEAVEN_PYTHON_DESTINATION}/leaven/__init__.py"
-    DESTINATION "${LEAVEN_PYTHON_DESTINATION}/leaven"
-    COMPONENT python)
+  # The pure-Python part of the package: __init__.py gets the version, the
+  # others are copied as they are.
+  set(leaven_python_sources __init__.py _errors.py _inputs.py _options.py _results.py api.py)
+  foreach (source IN LISTS leaven_python_sources)
+    set(leaven_python_file "${CMAKE_BINARY_DIR}/${LEAVEN_PYTHON_DESTINATION}/leaven/${source}")
+    if (source STREQUAL "__init__.py")
+      configure_file("Python/leaven/${source}" "${leaven_python_file}" @ONLY)
+    else ()
+      configure_file("Python/leaven/${source}" "${leaven_python_file}" COPYONLY)
+    endif ()
+    install(FILES "${leaven_python_file}"
+      DESTINATION "${LEAVEN_PYTHON_DESTINATION}/leaven"
+      COMPONENT python)
+  endforeach ()
 
   # --- ParaView plugin Leaven (paraview.plugin) ------------------------------
   # The plugin's description is the top-level paraview.plugin; its CMake code
