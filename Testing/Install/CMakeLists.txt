@@ -1,6 +1,6 @@
 # Install tests: `cmake --install` into build/stage, then use that install the
 # way a user would: a plain VTK C++ application that find_package(Leaven)s
-# (Examples/SampleSurface), `import leaven` from Debian's Python 3, and the
+# (Examples/SampleSurface), `import leaven` and the numpy example from Debian's Python 3, and the
 # plugin auto-loaded through PV_PLUGIN_PATH.
 set(stage "${CMAKE_BINARY_DIR}/stage")
 
@@ -23,12 +23,19 @@ add_test(NAME Install.ImportLeaven
 set_tests_properties(Install.ImportLeaven PROPERTIES
   ENVIRONMENT "PYTHONPATH=${stage}/${LEAVEN_PYTHON_DESTINATION};LEAVEN_EXPECTED_PREFIX=${stage};DISPLAY=")
 
+# The plain-Python example on the install: the package's Python files are installed with it.
+add_test(NAME Install.NumpyExample
+  COMMAND "${LEAVEN_SYSTEM_PYTHON}" "${CMAKE_SOURCE_DIR}/Examples/Python/numpy_example.py"
+          "${CMAKE_BINARY_DIR}/stage-numpy-example")
+set_tests_properties(Install.NumpyExample PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${stage}/${LEAVEN_PYTHON_DESTINATION};DISPLAY=")
+
 add_test(NAME Install.PluginAutoload
   COMMAND "${LEAVEN_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestInstalledPlugin.py" "${stage}")
 set_tests_properties(Install.PluginAutoload PROPERTIES
   ENVIRONMENT "PV_PLUGIN_PATH=${stage}/${CMAKE_INSTALL_LIBDIR}/${LEAVEN_PLUGIN_SUBDIRECTORY}/Leaven;DISPLAY=")
 
-set_tests_properties(Install.SampleSurfaceExample Install.ImportLeaven Install.PluginAutoload PROPERTIES
-  FIXTURES_REQUIRED LeavenStage)
-set_tests_properties(Install.Stage Install.SampleSurfaceExample Install.ImportLeaven Install.PluginAutoload
-  PROPERTIES LABELS "install" TIMEOUT 600 RESOURCE_LOCK LeavenStage)
+set_tests_properties(Install.SampleSurfaceExample Install.ImportLeaven Install.NumpyExample
+  Install.PluginAutoload PROPERTIES FIXTURES_REQUIRED LeavenStage)
+set_tests_properties(Install.Stage Install.SampleSurfaceExample Install.ImportLeaven Install.NumpyExample
+  Install.PluginAutoload PROPERTIES LABELS "install" TIMEOUT 600 RESOURCE_LOCK LeavenStage)

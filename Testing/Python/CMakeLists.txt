@@ -29,15 +29,35 @@ add_test(NAME Python.VolumeBlueNoiseSamplerPlugin
 add_test(NAME Python.VolumeGridSamplerPlugin
   COMMAND "${LEAVEN_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestVolumeGridSamplerPlugin.py" "${leaven_plugin}")
 
+# The Python API (leaven.sample_surface, ...): in Debian's Python and in pvpython;
+# `import leaven` without (or with a broken) compiled module or ParaView's VTK.
+add_test(NAME Python.Api
+  COMMAND "${LEAVEN_SYSTEM_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestPythonApi.py")
+add_test(NAME Python.ApiPvpython
+  COMMAND "${LEAVEN_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestPythonApi.py")
+add_test(NAME Python.ImportErrors
+  COMMAND "${LEAVEN_SYSTEM_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestImportErrors.py")
+
+# The Python examples check their own output (exit code); they write into the build tree.
+set(leaven_examples "${CMAKE_SOURCE_DIR}/Examples/Python")
+add_test(NAME Example.NumpyPython
+  COMMAND "${LEAVEN_SYSTEM_PYTHON}" "${leaven_examples}/numpy_example.py"
+          "${CMAKE_CURRENT_BINARY_DIR}/numpy_example")
+add_test(NAME Example.Pvpython
+  COMMAND "${LEAVEN_PVPYTHON}" "${leaven_examples}/pvpython_example.py" "${leaven_plugin}"
+          "${CMAKE_CURRENT_BINARY_DIR}/pvpython_example")
+
 set(leaven_python_tests
   Python.SurfaceSamplerPlugin Python.SurfaceSamplerProgress Python.SampleSharedMeshes Python.ImportLeaven
   Python.PluginDefaults Python.SignedDistanceFieldPlugin
-  Python.VolumeBlueNoiseSamplerPlugin Python.VolumeGridSamplerPlugin)
+  Python.VolumeBlueNoiseSamplerPlugin Python.VolumeGridSamplerPlugin
+  Python.Api Python.ApiPvpython Python.ImportErrors Example.NumpyPython Example.Pvpython)
 set_tests_properties(${leaven_python_tests} PROPERTIES
   ENVIRONMENT "${leaven_env};DISPLAY=;LEAVEN_EXPECTED_PREFIX=${LEAVEN_PYTHONPATH}"
   LABELS "python"
   TIMEOUT 300)
 set_tests_properties(Python.SampleSharedMeshes PROPERTIES SKIP_RETURN_CODE 125)
+set_tests_properties(Example.NumpyPython Example.Pvpython PROPERTIES LABELS "python;examples")
 
 # Two MPI processes (ParaView is built with MPI): the filters must still see the whole mesh.
 find_program(LEAVEN_PVBATCH NAMES pvbatch DOC "ParaView's pvbatch")

@@ -1,0 +1,439 @@
+"""The leaven functions (sample_surface, sample_volume_grid, sample_volume_blue_noise,
+signed_distance): inputs as numpy arrays, VTK objects and files; every function's
+output, arrays and field data; options, errors and warnings; determinism; save().
+
+Runs under Debian's /usr/bin/python3 and under pvpython (PYTHONPATH: the build's
+site-packages). Shapes are generated, so it needs no mesh files.
+"""
+
+import contextlib
+import inspect
+import math
+import os
+import pathlib
+import sys
+import tempfile
+import unittest
+import warnings
+
+import numpy as np
+from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkCommonDataModel import vtkMultiBlockDataSet
+from vtkmodules.vtkFiltersCore import vtkAppendFilter
+from vtkmodules.vtkFiltersSources import vtkSphereSource
+from vtkmodules.vtkIOGeometry import vtkOBJWriter, vtkSTLWriter
+from vtkmodules.vtkIOXML import vtkXMLPolyDataReader, vtkXMLPolyDataWriter
+
+import leaven
+
+R = 0.5  # vtkSphereSource's radius
+
+
+def sphere(radius=R, theta=32, phi=16):
+    source = vtkSphereSource()
+    source.SetRadius(radius)
+    source.SetThetaResolution(theta)
+    source.SetPhiResolution(phi)
+    source.Update()
+    return source
+
+
+def arrays_of(polydata):
+    vertices = vtk_to_numpy(polydata.GetPoints().GetData()).copy()
+    triangles = vtk_to_numpy(polydata.GetPolys().GetConnectivityArray()).reshape(-1, 3).copy()
+    return vertices, triangles
+
+
+def min_pair_distance(points, block=512):
+    """Smallest distance between two distinct points, O(n^2) in blocks of rows."""
+    best = math.inf
+    for start in range(0, len(points), block):
+        rows = points[start:start + block]
+        d2 = ((rows[:, None, :] - points[None, :, :]) ** 2).sum(axis=2)
+        d2[np.arange(len(rows)), np.arange(start, start + len(rows))] = np.inf
+        best = min(best, float(d2.min()))
+    return math.sqrt(best)
+
+
+@contextlib.contextmanager
+def terminal_output():
+    """Collects what is written to file descriptors 1 and 2 (VTK writes there, not to sys.stderr)."""
+    collected = []
+    sys.stdout.flush()
+    sys.stderr.flush()
+    saved = os.dup(1), os.dup(2)
+    with tempfile.TemporaryFile() as sink:
+        os.dup2(sink.fileno(), 1)
+        os.dup2(sink.fileno(), 2)
+        try:
+            yield collected
+        finally:
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os.dup2(saved[0], 1)
+            os.dup2(saved[1], 2)
+            os.close(saved[0])
+            os.close(saved[1])
+            sink.seek(0)
+            collected.append(sink.read().decode(errors="replace"))
+
+
+# Explicit frame and units, so that the checks hold whatever the filters' defaults are.
+INPUT_UNITS = dict(normalize_mesh=False, output_frame="input_units")
+
+
+class Inputs(unittest.TestCase):
+    """The same mesh given as numpy arrays, a vtkPolyData, an algorithm or a file gives the same samples."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.source = sphere()
+        cls.polydata = cls.source.GetOutput()
+        cls.vertices, cls.triangles = arrays_of(cls.polydata)
+        cls.reference = leaven.sample_surface(cls.polydata, min_distance=0.05, **INPUT_UNITS)
+
+    def assertSameSamples(self, result):
+        np.testing.assert_array_equal(result.positions, self.reference.positions)
+        np.testing.assert_array_equal(result["TriangleId"], self.reference["TriangleId"])
+
+    def test_numpy_pair(self):
+        self.assertGreater(len(self.reference), 100)
+        self.assertSameSamples(leaven.sample_surface((self.vertices, self.triangles), min_distance=0.05,
+                                                     **INPUT_UNITS))
+        self.assertSameSamples(leaven.sample_surface([self.vertices.tolist(), self.triangles.tolist()],
+                                                     min_distance=0.05, **INPUT_UNITS))
+
+    def test_numpy_dtypes_and_layouts(self):
+        # The sphere's points are float32: the same numbers in float64, Fortran order or int32 indices.
+        for vertices, triangles in ((self.vertices.astype(np.float64), self.triangles.astype(np.int32)),
+                                    (np.asfortranarray(self.vertices), self.triangles.astype(np.uint16)),
+                                    (self.vertices[::-1][::-1], self.triangles[:, :])):
+            self.assertSameSamples(leaven.sample_surface((vertices, triangles), min_distance=0.05, **INPUT_UNITS))
+
+    def test_numpy_input_is_copied(self):
+        vertices, triangles = self.vertices.copy(), self.triangles.copy()
+        result = leaven.sample_surface((vertices, triangles), min_distance=0.05, **INPUT_UNITS)
+        vertices[:] = np.nan  # the result does not share the caller's memory
+        self.assertTrue(np.isfinite(result.positions).all())
+        np.testing.assert_array_equal(triangles, self.triangles)
+
+    def test_numpy_errors(self):
+        v, t = self.vertices, self.triangles
+        cases = [((v[:, :2], t), "shape (n, 3)"), ((v.astype(complex), t), "real numbers"),
+                 ((v, t[:, :2]), "shape (m, 3)"), ((v, t.astype(float)), "integer"),
+                 ((v, np.vstack([t, [[0, 1, len(v)]]])), "vertex index %d, outside [0, %d)" % (len(v), len(v))),
+                 ((v, np.vstack([t, [[0, -1, 2]]])), "triangle %d uses vertex index -1" % len(t))]
+        for mesh, message in cases:
+            with self.assertRaises(ValueError) as raised:
+                leaven.sample_surface(mesh)
+            self.assertIn(message, str(raised.exception))
+        with self.assertRaises(TypeError) as raised:
+            leaven.sample_surface(v)
+        self.assertIn("a pair (vertices, triangles)", str(raised.exception))
+        with self.assertRaises(TypeError):
+            leaven.sample_surface(vtkMultiBlockDataSet())
+
+    def test_algorithm_and_port(self):
+        self.assertSameSamples(leaven.sample_surface(self.source, min_distance=0.05, **INPUT_UNITS))
+        self.assertSameSamples(leaven.sample_surface(self.source.GetOutputPort(), min_distance=0.05, **INPUT_UNITS))
+
+    def test_other_dataset(self):
+        append = vtkAppendFilter()  # an unstructured grid: the filter uses its surface
+        append.AddInputData(self.polydata)
+        append.Update()
+        result = leaven.sample_surface(append.GetOutput(), min_distance=0.05, **INPUT_UNITS)
+        self.assertEqual(result.statistics["InputSurfaceExtracted"], 1)
+        self.assertAlmostEqual(len(result), len(self.reference), delta=0.05 * len(self.reference))
+
+    def test_files(self):
+        with tempfile.TemporaryDirectory() as folder:
+            for writer, name in ((vtkXMLPolyDataWriter(), "sphere.vtp"), (vtkOBJWriter(), "sphere.obj"),
+                                 (vtkSTLWriter(), "sphere.stl")):
+                path = os.path.join(folder, name)
+                writer.SetFileName(path)
+                writer.SetInputData(self.polydata)
+                self.assertEqual(writer.Write(), 1)
+                for given in (path, pathlib.Path(path)):
+                    result = leaven.sample_surface(given, min_distance=0.05, **INPUT_UNITS)
+                    if name.endswith(".vtp"):  # exact: the same points and cells
+                        self.assertSameSamples(result)
+                    else:  # text or float32 coordinates: nearly the same mesh
+                        self.assertAlmostEqual(len(result), len(self.reference), delta=0.05 * len(self.reference))
+                        self.assertGreaterEqual(min_pair_distance(result.positions), 0.05 * (1 - 1e-9))
+
+    def test_file_errors(self):
+        with tempfile.TemporaryDirectory() as folder:
+            with self.assertRaises(FileNotFoundError):
+                leaven.sample_surface(os.path.join(folder, "missing.obj"))
+            odd = os.path.join(folder, "mesh.xyz")
+            pathlib.Path(odd).write_text("0 0 0\n")
+            with self.assertRaises(ValueError) as raised:
+                leaven.sample_surface(odd)
+            self.assertIn(".obj", str(raised.exception))
+            broken = os.path.join(folder, "broken.vtp")
+            pathlib.Path(broken).write_text("<VTKFile type='PolyData'> not really\n")
+            with self.assertRaises(leaven.LeavenError) as raised:
+                leaven.sample_surface(broken)
+            self.assertIn("broken.vtp", str(raised.exception))
+
+
+class Functions(unittest.TestCase):
+    """Each function's output on a sphere of radius 0.5: geometry, point arrays, field data."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.source = sphere()
+
+    def test_surface(self):
+        d = 0.04
+        result = leaven.sample_surface(self.source, min_distance=d, **INPUT_UNITS)
+        n = len(result)
+        self.assertGreater(n, 300)
+        self.assertEqual(result.positions.shape, (n, 3))
+        self.assertEqual(result.positions.dtype, np.float64)
+        self.assertGreaterEqual(min_pair_distance(result.positions), d * (1 - 1e-12))
+        radius = np.linalg.norm(result.positions, axis=1)
+        self.assertTrue((radius <= R * (1 + 1e-9)).all() and (radius >= R * math.cos(math.pi / 16) - 1e-9).all())
+        self.assertEqual(set(result.arrays), set(result.polydata.GetPointData().GetArrayName(i)
+                                                 for i in range(result.polydata.GetPointData().GetNumberOfArrays())))
+        for name in ("Radius", "Normals", "TriangleId"):
+            self.assertIn(name, result)
+            self.assertEqual(len(result[name]), n)
+        self.assertEqual(result.point_data.Normals.shape, (n, 3))
+        np.testing.assert_allclose(np.linalg.norm(result.point_data["Normals"], axis=1), 1, rtol=1e-5)
+        self.assertTrue(((result["TriangleId"] >= 0) & (result["TriangleId"] < 896)).all())
+        self.assertEqual(result.statistics["Samples"], n)
+        self.assertEqual(result.parameters["MinimumDistance"], d)
+        self.assertEqual(result.parameters["DistanceNorm"], "Euclidean")
+        self.assertNotIn("Samples", result.parameters)
+        self.assertEqual(result.polydata.GetPoints().GetNumberOfPoints(), n)
+        self.assertIn("%d from vtkSurfaceSampler" % n, repr(result))
+        with self.assertRaises(AttributeError):
+            result.point_data.NoSuchArray
+        with self.assertRaises(KeyError):
+            result["NoSuchArray"]
+
+    def test_volume_grid(self):
+        r = 0.05
+        cubic = leaven.sample_volume_grid(self.source, radius=r, **INPUT_UNITS)
+        fcc = leaven.sample_volume_grid(self.source, radius=r, lattice="fcc", **INPUT_UNITS)
+        for result in (cubic, fcc):
+            self.assertGreater(len(result), 100)
+            # inside the tessellated sphere with a clearance of r
+            self.assertLessEqual(np.linalg.norm(result.positions, axis=1).max(), R - r + 1e-9)
+            self.assertAlmostEqual(min_pair_distance(result.positions), 2 * r, delta=1e-9)
+            # the field's value: within its tolerance (1e-3 of the diagonal) of the exact distance
+            self.assertLessEqual(result["SignedDistance"].max(), -r + 1e-3 * math.sqrt(3))
+            np.testing.assert_allclose(result["Radius"], r, rtol=1e-6)
+        self.assertEqual(fcc.parameters["Lattice"].replace(" ", ""), "FaceCenteredCubic")
+        self.assertGreater(len(fcc), len(cubic))  # the denser packing
+        self.assertIn("Particles", cubic.statistics)
+        self.assertEqual(cubic.statistics["Particles"], len(cubic))
+
+    def test_volume_blue_noise_with_obstacles(self):
+        r = 0.04
+        plain = leaven.sample_volume_blue_noise(self.source, radius=r, **INPUT_UNITS)
+        inner = sphere(radius=0.2)
+        listed = leaven.sample_volume_blue_noise(self.source, radius=r, obstacles=[inner.GetOutput()], **INPUT_UNITS)
+        single = leaven.sample_volume_blue_noise(self.source, radius=r, obstacles=arrays_of(inner.GetOutput()),
+                                                 **INPUT_UNITS)
+        np.testing.assert_array_equal(listed.positions, single.positions)
+        self.assertEqual(listed.statistics["Obstacles"], 1)
+        for result in (plain, listed):
+            self.assertGreater(len(result), 100)
+            self.assertGreaterEqual(min_pair_distance(result.positions), 2 * r * (1 - 1e-12))
+            self.assertLessEqual(np.linalg.norm(result.positions, axis=1).max(), R - r + 1e-9)
+        inradius = 0.2 * math.cos(math.pi / 16) * math.cos(math.pi / 32)  # below the polyhedron's inradius
+        self.assertGreaterEqual(np.linalg.norm(listed.positions, axis=1).min(), inradius + r - 1e-9)
+        self.assertLess(len(listed), len(plain))
+        self.assertIn("Volume", plain.statistics)
+
+    def test_signed_distance(self):
+        result = leaven.signed_distance(self.source, resolution=20, **INPUT_UNITS)
+        nx, ny, nz = result.dimensions
+        self.assertEqual(len(result), nx * ny * nz)
+        values = result.grid()
+        self.assertEqual(values.shape, (nx, ny, nz))
+        self.assertEqual(result.grid("Gradient").shape, (nx, ny, nz, 3))
+        positions = result.positions
+        self.assertEqual(positions.shape, (nx * ny * nz, 3))
+        np.testing.assert_allclose(positions[0], result.origin)
+        # every value against the distance to the sphere, at points away from its facets' error
+        i, j, k = nx // 2, ny // 3, nz // 4
+        point = np.array(result.origin) + np.array(result.spacing) * (i, j, k)
+        np.testing.assert_allclose(positions[i + nx * (j + ny * k)], point)
+        self.assertAlmostEqual(values[i, j, k], np.linalg.norm(point) - R, delta=0.02)
+        self.assertAlmostEqual(result["SignedDistance"][i + nx * (j + ny * k)], values[i, j, k])
+        self.assertLess(values.min(), -0.4)
+        self.assertGreater(values[0, 0, 0], 0)
+        self.assertGreater(result.statistics["SdfLeaves"], 0)
+        self.assertEqual(result.parameters["Resolution"], 20)
+
+
+class Options(unittest.TestCase):
+    """Keyword options: names, aliases, defaults from the filters, conversion and validation."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.source = sphere(theta=16, phi=8)
+
+    def test_defaults_are_the_filters(self):
+        for function, cls in ((leaven.sample_surface, leaven.vtkSurfaceSampler),
+                              (leaven.sample_volume_grid, leaven.vtkVolumeGridSampler),
+                              (leaven.sample_volume_blue_noise, leaven.vtkVolumeBlueNoiseSampler),
+                              (leaven.signed_distance, leaven.vtkSignedDistanceField)):
+            fresh = cls()
+            parameters = inspect.signature(function).parameters
+            self.assertIn("number_of_threads", parameters)
+            self.assertIn("normalize_mesh", parameters)
+            for name, parameter in parameters.items():
+                if parameter.kind != inspect.Parameter.KEYWORD_ONLY or name == "obstacles":
+                    continue
+                camel = "".join(word.capitalize() for word in name.split("_"))
+                self.assertTrue(hasattr(fresh, "Set" + camel), "%s: %s is a property" % (cls.__name__, camel))
+                value = getattr(fresh, "Get" + camel)()
+                if hasattr(fresh, "Get%sAsString" % camel):
+                    value = getattr(fresh, "Get%sAsString" % camel)().replace(" ", "")
+                    self.assertEqual(parameter.default.replace("_", ""), value.lower())
+                else:
+                    self.assertEqual(parameter.default, value, "%s default" % name)
+                self.assertIn(name, function.__doc__)
+
+    def test_defaults_passed_explicitly_change_nothing(self):
+        for function in (leaven.sample_surface, leaven.sample_volume_grid, leaven.sample_volume_blue_noise):
+            parameters = inspect.signature(function).parameters
+            explicit = {name: p.default for name, p in parameters.items()
+                        if p.kind == inspect.Parameter.KEYWORD_ONLY and p.default is not None}
+            np.testing.assert_array_equal(function(self.source).positions, function(self.source, **explicit).positions)
+
+    def test_aliases(self):
+        a = leaven.sample_surface(self.source, min_distance=0.1, norm="geodesic", threads=1)
+        b = leaven.sample_surface(self.source, minimum_distance=0.1, distance_norm="Geodesic", number_of_threads=1)
+        np.testing.assert_array_equal(a.positions, b.positions)
+        self.assertEqual(a.parameters["DistanceNorm"], "Geodesic")
+        with self.assertRaises(TypeError) as raised:
+            leaven.sample_surface(self.source, min_distance=0.1, minimum_distance=0.1)
+        self.assertIn("twice", str(raised.exception))
+
+    def test_unknown_option(self):
+        with self.assertRaises(TypeError) as raised:
+            leaven.sample_volume_grid(self.source, min_distanse=0.1)
+        message = str(raised.exception)
+        self.assertIn("'min_distanse'", message)
+        for valid in ("radius", "lattice", "sdf_tolerance", "threads"):
+            self.assertIn(valid, message)
+        with self.assertRaises(TypeError):
+            leaven.signed_distance(self.source, obstacles=[self.source])
+
+    def test_enumerations(self):
+        r = 0.1
+        reference = leaven.sample_volume_grid(self.source, radius=r, lattice="fcc").positions
+        for spelling in ("face_centered_cubic", "Face Centered Cubic", "FCC", 2,
+                         leaven.vtkVolumeGridSampler.FACE_CENTERED_CUBIC):
+            np.testing.assert_array_equal(leaven.sample_volume_grid(self.source, radius=r, lattice=spelling).positions,
+                                          reference)
+        for frame in ("input_units", "Input Units", "iu", 1):
+            result = leaven.sample_surface(self.source, min_distance=0.1, output_frame=frame)
+            self.assertEqual(result.parameters["OutputFrame"].replace(" ", ""), "InputUnits")
+        with self.assertRaises(ValueError) as raised:
+            leaven.sample_volume_grid(self.source, lattice="pentagonal")
+        self.assertIn("'hexagonal_close_packed'", str(raised.exception))
+        with self.assertRaises(ValueError):
+            leaven.sample_volume_grid(self.source, lattice=7)
+
+    def test_conversions_and_ranges(self):
+        result = leaven.sample_surface(self.source, min_distance=np.float32(0.1), seed=np.int64(3), scale=2,
+                                       fill_gaps=np.bool_(True))
+        self.assertEqual(result.parameters["Scale"], (2.0, 2.0, 2.0))
+        self.assertEqual(result.parameters["Seed"], 3)
+        result = leaven.sample_surface(self.source, min_distance=0.1, scale=np.array([1, 2, 3]))
+        self.assertEqual(result.parameters["Scale"], (1.0, 2.0, 3.0))
+        for options, kind, text in ((dict(seed=-1), ValueError, "seed must be in [0, "),
+                                    (dict(seed=1.5), TypeError, "seed must be an integer"),
+                                    (dict(trials="10"), TypeError, "trials must be a number"),
+                                    (dict(fill_gaps="yes"), TypeError, "fill_gaps must be True or False"),
+                                    (dict(min_distance=float("nan")), ValueError, "minimum_distance"),
+                                    (dict(scale=(1, 2)), TypeError, "scale must be 3 numbers")):
+            with self.assertRaises(kind) as raised:
+                leaven.sample_surface(self.source, **options)
+            self.assertIn(text, str(raised.exception))
+
+
+class Errors(unittest.TestCase):
+    """Filter errors raise leaven.LeavenError with the filter's message, and nothing is printed."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.source = sphere(theta=16, phi=8)
+
+    def test_filter_errors(self):
+        cases = ((leaven.sample_surface, dict(scale=(0, 1, 1)), "scale"),
+                 (leaven.sample_volume_grid, dict(radius=1e-4, maximum_particles=10), "limit of 10"),
+                 (leaven.sample_volume_blue_noise, dict(radius=1e-4, maximum_particles=10), "10"),
+                 (leaven.signed_distance, dict(scale=(1, -1, 1)), "scale"))
+        for function, options, text in cases:
+            with terminal_output() as printed, self.assertRaises(leaven.LeavenError) as raised:
+                function(self.source, **options)
+            message = str(raised.exception)
+            self.assertIsInstance(raised.exception, ValueError)
+            self.assertIn(text, message.lower())
+            self.assertNotIn("0x", message, "no object address in %r" % message)
+            self.assertNotIn("returned failure", message)
+            self.assertEqual(printed[0], "", "nothing printed for %s" % function.__name__)
+
+    def test_warnings(self):
+        empty = (np.zeros((0, 3)), np.zeros((0, 3), dtype=int))
+        with terminal_output() as printed, warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            result = leaven.sample_surface(empty)
+        self.assertEqual(len(result), 0)
+        self.assertEqual(result.positions.shape, (0, 3))
+        self.assertEqual([w.category for w in caught], [leaven.LeavenWarning])
+        self.assertIn("no triangle", str(caught[0].message))
+        self.assertEqual(caught[0].filename, __file__)  # points at the caller's line
+        self.assertEqual(printed[0], "")
+
+
+class Determinism(unittest.TestCase):
+
+    @classmethod
+    def setUpClass(cls):
+        cls.source = sphere()
+
+    def test_seed(self):
+        for function, options in ((leaven.sample_surface, dict(min_distance=0.05)),
+                                  (leaven.sample_volume_blue_noise, dict(radius=0.05))):
+            a = function(self.source, seed=7, threads=1, **options)
+            b = function(self.source, seed=7, threads=2, **options)
+            c = function(self.source, seed=8, **options)
+            np.testing.assert_array_equal(a.positions, b.positions)
+            self.assertFalse(len(a) == len(c) and np.array_equal(a.positions, c.positions),
+                             "%s: another seed, other positions" % function.__name__)
+
+
+class Save(unittest.TestCase):
+
+    def test_save_round_trip(self):
+        result = leaven.sample_surface(sphere(), min_distance=0.08, **INPUT_UNITS)
+        with tempfile.TemporaryDirectory() as folder:
+            path = os.path.join(folder, "samples.vtp")
+            result.save(path)
+            self.assertEqual(os.listdir(folder), ["samples.vtp"])  # no temporary file left
+            reader = vtkXMLPolyDataReader()
+            reader.SetFileName(path)
+            reader.Update()
+            back = reader.GetOutput()
+            np.testing.assert_array_equal(vtk_to_numpy(back.GetPoints().GetData()), result.positions)
+            np.testing.assert_array_equal(vtk_to_numpy(back.GetPointData().GetArray("TriangleId")),
+                                          result["TriangleId"])
+            self.assertEqual(back.GetFieldData().GetArray("Samples").GetValue(0), len(result))
+            with self.assertRaises(ValueError):
+                result.save(os.path.join(folder, "samples.unknown"))
+            self.assertEqual(os.listdir(folder), ["samples.vtp"])
+            grid = leaven.signed_distance(sphere(theta=8, phi=6), resolution=8)
+            grid.save(os.path.join(folder, "field.vti"))
+            self.assertTrue(os.path.getsize(os.path.join(folder, "field.vti")) > 0)
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
