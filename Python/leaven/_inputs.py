@@ -9,7 +9,7 @@ from vtkmodules.vtkCommonCore import vtkDoubleArray, vtkIdTypeArray, vtkPoints
 from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkDataObject, vtkDataSet, vtkPolyData
 from vtkmodules.vtkCommonExecutionModel import vtkAlgorithm, vtkAlgorithmOutput
 
-from ._errors import MessageCapture
+from ._errors import LeavenError, MessageCapture
 
 MESH_KINDS = ("a file path, a vtkDataSet (vtkPolyData, ...), a vtkAlgorithm or vtkAlgorithmOutput, "
               "or a pair (vertices, triangles) of arrays of shapes (n, 3) and (m, 3)")
@@ -41,7 +41,6 @@ def read_mesh(path):
     capture.raise_errors("reading %s" % path)
     output = reader.GetOutputDataObject(0)
     if output is None or output.GetNumberOfPoints() == 0:
-        from ._errors import LeavenError
         raise LeavenError("reading %s: no points in the file" % path)
     return output
 
@@ -118,5 +117,7 @@ def as_input_list(meshes, what="obstacles"):
         return []
     single = isinstance(meshes, (str, bytes, os.PathLike, vtkDataObject, vtkAlgorithm, vtkAlgorithmOutput)) or (
         _is_array_pair(meshes) and all(isinstance(m, np.ndarray) for m in meshes))
+    if not single and not isinstance(meshes, (list, tuple)):
+        raise TypeError("%s must be a list of meshes, each %s; got %s" % (what, MESH_KINDS, type(meshes).__name__))
     items = [meshes] if single else list(meshes)
     return [as_input(m, "%s[%d]" % (what, i)) for i, m in enumerate(items)]

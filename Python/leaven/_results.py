@@ -7,7 +7,7 @@ import numpy as np
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkDataArray, vtkStringArray
 
-from ._errors import MessageCapture
+from ._errors import LeavenError, MessageCapture
 
 
 def _field_value(array):
@@ -110,7 +110,6 @@ class Result:
                 written = writer.Write()
             capture.raise_errors("writing %s" % path)
             if not written:
-                from ._errors import LeavenError
                 raise LeavenError("writing %s failed" % path)
             os.replace(temporary, path)
         finally:
