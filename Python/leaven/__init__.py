@@ -35,6 +35,7 @@ def _import_vtk():
         import vtkmodules.vtkCommonCore  # noqa: F401
         import vtkmodules.vtkCommonDataModel  # noqa: F401
         import vtkmodules.vtkCommonExecutionModel  # noqa: F401
+        import vtkmodules.vtkIOCore  # noqa: F401  (vtkWriter, base of the Leaven writers)
     except ImportError as error:
         raise ImportError("%s. This Python (%s) cannot import vtkmodules: %s"
                           % (_NEEDS_PARAVIEW, _sys.executable, error)) from error
