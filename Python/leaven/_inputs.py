@@ -9,40 +9,31 @@ from vtkmodules.vtkCommonCore import vtkDoubleArray, vtkIdTypeArray, vtkPoints
 from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkDataObject, vtkDataSet, vtkPolyData
 from vtkmodules.vtkCommonExecutionModel import vtkAlgorithm, vtkAlgorithmOutput
 
-from ._errors import LeavenError, MessageCapture
+from ._errors import MessageCapture
+from .LeavenFilters import vtkLeavenMeshReader
 
 MESH_KINDS = ("a file path, a vtkDataSet (vtkPolyData, ...), a vtkAlgorithm or vtkAlgorithmOutput, "
               "or a pair (vertices, triangles) of arrays of shapes (n, 3) and (m, 3)")
 
 
-def _readers():
-    """Extension -> reader class, for the formats VTK reads surfaces from."""
-    from vtkmodules.vtkIOGeometry import vtkOBJReader, vtkSTLReader
-    from vtkmodules.vtkIOLegacy import vtkDataSetReader
-    from vtkmodules.vtkIOPLY import vtkPLYReader
-    from vtkmodules.vtkIOXML import vtkXMLPolyDataReader, vtkXMLUnstructuredGridReader
-    return {".obj": vtkOBJReader, ".stl": vtkSTLReader, ".ply": vtkPLYReader, ".vtp": vtkXMLPolyDataReader,
-            ".vtu": vtkXMLUnstructuredGridReader, ".vtk": vtkDataSetReader}
-
-
 def read_mesh(path):
-    """Reads the mesh file \\p path into a VTK dataset; FileNotFoundError, ValueError or LeavenError otherwise."""
+    """Reads the mesh file \\p path through vtkLeavenMeshReader (the command line's reader).
+
+    FileNotFoundError for a missing file, ValueError for an unknown extension,
+    LeavenError with the reader's message for anything else it refuses.
+    """
     path = os.fspath(path)
     if not os.path.isfile(path):
         raise FileNotFoundError(errno.ENOENT, "mesh file not found", path)
-    extension = os.path.splitext(path)[1].lower()
-    readers = _readers()
-    if extension not in readers:
-        raise ValueError("cannot read %r: the mesh formats are %s" % (path, " ".join(sorted(readers))))
-    reader = readers[extension]()
+    if not vtkLeavenMeshReader.CanReadExtension(path):
+        raise ValueError("cannot read %r: the mesh formats are %s"
+                         % (path, vtkLeavenMeshReader.GetSupportedExtensions()))
+    reader = vtkLeavenMeshReader()
     reader.SetFileName(path)
     with MessageCapture(reader) as capture:
         reader.Update()
-    capture.raise_errors("reading %s" % path)
-    output = reader.GetOutputDataObject(0)
-    if output is None or output.GetNumberOfPoints() == 0:
-        raise LeavenError("reading %s: no points in the file" % path)
-    return output
+    capture.raise_errors("vtkLeavenMeshReader")
+    return reader.GetOutput()
 
 
 def _vtk_array(values, array_type, components):

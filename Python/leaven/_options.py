@@ -15,10 +15,18 @@ import textwrap
 
 import numpy as np
 
-# Short spellings, as the command-line tool has them, beside the full names.
+# The command-line tool's spellings (--min-distance, --threads, ...), beside the full names.
 ALIASES = {
     "min_distance": "minimum_distance",
     "norm": "distance_norm",
+    "fill": "fill_gaps",
+    "clearance": "surface_clearance",
+    "normalize": "normalize_mesh",
+    "max_particles": "maximum_particles",
+    "sdf_max_depth": "sdf_maximum_depth",
+    "sdf_max_degree": "sdf_maximum_degree",
+    "max_depth": "maximum_depth",
+    "max_degree": "maximum_degree",
     "threads": "number_of_threads",
 }
 
@@ -78,13 +86,17 @@ class Property:
     def _choices(self, cls):
         """Accepted spellings -> value, from GetXAsString() over the clamp range."""
         scratch = cls()
-        self.choices_by_value = {}
-        choices = {}
+        labels = {}
         for value in range(int(self.minimum), int(self.maximum) + 1):
             getattr(scratch, "Set" + self.name)(value)
-            label = getattr(scratch, "Get%sAsString" % self.name)()
-            self.choices_by_value[value] = snake_case(label.replace(" ", ""))
-            for spelling in (_key(label), _initials(label)):
+            labels[value] = getattr(scratch, "Get%sAsString" % self.name)()
+        self.choices_by_value = {v: snake_case(label.replace(" ", "")) for v, label in labels.items()}
+        words = {v: [w.lower() for w in re.findall(r"[A-Z][a-z0-9]*|[a-z0-9]+", label)] for v, label in labels.items()}
+        choices = {}
+        for value, label in labels.items():
+            # one word no other label has, as the command line's "input", "box", "world"
+            own = [w for w in words[value] if all(w not in words[o] for o in labels if o != value)]
+            for spelling in [_key(label), _initials(label)] + (own if len(words[value]) > 1 else []):
                 if spelling:
                     choices[spelling] = value
         return choices
@@ -204,7 +216,11 @@ class Options:
         for keyword in self.names():
             prop = self.properties[keyword]
             also = "; also %s" % ", ".join(by_target[keyword]) if keyword in by_target else ""
+            doc = prop.doc or prop.name
+            if prop.kind == "enum":
+                doc += " Also accepted: the value's number, its initials or a word only it has (%s)." % ", ".join(
+                    repr(c) for c in prop.choices if all(c != _key(v) for v in prop.choices_by_value.values()))
             lines.append("    %s (%s; default %r%s)\n%s" % (
                 keyword, prop.describe_type(), prop.default, also,
-                textwrap.fill(prop.doc or prop.name, 100, initial_indent=" " * 8, subsequent_indent=" " * 8)))
+                textwrap.fill(doc, 100, initial_indent=" " * 8, subsequent_indent=" " * 8)))
         return "\n".join(lines)

@@ -1,13 +1,13 @@
 """What the leaven functions return: the VTK output seen through numpy."""
 
 import os
-import tempfile
 
 import numpy as np
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkDataArray, vtkStringArray
 
 from ._errors import LeavenError, MessageCapture
+from .LeavenFilters import vtkLeavenImageWriter, vtkLeavenParticleWriter
 
 
 def _field_value(array):
@@ -93,34 +93,19 @@ class Result:
     def __len__(self):
         return self._dataset.GetNumberOfPoints()
 
-    def _save(self, path, writers):
-        """Writes through the writer the extension picks, to a temporary file renamed into place."""
+    def _save(self, path, writer_class):
+        """Writes through \\p writer_class (the format by extension, through a temporary file renamed into place)."""
         path = os.fspath(path)
-        extension = os.path.splitext(path)[1].lower()
-        if extension not in writers:
-            raise ValueError("cannot save %r: the formats are %s" % (path, " ".join(sorted(writers))))
-        folder = os.path.dirname(os.path.abspath(path))
-        handle, temporary = tempfile.mkstemp(prefix=".leaven-", suffix=extension, dir=folder)
-        os.close(handle)
-        try:
-            writer = writers[extension]()
-            writer.SetFileName(temporary)
-            writer.SetInputData(self._dataset)
-            with MessageCapture(writer) as capture:
-                written = writer.Write()
-            capture.raise_errors("writing %s" % path)
-            if not written:
-                raise LeavenError("writing %s failed" % path)
-            os.replace(temporary, path)
-        finally:
-            if os.path.exists(temporary):
-                os.remove(temporary)
-
-
-def _particle_writers():
-    from vtkmodules.vtkIOLegacy import vtkPolyDataWriter
-    from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
-    return {".vtp": vtkXMLPolyDataWriter, ".vtk": vtkPolyDataWriter}
+        if writer_class.GetFormatFromFileName(path) == writer_class.UNKNOWN:
+            raise ValueError("cannot save %r: the formats are %s" % (path, writer_class.GetSupportedExtensions()))
+        writer = writer_class()
+        writer.SetFileName(path)
+        writer.SetInputData(self._dataset)
+        with MessageCapture(writer) as capture:
+            written = writer.Write()
+        capture.raise_errors(writer_class.__name__)
+        if not written:
+            raise LeavenError("%s: writing %s failed" % (writer_class.__name__, path))
 
 
 class Particles(Result):
@@ -132,7 +117,7 @@ class Particles(Result):
     - ``parameters`` and ``statistics``: the field data the filter wrote
       (``statistics`` holds counts, volumes and timings);
     - ``polydata``: the vtkPolyData itself (the numpy arrays are views of it);
-    - ``save(path)``: writes the particles (.vtp, .vtk).
+    - ``save(path)``: writes the particles (.vtp .vtk .ply .csv .xyz).
     """
 
     @property
@@ -149,8 +134,10 @@ class Particles(Result):
         return vtk_to_numpy(points.GetData())
 
     def save(self, path):
-        """Writes the particles with every point array and the field data (.vtp XML, .vtk legacy)."""
-        self._save(path, _particle_writers())
+        """Writes the particles through vtkLeavenParticleWriter, the format by extension: .vtp (everything),
+        .vtk (legacy, as SPlisHSPlasH reads it), .ply (binary, double positions, every point array),
+        .csv (a header, full precision), .xyz (positions). No partial file is left on an error."""
+        self._save(path, vtkLeavenParticleWriter)
 
     def __repr__(self):
         spacing = self.field_data.get("MinimumDistance", self.field_data.get("Radius"))
@@ -160,12 +147,6 @@ class Particles(Result):
             ", %s %g%s" % ("minimum distance" if "MinimumDistance" in self.field_data else "radius", spacing,
                            " (%s)" % unit if unit else "") if spacing is not None else "",
             ", ".join(self.point_data) or "none")
-
-
-def _image_writers():
-    from vtkmodules.vtkIOLegacy import vtkStructuredPointsWriter
-    from vtkmodules.vtkIOXML import vtkXMLImageDataWriter
-    return {".vti": vtkXMLImageDataWriter, ".vtk": vtkStructuredPointsWriter}
 
 
 class SignedDistance(Result):
@@ -215,8 +196,8 @@ class SignedDistance(Result):
         return shaped.transpose((2, 1, 0) + tuple(range(3, shaped.ndim)))
 
     def save(self, path):
-        """Writes the image with its arrays and field data (.vti XML, .vtk legacy)."""
-        self._save(path, _image_writers())
+        """Writes the image with its arrays and field data through vtkLeavenImageWriter (.vti, legacy .vtk)."""
+        self._save(path, vtkLeavenImageWriter)
 
     def __repr__(self):
         return "<leaven.SignedDistance: %d x %d x %d points, spacing %g, %s leaves; point arrays %s>" % (

@@ -161,6 +161,15 @@ class Inputs(unittest.TestCase):
                         self.assertAlmostEqual(len(result), len(self.reference), delta=0.05 * len(self.reference))
                         self.assertGreaterEqual(min_pair_distance(result.positions), 0.05 * (1 - 1e-9))
 
+    def test_off_file(self):
+        with tempfile.TemporaryDirectory() as folder:
+            path = os.path.join(folder, "sphere.off")
+            with open(path, "w") as off:
+                off.write("OFF\n%d %d 0\n" % (len(self.vertices), len(self.triangles)))
+                np.savetxt(off, self.vertices, fmt="%.17g")
+                np.savetxt(off, np.column_stack([np.full(len(self.triangles), 3), self.triangles]), fmt="%d")
+            self.assertSameSamples(leaven.sample_surface(path, min_distance=0.05, **INPUT_UNITS))
+
     def test_file_errors(self):
         with tempfile.TemporaryDirectory() as folder:
             with self.assertRaises(FileNotFoundError):
@@ -172,9 +181,10 @@ class Inputs(unittest.TestCase):
             self.assertIn(".obj", str(raised.exception))
             broken = os.path.join(folder, "broken.vtp")
             pathlib.Path(broken).write_text("<VTKFile type='PolyData'> not really\n")
-            with self.assertRaises(leaven.LeavenError) as raised:
+            with terminal_output() as printed, self.assertRaises(leaven.LeavenError) as raised:
                 leaven.sample_surface(broken)
             self.assertIn("broken.vtp", str(raised.exception))
+            self.assertEqual(printed[0], "", "nothing printed on a reader error")
 
 
 class Functions(unittest.TestCase):
@@ -306,6 +316,18 @@ class Options(unittest.TestCase):
                         if p.kind == inspect.Parameter.KEYWORD_ONLY and p.default is not None}
             np.testing.assert_array_equal(function(self.source).positions, function(self.source, **explicit).positions)
 
+    def test_command_line_spellings(self):
+        grid = dict(clearance=0.5, max_particles=10 ** 6, sdf_max_depth=8, sdf_max_degree=5, normalize=True,
+                    threads=1, radius=0.1)
+        full = dict(surface_clearance=0.5, maximum_particles=10 ** 6, sdf_maximum_depth=8, sdf_maximum_degree=5,
+                    normalize_mesh=True, number_of_threads=1, radius=0.1)
+        np.testing.assert_array_equal(leaven.sample_volume_grid(self.source, **grid).positions,
+                                      leaven.sample_volume_grid(self.source, **full).positions)
+        result = leaven.signed_distance(self.source, max_depth=6, max_degree=4, resolution=8)
+        self.assertEqual((result.parameters["MaximumDepth"], result.parameters["MaximumDegree"]), (6, 4))
+        result = leaven.sample_surface(self.source, min_distance=0.1, fill=False)
+        self.assertEqual(result.parameters["FillGaps"], 0)
+
     def test_aliases(self):
         a = leaven.sample_surface(self.source, min_distance=0.1, norm="geodesic", threads=1)
         b = leaven.sample_surface(self.source, minimum_distance=0.1, distance_norm="Geodesic", number_of_threads=1)
@@ -332,9 +354,13 @@ class Options(unittest.TestCase):
                          leaven.vtkVolumeGridSampler.FACE_CENTERED_CUBIC):
             np.testing.assert_array_equal(leaven.sample_volume_grid(self.source, radius=r, lattice=spelling).positions,
                                           reference)
-        for frame in ("input_units", "Input Units", "iu", 1):
+        for frame in ("input_units", "Input Units", "input", 1):  # "input": the command line's name
             result = leaven.sample_surface(self.source, min_distance=0.1, output_frame=frame)
             self.assertEqual(result.parameters["OutputFrame"].replace(" ", ""), "InputUnits")
+        np.testing.assert_array_equal(
+            leaven.sample_volume_grid(self.source, radius=r, lattice="fcc", lattice_origin="box").positions, reference)
+        with self.assertRaises(ValueError) as raised:
+            leaven.sample_volume_grid(self.source, lattice="cubic")  # simple, body or face centred?
         with self.assertRaises(ValueError) as raised:
             leaven.sample_volume_grid(self.source, lattice="pentagonal")
         self.assertIn("'hexagonal_close_packed'", str(raised.exception))
@@ -427,9 +453,19 @@ class Save(unittest.TestCase):
             np.testing.assert_array_equal(vtk_to_numpy(back.GetPointData().GetArray("TriangleId")),
                                           result["TriangleId"])
             self.assertEqual(back.GetFieldData().GetArray("Samples").GetValue(0), len(result))
-            with self.assertRaises(ValueError):
+            with self.assertRaises(ValueError) as raised:
                 result.save(os.path.join(folder, "samples.unknown"))
+            self.assertIn(".xyz", str(raised.exception))
+            with self.assertRaises(leaven.LeavenError):
+                result.save(os.path.join(folder, "no-such-folder", "samples.vtp"))
             self.assertEqual(os.listdir(folder), ["samples.vtp"])
+            for extension, check in ((".ply", b"ply\nformat binary_little_endian"), (".csv", b"x,y,z,"),
+                                     (".xyz", b"")):
+                result.save(os.path.join(folder, "samples" + extension))
+                with open(os.path.join(folder, "samples" + extension), "rb") as saved:
+                    self.assertTrue(saved.read().startswith(check), extension)
+            with open(os.path.join(folder, "samples.xyz")) as saved:
+                np.testing.assert_array_equal(np.loadtxt(saved), result.positions)  # full precision
             grid = leaven.signed_distance(sphere(theta=8, phi=6), resolution=8)
             grid.save(os.path.join(folder, "field.vti"))
             self.assertTrue(os.path.getsize(os.path.join(folder, "field.vti")) > 0)
