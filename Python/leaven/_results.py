@@ -140,13 +140,16 @@ class Particles(Result):
         self._save(path, vtkLeavenParticleWriter)
 
     def __repr__(self):
-        spacing = self.field_data.get("MinimumDistance", self.field_data.get("Radius"))
-        unit = self.field_data.get("LengthUnit", self.field_data.get("OutputFrame", ""))
-        return "<leaven.Particles: %d from %s%s; point arrays %s>" % (
-            len(self), self.filter_name,
-            ", %s %g%s" % ("minimum distance" if "MinimumDistance" in self.field_data else "radius", spacing,
-                           " (%s)" % unit if unit else "") if spacing is not None else "",
-            ", ".join(self.point_data) or "none")
+        details = ["%d particles from %s" % (len(self), self.filter_name)]
+        for name in ("MinimumDistance", "Radius"):
+            if isinstance(self.parameters.get(name), float):
+                details.append("%s %g" % (name, self.parameters[name]))
+                break
+        unit = self.field_data.get("LengthUnit")
+        if unit:
+            details.append("lengths in %s" % unit)
+        details.append("point arrays %s" % (", ".join(self.point_data) or "none"))
+        return "<leaven.Particles: %s>" % "; ".join(details)
 
 
 class SignedDistance(Result):

@@ -217,7 +217,7 @@ class Functions(unittest.TestCase):
         self.assertEqual(result.parameters["DistanceNorm"], "Euclidean")
         self.assertNotIn("Samples", result.parameters)
         self.assertEqual(result.polydata.GetPoints().GetNumberOfPoints(), n)
-        self.assertIn("%d from vtkSurfaceSampler" % n, repr(result))
+        self.assertIn("%d particles from vtkSurfaceSampler" % n, repr(result))
         with self.assertRaises(AttributeError):
             result.point_data.NoSuchArray
         with self.assertRaises(KeyError):
