@@ -16,6 +16,7 @@ set(classes
   vtkLeavenMeshReader
   vtkLeavenParticleWriter
   vtkLeavenVolumeAlgorithm
+  vtkSamplingQuality
   vtkSignedDistanceField
   vtkSurfaceSampler
   vtkVolumeBlueNoiseSampler

@@ -28,6 +28,8 @@ add_test(NAME Python.VolumeBlueNoiseSamplerPlugin
   COMMAND "${LEAVEN_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestVolumeBlueNoiseSamplerPlugin.py" "${leaven_plugin}")
 add_test(NAME Python.VolumeGridSamplerPlugin
   COMMAND "${LEAVEN_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestVolumeGridSamplerPlugin.py" "${leaven_plugin}")
+add_test(NAME Python.SamplingQualityPlugin
+  COMMAND "${LEAVEN_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestSamplingQualityPlugin.py" "${leaven_plugin}")
 
 # The Python API (leaven.sample_surface, ...): in Debian's Python and in pvpython;
 # `import leaven` without (or with a broken) compiled module or ParaView's VTK.
@@ -50,7 +52,7 @@ add_test(NAME Example.Pvpython
 set(leaven_python_tests
   Python.SurfaceSamplerPlugin Python.SurfaceSamplerProgress Python.SampleSharedMeshes Python.ImportLeaven
   Python.PluginDefaults Python.SignedDistanceFieldPlugin
-  Python.VolumeBlueNoiseSamplerPlugin Python.VolumeGridSamplerPlugin
+  Python.VolumeBlueNoiseSamplerPlugin Python.VolumeGridSamplerPlugin Python.SamplingQualityPlugin
   Python.Api Python.ApiPvpython Python.ImportErrors Example.NumpyPython Example.Pvpython)
 set_tests_properties(${leaven_python_tests} PROPERTIES
   ENVIRONMENT "${leaven_env};DISPLAY=;LEAVEN_EXPECTED_PREFIX=${LEAVEN_PYTHONPATH}"
