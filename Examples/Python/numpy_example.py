@@ -9,8 +9,9 @@ simulator hands them over), then Leaven puts
   (leaven.sample_volume_grid: nearest neighbours exactly 2r apart, every
   particle at least r inside the surface),
 
-all in the mesh's own units. The script checks what it got, saves both sets
-and prints a summary. Run with Debian's Python and the built or installed package:
+all in the mesh's own units (the default), and measures both sets with
+leaven.sampling_quality. The script checks what it got, saves both sets (.ply:
+binary, double positions, every point array) and prints a summary. Run with Debian's Python and the built or installed package:
 
     PYTHONPATH=<build or prefix>/lib/python3.11/site-packages /usr/bin/python3 numpy_example.py [output folder]
 
@@ -78,16 +79,19 @@ def main(folder):
             print("FAILED:", message)
 
     d = 0.05
-    wall = leaven.sample_surface((vertices, triangles), min_distance=d, normalize_mesh=False,
-                                 output_frame="input_units", seed=1)
+    wall = leaven.sample_surface((vertices, triangles), min_distance=d, seed=1)
     check(len(wall) > 1000, "surface samples: %d" % len(wall))
     check(nearest_distances(wall).min() >= d * (1 - 1e-12), "no two wall particles closer than d")
     check(np.abs(tube_distance(wall.positions) - MINOR).max() <= sagitta + 1e-9, "wall particles on the surface")
     check(wall["Normals"].shape == (len(wall), 3), "one normal per wall particle")
+    check((wall["Spacing"] == np.float32(d)).all() and (wall["Radius"] == np.float32(d)).all(),
+          "wall particles: radius and spacing d")
+    wall_quality = leaven.sampling_quality(wall, (vertices, triangles))
+    check(wall_quality.statistics["MinimumSpacingRatio"] >= 1 - 1e-9, "measured: spacing holds on the wall")
+    check(wall_quality.statistics["LargestGapRatio"] <= 1 + 1e-9, "measured: no gap wider than d on the surface")
 
     r = 0.03
-    fluid = leaven.sample_volume_grid((vertices, triangles), radius=r, lattice="fcc", normalize_mesh=False,
-                                      output_frame="input_units")
+    fluid = leaven.sample_volume_grid((vertices, triangles), radius=r, lattice="fcc")
     spacing = nearest_distances(fluid)
     check(len(fluid) > 10000, "fluid particles: %d" % len(fluid))
     check(abs(spacing.min() - 2 * r) < 1e-9 and abs(np.median(spacing) - 2 * r) < 1e-9,
@@ -96,12 +100,17 @@ def main(folder):
     volume = 2 * math.pi ** 2 * MAJOR * MINOR ** 2
     packed = len(fluid) * (2 * r) ** 3 / math.sqrt(2)  # an FCC lattice point stands for (2r)^3 / sqrt(2)
     check(0.7 * volume < packed < volume, "the lattice fills most of the torus: %.3f of %.3f m^3" % (packed, volume))
+    fluid_quality = leaven.sampling_quality(fluid, (vertices, triangles))
+    check(fluid_quality.statistics["FractionInside"] == 1, "measured: every fluid particle inside")
+    check(fluid_quality["Clearance"].min() >= 1 - 1e-9, "measured: every fluid particle at least r from the wall")
 
     os.makedirs(folder, exist_ok=True)
-    wall.save(os.path.join(folder, "torus-wall.vtp"))
-    fluid.save(os.path.join(folder, "torus-fluid.vtp"))
+    wall.save(os.path.join(folder, "torus-wall.ply"))
+    fluid.save(os.path.join(folder, "torus-fluid.ply"))
     print(wall)
     print(fluid)
+    print(wall_quality)
+    print(fluid_quality)
     print("wall: %d particles, d = %g m; fluid: %d particles, r = %g m, %.1f %% of the torus's %.4f m^3 "
           "(sampled in %.3f s); written to %s" % (
               len(wall), d, len(fluid), r, 100 * packed / volume, volume,

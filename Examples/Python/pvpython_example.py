@@ -41,8 +41,7 @@ def main(plugin, folder):
 
     outer = pvs.Sphere(Radius=OUTER, ThetaResolution=48, PhiResolution=24)
     inner = pvs.Sphere(Radius=INNER, ThetaResolution=24, PhiResolution=12)
-    sampler = pvs.VolumeBlueNoiseSampler(Input=outer, Obstacles=[inner], Radius=RADIUS, NormalizeMesh=0,
-                           OutputFrame="Input Units", Seed=5)
+    sampler = pvs.VolumeBlueNoiseSampler(Input=outer, Obstacles=[inner], Radius=RADIUS, Seed=5)
     particles = servermanager.Fetch(sampler)
     n = particles.GetNumberOfPoints()
     points = np.array([particles.GetPoint(i) for i in range(n)])
@@ -55,7 +54,7 @@ def main(plugin, folder):
 
     # The same filter through the Python API, on the meshes the pipeline made.
     api = leaven.sample_volume_blue_noise(servermanager.Fetch(outer), obstacles=[servermanager.Fetch(inner)],
-                                          radius=RADIUS, normalize_mesh=False, output_frame="input_units", seed=5)
+                                          radius=RADIUS, seed=5)
     check(len(api) == n and np.array_equal(api.positions, points), "the API gives the plugin's particles")
     check(api.statistics["Obstacles"] == 1, "one obstacle recorded")
     volume = 4 / 3 * math.pi * (OUTER ** 3 - INNER ** 3)

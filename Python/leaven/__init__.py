@@ -8,7 +8,8 @@ of numpy arrays) and return a result holding numpy arrays::
     samples.positions            # (n, 3) float64
     samples["Radius"]            # every point array by name
     samples.statistics["Samples"]
-    samples.save("bunny-samples.vtp")
+    samples.save("bunny-samples.ply")
+    leaven.sampling_quality(samples, "bunny.obj").statistics["LargestGapRatio"]
 
     fluid = leaven.sample_volume_grid((vertices, triangles), lattice="fcc")
 
@@ -62,10 +63,11 @@ _filters = _import_compiled()
 from .LeavenFilters import *  # noqa: E402,F401,F403
 
 from ._errors import LeavenError, LeavenWarning  # noqa: E402
-from .api import sample_surface, sample_volume_blue_noise, sample_volume_grid, signed_distance  # noqa: E402
-from ._results import Particles, SignedDistance  # noqa: E402
+from .api import (sample_surface, sample_volume_blue_noise, sample_volume_grid, sampling_quality,  # noqa: E402
+                  signed_distance)
+from ._results import Particles, Quality, SignedDistance  # noqa: E402
 
 __version__ = "@PROJECT_VERSION@"
 __all__ = sorted([name for name in dir(_filters) if name.startswith("vtk")] + [
-    "LeavenError", "LeavenWarning", "Particles", "SignedDistance",
-    "sample_surface", "sample_volume_blue_noise", "sample_volume_grid", "signed_distance"])
+    "LeavenError", "LeavenWarning", "Particles", "Quality", "SignedDistance",
+    "sample_surface", "sample_volume_blue_noise", "sample_volume_grid", "sampling_quality", "signed_distance"])

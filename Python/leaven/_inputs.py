@@ -6,7 +6,7 @@ import os
 import numpy as np
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkDoubleArray, vtkIdTypeArray, vtkPoints
-from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkDataObject, vtkDataSet, vtkPolyData
+from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkDataObject, vtkDataSet, vtkPointSet, vtkPolyData
 from vtkmodules.vtkCommonExecutionModel import vtkAlgorithm, vtkAlgorithmOutput
 
 from ._errors import MessageCapture
@@ -16,11 +16,12 @@ MESH_KINDS = ("a file path, a vtkDataSet (vtkPolyData, ...), a vtkAlgorithm or v
               "or a pair (vertices, triangles) of arrays of shapes (n, 3) and (m, 3)")
 
 
-def read_mesh(path):
+def read_mesh(path, require_surface=True):
     """Reads the mesh file \\p path through vtkLeavenMeshReader (the command line's reader).
 
     FileNotFoundError for a missing file, ValueError for an unknown extension,
-    LeavenError with the reader's message for anything else it refuses.
+    LeavenError with the reader's message for anything else it refuses (with \\p require_surface, a file
+    without polygons too; without it point sets are read as they are).
     """
     path = os.fspath(path)
     if not os.path.isfile(path):
@@ -30,6 +31,7 @@ def read_mesh(path):
                          % (path, vtkLeavenMeshReader.GetSupportedExtensions()))
     reader = vtkLeavenMeshReader()
     reader.SetFileName(path)
+    reader.SetRequireSurface(require_surface)
     with MessageCapture(reader) as capture:
         reader.Update()
     capture.raise_errors("vtkLeavenMeshReader")
@@ -79,6 +81,45 @@ def polydata_from_arrays(vertices, triangles):
     polydata.SetPoints(points)
     polydata.SetPolys(cells)
     return polydata
+
+
+def polydata_from_points(points):
+    """A vtkPolyData of the points (n, 3), one vertex cell each; copied, as polydata_from_arrays() does."""
+    p = np.asarray(points)
+    if p.ndim != 2 or p.shape[1] != 3 or p.dtype.kind not in "fiu":
+        raise ValueError("points must be an array of shape (n, 3) of real numbers, got shape %s and dtype %s"
+                         % (p.shape, p.dtype))
+    vtk_points = vtkPoints()
+    vtk_points.SetData(_vtk_array(p, vtkDoubleArray, 3))
+    ids = np.arange(p.shape[0], dtype=np.int64)
+    cells = vtkCellArray()
+    cells.SetData(_vtk_array(np.append(ids, p.shape[0])[:, None], vtkIdTypeArray, 1),
+                  _vtk_array(ids[:, None], vtkIdTypeArray, 1))
+    polydata = vtkPolyData()
+    polydata.SetPoints(vtk_points)
+    polydata.SetVerts(cells)
+    return polydata
+
+
+POINT_KINDS = ("a leaven.Particles result, a vtkPointSet (vtkPolyData, ...), a vtkAlgorithm or "
+               "vtkAlgorithmOutput, an array of shape (n, 3), or a particle file (.vtp .vtk .ply ...)")
+
+
+def as_points_input(points):
+    """(kind, object) as as_input() gives, for a particle set."""
+    if isinstance(points, (str, bytes, os.PathLike)):
+        return "data", read_mesh(points, require_surface=False)
+    if hasattr(points, "polydata") and isinstance(points.polydata, vtkPointSet):
+        return "data", points.polydata
+    if isinstance(points, (vtkAlgorithm, vtkAlgorithmOutput)):
+        return as_input(points, "points")
+    if isinstance(points, vtkPointSet):
+        return "data", points
+    if isinstance(points, vtkDataObject):
+        raise TypeError("points must be a vtkPointSet, got a %s" % points.GetClassName())
+    if isinstance(points, (np.ndarray, list, tuple)):
+        return "data", polydata_from_points(points)
+    raise TypeError("points must be %s; got %s" % (POINT_KINDS, type(points).__name__))
 
 
 def _is_array_pair(mesh):

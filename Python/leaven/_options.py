@@ -56,6 +56,11 @@ def _documentation(method):
     return re.sub(r"\s*Default\b[^\n]*?\.(?=\s|$)", "", text).strip()
 
 
+def _no_bound(high):
+    """Whether a clamp's upper end is only the type's limit (VTK_DOUBLE_MAX, VTK_INT_MAX, VTK_ID_MAX)."""
+    return high is None or high >= 1e299 or high in (2 ** 31 - 1, 2 ** 63 - 1)
+
+
 class Property:
     """One filter property seen as a keyword option."""
 
@@ -134,9 +139,13 @@ class Property:
             self._fail(TypeError, "must be an integer", value)
         converted = int(value) if integral else float(value)
         low, high = self.minimum, self.maximum
-        if math.isnan(converted) or (low is not None and converted < low) or (high is not None and converted > high):
-            self._fail(ValueError, "must be in [%r, %r]" % (low, high) if low is not None else "must be a number",
-                       value)
+        if math.isnan(converted):
+            self._fail(ValueError, "must be a number, not NaN", value)
+        if low is not None and converted < low:
+            self._fail(ValueError, "must be at least %r" % low if _no_bound(high) else "must be in [%r, %r]"
+                       % (low, high), value)
+        if high is not None and converted > high:
+            self._fail(ValueError, "must be at most %r" % high, value)
         return converted
 
     def _convert_int(self, value):

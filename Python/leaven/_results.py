@@ -72,8 +72,12 @@ class Result:
                            if k in parameter_names or k.startswith("ToPrepared")}
         #: everything else the filter recorded: counts, volumes, timings ...
         self.statistics = {k: v for k, v in self.field_data.items() if k not in self.parameters}
+        self._split_field_data()
         #: every point array, name -> numpy array sharing memory with the dataset
         self.point_data = PointData(_point_arrays(dataset))
+
+    def _split_field_data(self):
+        """Subclasses that tell their records apart otherwise redefine parameters and statistics here."""
 
     @property
     def arrays(self):
@@ -206,3 +210,44 @@ class SignedDistance(Result):
         return "<leaven.SignedDistance: %d x %d x %d points, spacing %g, %s leaves; point arrays %s>" % (
             self.dimensions + (self.spacing[0], self.field_data.get("SdfLeaves", "?"),
                                ", ".join(self.point_data) or "none"))
+
+
+def field_array_addresses(dataset):
+    """Name -> address of each field-data array: what a filter's output still shares with its input."""
+    fd = dataset.GetFieldData()
+    arrays = (fd.GetAbstractArray(i) for i in range(fd.GetNumberOfArrays()))
+    return {a.GetName(): a.GetAddressAsString("vtkAbstractArray") for a in arrays if a is not None}
+
+
+class Quality(Particles):
+    """The particles measured by vtkSamplingQuality (leaven.sampling_quality).
+
+    As leaven.Particles, with the point arrays ``SpacingRatio`` (distance to
+    the nearest other particle over the spacing s), ``Density`` (SPH density)
+    and, with a mesh, ``SignedDistance`` and ``Clearance`` added to the
+    input's. ``statistics`` holds the summaries this measurement wrote
+    (MinimumSpacingRatio, LargestGapRatio, FractionInside, DensityMean,
+    DensitySpread ...), ``parameters`` its Quality* records, and
+    ``input_field_data`` what the particles carried already (a sampler's
+    records, for instance).
+    """
+
+    def __init__(self, dataset, filter_name, parameter_names, input_fields):
+        self._input_fields = input_fields
+        super().__init__(dataset, filter_name, parameter_names)
+
+    def _split_field_data(self):
+        before = self._input_fields
+        now = field_array_addresses(self._dataset)
+        written = {name for name, address in now.items() if before.get(name) != address}
+        #: the field data the particles had before they were measured
+        self.input_field_data = {k: v for k, v in self.field_data.items() if k not in written}
+        self.parameters = {k: v for k, v in self.field_data.items() if k in written and k.startswith("Quality")}
+        self.statistics = {k: v for k, v in self.field_data.items() if k in written and k not in self.parameters}
+
+    def __repr__(self):
+        summary = ", ".join("%s %.4g" % (k, self.statistics[k]) for k in
+                            ("MinimumSpacingRatio", "LargestGapRatio", "FractionInside", "DensitySpread")
+                            if isinstance(self.statistics.get(k), float))
+        return "<leaven.Quality: %d particles; %s; point arrays %s>" % (
+            len(self), summary or "no summary", ", ".join(self.point_data) or "none")

@@ -78,6 +78,10 @@ def terminal_output():
             collected.append(sink.read().decode(errors="replace"))
 
 
+def snake(name):
+    return "".join("_" + c.lower() if c.isupper() else c for c in name).lstrip("_")
+
+
 # Explicit frame and units, so that the checks hold whatever the filters' defaults are.
 INPUT_UNITS = dict(normalize_mesh=False, output_frame="input_units")
 
@@ -258,6 +262,18 @@ class Functions(unittest.TestCase):
         self.assertLess(len(listed), len(plain))
         self.assertIn("Volume", plain.statistics)
 
+    def test_automatic_lengths(self):
+        big = sphere(radius=2.0)
+        bounds = big.GetOutput().GetBounds()
+        longest = max(bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4])
+        for function, name in ((leaven.sample_surface, "MinimumDistance"), (leaven.sample_volume_grid, "Radius")):
+            self.assertEqual(inspect.signature(function).parameters[snake(name)].default, 0)
+            result = function(big, **INPUT_UNITS)
+            self.assertAlmostEqual(result.parameters[name], 0.02 * longest, delta=1e-12)
+            self.assertEqual(result.statistics[name + "Automatic"], 1)
+            self.assertEqual(result.statistics["LengthUnit"], "InputUnits")
+            np.testing.assert_allclose(result["Radius"], 0.02 * longest, rtol=1e-6)
+
     def test_signed_distance(self):
         result = leaven.signed_distance(self.source, resolution=20, **INPUT_UNITS)
         nx, ny, nz = result.dimensions
@@ -280,6 +296,71 @@ class Functions(unittest.TestCase):
         self.assertEqual(result.parameters["Resolution"], 20)
 
 
+class SamplingQuality(unittest.TestCase):
+    """leaven.sampling_quality on a sampler's result, numpy points and a particle file."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.source = sphere()
+        cls.d = 0.05
+        cls.samples = leaven.sample_surface(cls.source, min_distance=cls.d, **INPUT_UNITS)
+
+    def test_surface_samples(self):
+        quality = leaven.sampling_quality(self.samples, self.source, number_of_probes=20000, seed=1)
+        n = len(self.samples)
+        self.assertEqual(len(quality), n)
+        np.testing.assert_array_equal(quality.positions, self.samples.positions)
+        for name in ("SpacingRatio", "Density", "SignedDistance", "Clearance", "Radius", "TriangleId"):
+            self.assertEqual(len(quality[name]), n, name)
+        ratio = quality["SpacingRatio"]
+        self.assertGreaterEqual(ratio.min(), 1 - 1e-9)
+        self.assertAlmostEqual(quality.statistics["MinimumSpacingRatio"], ratio.min())
+        self.assertLessEqual(np.abs(quality["SignedDistance"]).max(), 1e-9)  # on the mesh
+        self.assertEqual(quality.statistics["ParticleSet"], "Surface")
+        self.assertLessEqual(quality.statistics["LargestGapRatio"], 1 + 1e-9)  # maximal: no gap wider than d
+        self.assertEqual(quality.statistics["Probes"], 20000)
+        self.assertAlmostEqual(quality.parameters["QualitySpacing"], self.d, delta=1e-8)  # the float Spacing array
+        self.assertEqual(quality.parameters["QualitySeed"], 1)
+        self.assertEqual(quality.input_field_data["Samples"], n)  # the sampler's records, apart
+        self.assertNotIn("Samples", quality.statistics)
+        self.assertIn("MinimumSpacingRatio", repr(quality))
+        self.assertNotIn("SpacingRatio", self.samples)  # the sampler's result is not changed
+
+    def test_numpy_points_and_files(self):
+        spacing = float(self.samples["Spacing"][0])  # what the sampler's (float) Spacing array holds
+        with_spacing = leaven.sampling_quality(self.samples.positions, spacing=spacing)
+        np.testing.assert_array_equal(with_spacing["SpacingRatio"], leaven.sampling_quality(self.samples)["SpacingRatio"])
+        self.assertNotIn("Clearance", with_spacing)  # no mesh
+        with self.assertRaises(leaven.LeavenError) as raised:
+            leaven.sampling_quality(self.samples.positions)
+        self.assertIn("Spacing", str(raised.exception))
+        with self.assertRaises(ValueError):
+            leaven.sampling_quality(self.samples.positions[:, :2], spacing=self.d)
+        with tempfile.TemporaryDirectory() as folder:
+            path = os.path.join(folder, "samples.vtp")
+            self.samples.save(path)
+            from_file = leaven.sampling_quality(path, self.polydata_file(folder))
+            np.testing.assert_array_equal(from_file["SpacingRatio"], leaven.sampling_quality(self.samples)["SpacingRatio"])
+            self.assertIn("Clearance", from_file)
+
+    def polydata_file(self, folder):
+        path = os.path.join(folder, "sphere.vtp")
+        writer = vtkXMLPolyDataWriter()
+        writer.SetFileName(path)
+        writer.SetInputData(self.source.GetOutput())
+        writer.Write()
+        return path
+
+    def test_volume_particles(self):
+        r = 0.05
+        fluid = leaven.sample_volume_grid(self.source, radius=r, lattice="fcc", **INPUT_UNITS)
+        quality = leaven.sampling_quality(fluid, arrays_of(self.source.GetOutput()), particle_set="volume")
+        self.assertEqual(quality.statistics["ParticleSet"], "Volume")
+        self.assertEqual(quality.statistics["FractionInside"], 1)
+        self.assertGreaterEqual(quality["Clearance"].min(), 1 - 1e-9)
+        np.testing.assert_allclose(quality["SpacingRatio"], 1, atol=1e-9)  # every FCC point has 12 neighbours at 2r
+
+
 class Options(unittest.TestCase):
     """Keyword options: names, aliases, defaults from the filters, conversion and validation."""
 
@@ -288,14 +369,15 @@ class Options(unittest.TestCase):
         cls.source = sphere(theta=16, phi=8)
 
     def test_defaults_are_the_filters(self):
-        for function, cls in ((leaven.sample_surface, leaven.vtkSurfaceSampler),
+        for function, cls in ((leaven.sampling_quality, leaven.vtkSamplingQuality),
+                              (leaven.sample_surface, leaven.vtkSurfaceSampler),
                               (leaven.sample_volume_grid, leaven.vtkVolumeGridSampler),
                               (leaven.sample_volume_blue_noise, leaven.vtkVolumeBlueNoiseSampler),
                               (leaven.signed_distance, leaven.vtkSignedDistanceField)):
             fresh = cls()
             parameters = inspect.signature(function).parameters
             self.assertIn("number_of_threads", parameters)
-            self.assertIn("normalize_mesh", parameters)
+            self.assertEqual("normalize_mesh" in parameters, function is not leaven.sampling_quality)
             for name, parameter in parameters.items():
                 if parameter.kind != inspect.Parameter.KEYWORD_ONLY or name == "obstacles":
                     continue
@@ -374,7 +456,8 @@ class Options(unittest.TestCase):
         self.assertEqual(result.parameters["Seed"], 3)
         result = leaven.sample_surface(self.source, min_distance=0.1, scale=np.array([1, 2, 3]))
         self.assertEqual(result.parameters["Scale"], (1.0, 2.0, 3.0))
-        for options, kind, text in ((dict(seed=-1), ValueError, "seed must be in [0, "),
+        for options, kind, text in ((dict(seed=-1), ValueError, "seed must be at least 0, got -1"),
+                                    (dict(seed=2 ** 40), ValueError, "seed must be at most 2147483647"),
                                     (dict(seed=1.5), TypeError, "seed must be an integer"),
                                     (dict(trials="10"), TypeError, "trials must be a number"),
                                     (dict(fill_gaps="yes"), TypeError, "fill_gaps must be True or False"),
@@ -394,6 +477,8 @@ class Errors(unittest.TestCase):
 
     def test_filter_errors(self):
         cases = ((leaven.sample_surface, dict(scale=(0, 1, 1)), "scale"),
+                 (leaven.sample_surface, dict(min_distance=-1), "minimumdistance must be positive"),
+                 (leaven.sample_volume_grid, dict(radius=-0.1), "radius must be positive"),
                  (leaven.sample_volume_grid, dict(radius=1e-4, maximum_particles=10), "limit of 10"),
                  (leaven.sample_volume_blue_noise, dict(radius=1e-4, maximum_particles=10), "10"),
                  (leaven.signed_distance, dict(scale=(1, -1, 1)), "scale"))
