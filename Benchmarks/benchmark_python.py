@@ -15,8 +15,8 @@ output's field data (surface: SecondsTrials + SecondsFill; grid: SecondsSdf
 The wall time minus the core's time of the same call is what the layers
 around the core add (conversion to the core mesh, preparation, the output
 polydata, and for the API options, observers and the result object); it
-is printed with medians over the runs. The file is read once through
-VTK's OBJ reader (timed apart), as the C++ benchmarks read theirs once.
+is printed with medians over the runs. The file is read once, through
+vtkLeavenMeshReader (timed apart), as the C++ benchmarks read theirs once.
 The machine's load changes every figure; the per-call difference much less.
 """
 
@@ -77,7 +77,7 @@ def main(folder, runs, threads):
     conversions = [timed(lambda: polydata_from_arrays(vertices, triangles))[0] for _ in range(5)]
     print("dragon: %d vertices, %d triangles; %d runs, %d threads (0 = all)" % (
         len(vertices), len(triangles), runs, threads))
-    print("read %s through VTK's OBJ reader: %.3f s" % (os.path.basename(path), read_seconds))
+    print("read %s through vtkLeavenMeshReader: %.3f s" % (os.path.basename(path), read_seconds))
     print("numpy (vertices, triangles) -> vtkPolyData (copies, checks): median %.4f s, min %.4f s\n"
           % (statistics.median(conversions), min(conversions)))
 

@@ -77,11 +77,14 @@ class MessageCapture:
     def raise_errors(self, context):
         """Raises LeavenError("context: first error") if any error was captured."""
         own = [e for e in self.errors if _EXECUTIVE_FAILURE not in e]
-        if own or self.errors:
-            message = (own or self.errors)[0]
+        if own:
+            message = own[0]
             if len(own) > 1:
                 message += " (and %d more: %s)" % (len(own) - 1, "; ".join(own[1:]))
             raise LeavenError("%s: %s" % (context, message))
+        if self.errors:  # only the executive's "returned failure for request": say that much, without addresses
+            first = re.sub(r" \(0x[0-9a-fA-F]+\)", "", self.errors[0].split(_EXECUTIVE_FAILURE)[0])
+            raise LeavenError("%s: %s failed, without a message" % (context, first))
 
     def issue_warnings(self, context, stacklevel):
         for text in self.warnings:

@@ -14,9 +14,11 @@ from ._inputs import MESH_KINDS, POINT_KINDS, as_input, as_input_list, as_points
 from ._options import Options
 from ._results import Particles, Quality, SignedDistance, field_array_addresses
 
-_UNITS = ("Lengths (minimum_distance, radius, ...) are measured in the prepared frame: the input's own units "
-          "when normalize_mesh is off (times scale), or fractions of the longest bounding-box side when it is "
-          "on. Outputs are in the frame output_frame names. The field data's parameters record what was used.")
+_UNITS = ("Units: lengths (minimum_distance, radius) are in the input's own units while normalize_mesh is off, and "
+          "fractions of the longest bounding-box side when it is on (the paper's workflow); scale multiplies the "
+          "prepared mesh per axis. A length of 0 is automatic: 0.02 of the prepared mesh's longest bounding-box "
+          "side. Results are in the frame output_frame names (input_units: they overlay the input); the field "
+          "data's LengthUnit says which, and the parameters record the lengths used.")
 
 
 def _connect(algorithm, port, source):
