@@ -29,14 +29,31 @@ install(DIRECTORY Core/
   FILES_MATCHING PATTERN "*.h")
 
 if (LEAVEN_BUILD_PARAVIEW)
-  # Qt-free component list: a bare find_package(ParaView) looks for Qt5.
-  find_package(ParaView 5.11 REQUIRED
-    COMPONENTS RemotingCore RemotingServerManager WrapClientServer ProcessXML)
+  # The plugin's GUI part (help pages, display defaults) needs ParaView's Qt
+  # client and Qt5's development and help tools (scripts/install-deps.sh).
+  # Without it the component list stays Qt-free: a bare find_package(ParaView)
+  # looks for Qt5. One find_package call: VTK's dependencies are found for the
+  # components of the first one.
+  set(leaven_paraview_components RemotingCore RemotingServerManager WrapClientServer ProcessXML)
+  option(LEAVEN_BUILD_GUI "Build the plugin's ParaView GUI part (help, display defaults)" ON)
+  if (LEAVEN_BUILD_GUI)
+    list(APPEND leaven_paraview_components pqApplicationComponents pqComponents pqCore RemotingViews)
+  endif ()
+  find_package(ParaView 5.11 REQUIRED COMPONENTS ${leaven_paraview_components})
+  if (LEAVEN_BUILD_GUI AND NOT PARAVIEW_USE_QT)
+    message(FATAL_ERROR "LEAVEN_BUILD_GUI needs a ParaView built with Qt; configure with -DLEAVEN_BUILD_GUI=OFF")
+  endif ()
   # ParaView's own VTK (9.2), with what the module, its Python wrapping and
   # the tests use.
+  # The Qt client's libraries link, through VTK, to third-party modules whose
+  # own packages ParaView's component search leaves unsearched: request them.
+  set(leaven_vtk_gui_components)
+  if (LEAVEN_BUILD_GUI)
+    set(leaven_vtk_gui_components libxml2 hdf5 netcdf xdmf3)
+  endif ()
   find_package(VTK REQUIRED
     COMPONENTS CommonCore CommonDataModel CommonExecutionModel FiltersCore FiltersGeometry
-               FiltersSources IOXML Python WrappingPythonCore)
+               FiltersSources IOXML Python WrappingPythonCore ${leaven_vtk_gui_components})
 
   # --- VTK module Leaven::Filters (library LeavenFilters) ---------------------
   set(BUILD_SHARED_LIBS ON)
@@ -53,6 +70,24 @@ if (LEAVEN_BUILD_PARAVIEW)
     PACKAGE             Leaven
     INSTALL_EXPORT      LeavenTargets
     HEADERS_DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/leaven"
+    CMAKE_DESTINATION   "${LEAVEN_CMAKE_DESTINATION}"
+    TEST_DIRECTORY_NAME NONE)
+
+  # --- VTK module Leaven::ServerManager (library LeavenServerManager) --------
+  # The plugin's server-manager classes (Plugin/ServerManager/): internal to
+  # the plugin, so neither headers nor CMake exports are installed, and not
+  # Python-wrapped. Built here rather than through paraview_add_plugin's
+  # MODULE_FILES, whose module package would be named Leaven like the one above.
+  vtk_module_scan(
+    MODULE_FILES      "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/ServerManager/vtk.module"
+    REQUEST_MODULES   Leaven::ServerManager
+    PROVIDES_MODULES  leaven_server_manager_modules
+    HIDE_MODULES_FROM_CACHE ON
+    ENABLE_TESTS      OFF)
+  vtk_module_build(
+    MODULES             ${leaven_server_manager_modules}
+    PACKAGE             LeavenServerManager
+    INSTALL_HEADERS     OFF
     CMAKE_DESTINATION   "${LEAVEN_CMAKE_DESTINATION}"
     TEST_DIRECTORY_NAME NONE)
 
@@ -95,7 +130,7 @@ if (LEAVEN_BUILD_PARAVIEW)
     PLUGINS                   ${leaven_plugins}
     LIBRARY_SUBDIRECTORY      "${LEAVEN_PLUGIN_SUBDIRECTORY}"
     PLUGINS_FILE_NAME         "leaven.plugins.xml"
-    DISABLE_XML_DOCUMENTATION ON)
+    DISABLE_XML_DOCUMENTATION OFF)
   # Build-tree locations, for the tests and the scripts.
   set(LEAVEN_PLUGIN_DIR "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/${LEAVEN_PLUGIN_SUBDIRECTORY}/Leaven")
   set(LEAVEN_PYTHONPATH "${CMAKE_BINARY_DIR}/${LEAVEN_PYTHON_DESTINATION}")

@@ -23,9 +23,46 @@ foreach (xml IN LISTS leaven_filter_xmls)
   list(APPEND leaven_server_manager_xml "${CMAKE_CURRENT_BINARY_DIR}/${xml}.xml")
 endforeach ()
 
+# Leaven::ServerManager (ServerManager/, built at the top level) holds the
+# classes the XML names besides the filters (the length domain);
+# paraview_add_plugin wraps it, with Leaven::Filters, for the client-server
+# interpreter through which the XML instantiates them.
+#
+# With ParaView's Qt GUI (LEAVEN_BUILD_GUI, on when ParaView has it), the
+# plugin also carries its help (XML_DOCUMENTATION: every proxy's and
+# property's <Documentation>, compiled to a Qt help file; the top level's
+# paraview_plugin_build has DISABLE_XML_DOCUMENTATION off to match) and an
+# auto-start component, Gui/pqLeavenDisplayDefaults, that shows the outputs as
+# particles. The Qt part runs only in the paraview GUI: pvpython, pvbatch and
+# pvserver load the same plugin and never instantiate it.
+set(leaven_gui_sources)
+set(leaven_gui_interfaces)
+if (LEAVEN_BUILD_GUI)
+  paraview_plugin_add_auto_start(
+    CLASS_NAME pqLeavenDisplayDefaults
+    INTERFACES leaven_auto_start_interfaces
+    SOURCES    leaven_auto_start_sources)
+  list(APPEND leaven_gui_interfaces ${leaven_auto_start_interfaces})
+  list(APPEND leaven_gui_sources
+    ${leaven_auto_start_sources}
+    Gui/pqLeavenDisplayDefaults.cxx
+    Gui/pqLeavenDisplayDefaults.h)
+  set(leaven_xml_documentation ON)
+else ()
+  set(leaven_xml_documentation OFF)
+endif ()
+
 paraview_add_plugin(Leaven
   REQUIRED_ON_SERVER
   VERSION "${PROJECT_VERSION}"
-  MODULES Leaven::Filters
+  MODULES Leaven::Filters Leaven::ServerManager
   SERVER_MANAGER_XML ${leaven_server_manager_xml}
-  XML_DOCUMENTATION OFF)
+  UI_INTERFACES ${leaven_gui_interfaces}
+  SOURCES ${leaven_gui_sources}
+  XML_DOCUMENTATION ${leaven_xml_documentation})
+
+if (LEAVEN_BUILD_GUI)
+  target_include_directories(Leaven PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/Gui")
+  target_link_libraries(Leaven PRIVATE
+    ParaView::pqApplicationComponents ParaView::pqCore ParaView::RemotingViews)
+endif ()

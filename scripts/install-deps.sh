@@ -11,6 +11,11 @@ packages=(
   libopenmpi-dev openmpi-bin libdouble-conversion-dev liblz4-dev zlib1g-dev libpng-dev
   libjpeg-dev libtiff-dev libfreetype-dev libglew-dev libgl2ps-dev libxml2-dev
   libutfcpp-dev libexpat1-dev liblzma-dev libx11-dev libgl-dev
+  # the plugin's GUI part (display defaults, help pages): ParaView's Qt client
+  # libraries need Qt5's development packages and, through VTK, HDF5's and
+  # NetCDF's; the help is built with qhelpgenerator and xmlpatterns
+  qtbase5-dev qttools5-dev qttools5-dev-tools qtxmlpatterns5-dev-tools libqt5opengl5-dev
+  libqt5svg5-dev libhdf5-dev libnetcdf-dev
   # geometry core
   libcgal-dev libeigen3-dev libtbb-dev libgmp-dev libmpfr-dev
   # rendering pictures without a display; meshes from a registry package for tests/demo

@@ -1,5 +1,8 @@
 """pvpython: load the built Leaven plugin and check the Volume Blue Noise Sampler proxy.
 
+- Radius defaults to 0 (automatic) on a source that has not run yet and to
+  0.02 of the prepared box's longest side once its bounds are known
+  (vtkSMLeavenLengthDomain, also after Scale and NormalizeMesh);
 - VolumeBlueNoiseSampler(Input=Sphere(...)) gives a plausible count of
   particles, no two closer than 2r, every one inside the ball with clearance r,
   and the output does not depend on the thread count;
@@ -19,7 +22,7 @@ import sys
 
 import numpy as np
 from paraview import servermanager
-from paraview.simple import LoadPlugin, Sphere
+from paraview.simple import Delete, LoadPlugin, Sphere
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkCommand
 from vtkmodules.vtkCommonExecutionModel import vtkAlgorithm
@@ -44,9 +47,36 @@ check("VolumeBlueNoiseSampler" in globals(), "LoadPlugin must define VolumeBlueN
 # --- a sphere: count, spacing, clearance -------------------------------------------
 R, centre = 2.0, np.array([1.0, -2.0, 3.0])
 sphere = Sphere(Radius=R, Center=list(centre), ThetaResolution=48, PhiResolution=24)
-sampler = VolumeBlueNoiseSampler(Input=sphere)  # noqa: F821 (defined by LoadPlugin)
-# The GUI default follows the input's size: 0.02 of its longest side, in its units.
+automatic = VolumeBlueNoiseSampler(Input=sphere)  # noqa: F821 (defined by LoadPlugin)
+# The sphere has not run, so its bounds are not known yet: the length domain
+# (vtkSMLeavenLengthDomain) leaves Radius at 0 = automatic, which the filter
+# resolves to 0.02 of the prepared mesh's longest side when it runs.
+check(automatic.Radius == 0.0, "Radius default on a source that has not run: %s (0 = automatic)" % automatic.Radius)
+automatic.Density = 2.0
+automatic.UpdatePipeline()
+resolved = field(servermanager.Fetch(automatic), "Radius")
+check(abs(resolved - 0.02 * 2.0 * R) < 1e-6 * R, "automatic Radius resolved to 0.02 of the longest side: %s" % resolved)
+Delete(automatic)
+del automatic
+# Once the input's bounds are known, a new proxy shows the real length (what the
+# GUI does: its sources run before a filter can be applied to them), and the
+# domain follows the preparation: Scale stretches the prepared box, NormalizeMesh
+# makes the longest side 1.
+sampler = VolumeBlueNoiseSampler(Input=sphere)  # noqa: F821
 check(abs(sampler.Radius - 0.02 * 2.0 * R) < 1e-9 * R, "Radius default from the bounds: %s" % sampler.Radius)
+radius_property = sampler.GetProperty("Radius").SMProperty
+sampler.Scale = [1.0, 1.0, 3.0]
+radius_property.ResetToDomainDefaults()
+check(abs(sampler.Radius - 0.02 * 3 * 2.0 * R) < 1e-9 * R, "Radius default with Scale 1 1 3: %s" % sampler.Radius)
+sampler.NormalizeMesh = 1
+radius_property.ResetToDomainDefaults()
+check(abs(sampler.Radius - 0.02 * 3) < 1e-9, "Radius default normalised with Scale 1 1 3: %s" % sampler.Radius)
+sampler.Scale = [1.0, 1.0, 1.0]
+radius_property.ResetToDomainDefaults()
+check(abs(sampler.Radius - 0.02) < 1e-9, "Radius default normalised: %s (the paper's 0.02)" % sampler.Radius)
+domain = radius_property.FindDomain("vtkSMLeavenLengthDomain")
+check(domain is not None and domain.GetMinimumExists(0) and domain.GetMinimum(0) == 0.0 and
+      abs(domain.GetMaximum(0) - 0.02) < 1e-9, "Radius range [0, 0.02 * longest prepared side]")
 r = 0.04
 sampler.NormalizeMesh = 1  # the paper's workflow: r relative to the longest side
 sampler.Radius = r

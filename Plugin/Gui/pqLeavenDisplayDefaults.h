@@ -1,0 +1,64 @@
+/**
+ * @class   pqLeavenDisplayDefaults
+ * @brief   ParaView GUI: shows each Leaven output the way it is meant to be read
+ *
+ * An auto-start component of the Leaven plugin (Qt, loaded by the paraview
+ * GUI only). When a representation of a Leaven filter's output is added to a
+ * render view, it waits for the representation's first data, then
+ *
+ * - for the samplers: shows the particles as spheres (Point Gaussian, shader
+ *   Sphere, scaled by the point array Spacing with GaussianRadius 0.5, no
+ *   scale function: diameter = the guaranteed minimum distance, so two
+ *   particles at that distance touch and none overlap), colours them
+ *   (styleFor() says by what and why) and resets the camera onto them;
+ * - for the Signed Distance Field: colours by SignedDistance with the
+ *   diverging preset Cool to Warm on a range symmetric about 0 ([-m, m], m the
+ *   largest |value|), so white is the surface, blue inside, red outside, and
+ *   keeps that range (the colour map's automatic rescale is set to Never).
+ *
+ * Representations restored from a state file are left as saved.
+ */
+
+#ifndef pqLeavenDisplayDefaults_h
+#define pqLeavenDisplayDefaults_h
+
+#include <QObject>
+
+class pqDataRepresentation;
+class pqRepresentation;
+
+class pqLeavenDisplayDefaults : public QObject
+{
+  Q_OBJECT
+
+public:
+  /// How a Leaven output is displayed.
+  struct Style
+  {
+    bool Spheres = false;               ///< Point Gaussian spheres scaled by Spacing
+    const char* ColorArray = nullptr;   ///< point array to colour by; nullptr: solid colour
+    int Component = -1;                 ///< component of ColorArray; -1: magnitude
+    bool SymmetricRange = false;        ///< diverging map on [-m, m]
+    bool ResetCamera = false;           ///< reset the camera onto the output
+  };
+
+  /// The style of the output of the filter proxy named \p xmlName (group
+  /// "filters"); false when it is not a Leaven filter.
+  static bool styleFor(const char* xmlName, Style& style);
+
+  pqLeavenDisplayDefaults(QObject* parent = nullptr);
+  ~pqLeavenDisplayDefaults() override;
+
+  void startup();
+  void shutdown();
+
+private Q_SLOTS:
+  void onRepresentationAdded(pqRepresentation* representation);
+
+private:
+  Q_DISABLE_COPY(pqLeavenDisplayDefaults)
+
+  static void apply(pqDataRepresentation* representation, const Style& style);
+};
+
+#endif
