@@ -5,7 +5,9 @@
 #include "pqPipelineSource.h"
 #include "pqRenderView.h"
 #include "pqServerManagerModel.h"
+#include "pqView.h"
 #include "vtkDataObject.h"
+#include "vtkMath.h"
 #include "vtkPVArrayInformation.h"
 #include "vtkPVDataInformation.h"
 #include "vtkPVDataSetAttributesInformation.h"
@@ -14,6 +16,7 @@
 #include "vtkSMProperty.h"
 #include "vtkSMPropertyHelper.h"
 #include "vtkSMProxy.h"
+#include "vtkSMRenderViewProxy.h"
 #include "vtkSMTransferFunctionManager.h"
 #include "vtkSMTransferFunctionProxy.h"
 
@@ -103,6 +106,34 @@ void ColourBy(pqDataRepresentation* representation, const char* name, int compon
   vtkSMPVRepresentationProxy::SetScalarColoring(proxy, name, vtkDataObject::POINT, component);
   vtkSMPVRepresentationProxy::RescaleTransferFunctionToDataRange(proxy, false, false);
 }
+
+/// Whether the representation's input has data information with points.
+bool HasData(pqDataRepresentation* representation)
+{
+  vtkPVDataInformation* info = representation->getInputDataInformation();
+  double bounds[6];
+  if (!info || info->GetNumberOfPoints() == 0)
+  {
+    return false;
+  }
+  info->GetBounds(bounds);
+  return vtkMath::AreBoundsInitialized(bounds) != 0;
+}
+
+/// Points the camera at the output's bounds (the representation may not be
+/// visible in the view yet, so the view's own bounds could miss it).
+void ResetCameraOnto(pqRenderView* view, pqDataRepresentation* representation)
+{
+  vtkPVDataInformation* info = representation->getInputDataInformation();
+  double bounds[6];
+  info->GetBounds(bounds);
+  vtkSMRenderViewProxy* viewProxy = view->getRenderViewProxy();
+  viewProxy->ResetCamera(bounds);
+  const double centre[3] = { 0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]),
+    0.5 * (bounds[4] + bounds[5]) };
+  vtkSMPropertyHelper(viewProxy, "CenterOfRotation").Set(centre, 3);
+  viewProxy->UpdateVTKObjects();
+}
 }
 
 //------------------------------------------------------------------------------
@@ -159,8 +190,12 @@ pqLeavenDisplayDefaults::~pqLeavenDisplayDefaults() = default;
 void pqLeavenDisplayDefaults::startup()
 {
   pqServerManagerModel* model = pqApplicationCore::instance()->getServerManagerModel();
-  QObject::connect(model, &pqServerManagerModel::representationAdded, this,
-    &pqLeavenDisplayDefaults::onRepresentationAdded);
+  QObject::connect(
+    model, &pqServerManagerModel::viewAdded, this, &pqLeavenDisplayDefaults::watchView);
+  for (pqView* view : model->findItems<pqView*>())
+  {
+    this->watchView(view);
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -168,39 +203,63 @@ void pqLeavenDisplayDefaults::shutdown()
 {
   pqServerManagerModel* model = pqApplicationCore::instance()->getServerManagerModel();
   QObject::disconnect(model, nullptr, this, nullptr);
+  for (pqView* view : model->findItems<pqView*>())
+  {
+    QObject::disconnect(view, nullptr, this, nullptr);
+  }
 }
 
 //------------------------------------------------------------------------------
-void pqLeavenDisplayDefaults::onRepresentationAdded(pqRepresentation* added)
+void pqLeavenDisplayDefaults::watchView(pqView* view)
+{
+  auto* renderView = qobject_cast<pqRenderView*>(view);
+  if (renderView)
+  {
+    QObject::connect(renderView, &pqView::representationAdded, this,
+      [this, renderView](pqRepresentation* added) { this->onRepresentationAdded(renderView, added); },
+      Qt::UniqueConnection);
+  }
+}
+
+//------------------------------------------------------------------------------
+void pqLeavenDisplayDefaults::onRepresentationAdded(pqRenderView* view, pqRepresentation* added)
 {
   auto* representation = qobject_cast<pqDataRepresentation*>(added);
-  if (!representation || pqApplicationCore::instance()->isLoadingState())
+  pqPipelineSource* input = representation ? representation->getInput() : nullptr;
+  Style style;
+  if (!input || pqApplicationCore::instance()->isLoadingState() ||
+    std::strcmp(input->getProxy()->GetXMLGroup(), "filters") != 0 ||
+    !styleFor(input->getProxy()->GetXMLName(), style))
   {
     return;
   }
-  // The view and the input are set right after the registration this signal
-  // reports, and the data arrives with the first render: decide then.
+  // Show() updates the pipeline before it makes the representation, so the
+  // output's data information is normally there; if not, wait for the data.
+  if (HasData(representation))
+  {
+    apply(view, representation, style);
+    return;
+  }
   QPointer<pqDataRepresentation> pointer(representation);
+  QPointer<pqRenderView> viewPointer(view);
   auto connection = std::make_shared<QMetaObject::Connection>();
   *connection = QObject::connect(representation, &pqDataRepresentation::dataUpdated, this,
-    [pointer, connection]() {
+    [pointer, viewPointer, connection, style]() {
       QObject::disconnect(*connection);
       // Out of the render that updated the data.
-      QTimer::singleShot(0, [pointer]() {
-        pqPipelineSource* input = pointer ? pointer->getInput() : nullptr;
-        Style style;
-        if (input && qobject_cast<pqRenderView*>(pointer->getView()) &&
-          std::strcmp(input->getProxy()->GetXMLGroup(), "filters") == 0 &&
-          styleFor(input->getProxy()->GetXMLName(), style))
+      QTimer::singleShot(0, [pointer, viewPointer, style]() {
+        if (pointer && viewPointer)
         {
-          apply(pointer, style);
+          apply(viewPointer, pointer, style);
+          viewPointer->render();
         }
       });
     });
 }
 
 //------------------------------------------------------------------------------
-void pqLeavenDisplayDefaults::apply(pqDataRepresentation* representation, const Style& style)
+void pqLeavenDisplayDefaults::apply(
+  pqRenderView* view, pqDataRepresentation* representation, const Style& style)
 {
   vtkSMProxy* proxy = representation->getProxy();
   if (style.Spheres)
@@ -213,10 +272,8 @@ void pqLeavenDisplayDefaults::apply(pqDataRepresentation* representation, const 
     CentreColourMap(representation, style.ColorArray);
   }
   proxy->UpdateVTKObjects();
-  auto* view = qobject_cast<pqRenderView*>(representation->getView());
-  if (style.ResetCamera && view)
+  if (style.ResetCamera)
   {
-    view->resetCamera();
+    ResetCameraOnto(view, representation);
   }
-  representation->getView()->render();
 }

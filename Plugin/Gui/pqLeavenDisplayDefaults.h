@@ -4,13 +4,15 @@
  *
  * An auto-start component of the Leaven plugin (Qt, loaded by the paraview
  * GUI only). When a representation of a Leaven filter's output is added to a
- * render view, it waits for the representation's first data, then
+ * render view (Apply in the GUI, or Show() in its Python shell), it sets, once
+ * the output's data information is there (at once, normally: Show() updates
+ * the pipeline first),
  *
  * - for the samplers: shows the particles as spheres (Point Gaussian, shader
  *   Sphere, scaled by the point array Spacing with GaussianRadius 0.5, no
  *   scale function: diameter = the guaranteed minimum distance, so two
  *   particles at that distance touch and none overlap), colours them
- *   (styleFor() says by what and why) and resets the camera onto them;
+ *   (styleFor() says by what and why) and points the camera at them;
  * - for the Signed Distance Field: colours by SignedDistance with the
  *   diverging preset Cool to Warm on a range symmetric about 0 ([-m, m], m the
  *   largest |value|), so white is the surface, blue inside, red outside, and
@@ -25,7 +27,9 @@
 #include <QObject>
 
 class pqDataRepresentation;
+class pqRenderView;
 class pqRepresentation;
+class pqView;
 
 class pqLeavenDisplayDefaults : public QObject
 {
@@ -52,13 +56,12 @@ public:
   void startup();
   void shutdown();
 
-private Q_SLOTS:
-  void onRepresentationAdded(pqRepresentation* representation);
-
 private:
   Q_DISABLE_COPY(pqLeavenDisplayDefaults)
 
-  static void apply(pqDataRepresentation* representation, const Style& style);
+  void watchView(pqView* view);
+  void onRepresentationAdded(pqRenderView* view, pqRepresentation* representation);
+  static void apply(pqRenderView* view, pqDataRepresentation* representation, const Style& style);
 };
 
 #endif

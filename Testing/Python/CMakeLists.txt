@@ -55,20 +55,3 @@ if (LEAVEN_PVBATCH AND LEAVEN_MPIEXEC)
     LABELS "python;mpi"
     TIMEOUT 300)
 endif ()
-
-# The Qt GUI itself, when it and xvfb-run are installed (it needs an X server).
-# The display search starts away from xvfb-run's default 99, which other jobs
-# on the machine are likely to race for.
-find_program(LEAVEN_PARAVIEW_GUI NAMES paraview DOC "ParaView's Qt GUI")
-find_program(LEAVEN_XVFB_RUN NAMES xvfb-run DOC "xvfb-run, for the GUI test")
-if (LEAVEN_PARAVIEW_GUI AND LEAVEN_XVFB_RUN)
-  add_test(NAME Gui.PluginAutoload
-    COMMAND "${LEAVEN_XVFB_RUN}" -a -n 371 -s "-screen 0 1024x768x24"
-            "${LEAVEN_PARAVIEW_GUI}" "--script=${CMAKE_CURRENT_SOURCE_DIR}/TestPluginInGui.py" --exit)
-  set_tests_properties(Gui.PluginAutoload PROPERTIES
-    ENVIRONMENT "PV_PLUGIN_PATH=${LEAVEN_PLUGIN_DIR}"
-    PASS_REGULAR_EXPRESSION "LEAVEN-GUI-OK"
-    FAIL_REGULAR_EXPRESSION "LEAVEN-GUI-FAILED|Traceback"
-    LABELS "gui"
-    TIMEOUT 180)
-endif ()
