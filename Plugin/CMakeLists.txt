@@ -62,6 +62,18 @@ paraview_add_plugin(Leaven
   XML_DOCUMENTATION ${leaven_xml_documentation})
 
 if (LEAVEN_BUILD_GUI)
+  # ParaView 5.11's help rules never rerun when only the XML's text changes:
+  # the pages' rule lists the XML files under a misspelt variable, and the help
+  # file's rule only orders itself after the pages. Add the dependencies.
+  set(leaven_help_dir "${CMAKE_CURRENT_BINARY_DIR}/paraview_help")
+  add_custom_command(
+    OUTPUT "${leaven_help_dir}/Leaven_doc.xslt"
+    DEPENDS ${leaven_server_manager_xml}
+    APPEND)
+  add_custom_command(
+    OUTPUT "${leaven_help_dir}/Leaven.qch"
+    DEPENDS "${leaven_help_dir}/Leaven_doc.xslt"
+    APPEND)
   target_include_directories(Leaven PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/Gui")
   target_link_libraries(Leaven PRIVATE
     ParaView::pqApplicationComponents ParaView::pqCore ParaView::RemotingViews)

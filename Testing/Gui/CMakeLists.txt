@@ -36,3 +36,16 @@ add_test(NAME Gui.ObstacleInputDialog
 set_tests_properties(Gui.ObstacleInputDialog PROPERTIES
   LABELS "gui"
   TIMEOUT 180)
+
+# The help pages: registered with the GUI's help engine, one per filter, with
+# every property's documentation.
+add_executable(TestPluginHelp TestPluginHelp.cxx)
+target_link_libraries(TestPluginHelp PRIVATE
+  ParaView::pqApplicationComponents ParaView::pqComponents ParaView::pqCore
+  ParaView::RemotingServerManager ParaView::RemotingCore Qt5::Widgets Qt5::Help)
+add_dependencies(TestPluginHelp Leaven)
+add_test(NAME Gui.PluginHelp
+  COMMAND ${leaven_xvfb} -n 375 "$<TARGET_FILE:TestPluginHelp>" "${LEAVEN_PLUGIN_DIR}/Leaven.so")
+set_tests_properties(Gui.PluginHelp PROPERTIES
+  LABELS "gui"
+  TIMEOUT 120)
