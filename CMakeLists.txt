@@ -140,8 +140,10 @@ if (LEAVEN_BUILD_PARAVIEW)
     PLUGINS                   ${leaven_plugins}
     LIBRARY_SUBDIRECTORY      "${LEAVEN_PLUGIN_SUBDIRECTORY}"
     PLUGINS_FILE_NAME         "leaven.plugins.xml"
-               FiltersSources IOCore IOGeometry IOLegacy IOPLY IOXML Python WrappingPythonCore
-               ${leaven_vtk_gui_components})
+    DISABLE_XML_DOCUMENTATION OFF)
+  # --- Command-line tool leaven (build/bin/leaven, <prefix>/bin/leaven) -------
+  add_subdirectory(Apps/leaven)
+
   # Build-tree locations, for the tests and the scripts.
   set(LEAVEN_PLUGIN_DIR "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/${LEAVEN_PLUGIN_SUBDIRECTORY}/Leaven")
   set(LEAVEN_PYTHONPATH "${CMAKE_BINARY_DIR}/${LEAVEN_PYTHON_DESTINATION}")
@@ -181,8 +183,10 @@ if (LEAVEN_BUILD_TESTING)
   if (LEAVEN_BUILD_PARAVIEW)
     add_subdirectory(Testing/Cxx)
     add_subdirectory(Testing/Python)
-               FiltersSources IOCore IOGeometry IOLegacy IOPLY IOXML Python WrappingPythonCore
-               ${leaven_vtk_gui_components})
+    add_subdirectory(Testing/Cli)
+    if (LEAVEN_BUILD_GUI)
+      add_subdirectory(Testing/Gui)
+    endif ()
     add_subdirectory(Testing/Install)
   endif ()
 endif ()
