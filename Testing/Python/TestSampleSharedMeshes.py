@@ -47,7 +47,7 @@ for path in meshes:
     name = os.path.basename(path)
     reader = OpenDataFile(path)
     mesh = servermanager.Fetch(reader)
-    sampler = SurfaceSampler(Input=reader, MinimumDistance=0.03, OutputFrame="Input Units")  # noqa: F821
+    sampler = SurfaceSampler(Input=reader, NormalizeMesh=1, MinimumDistance=0.03, OutputFrame="Input Units")  # noqa: F821
     out = servermanager.Fetch(sampler)
     n = out.GetNumberOfPoints()
     check(n > 200, "%s: expected more than 200 samples, got %d" % (name, n))
