@@ -93,6 +93,9 @@ protected:
       "random seed: the same seed gives the same samples, whatever the number of threads");
     o.Number("-j,--threads", &Filter::GetNumberOfThreads, &Filter::SetNumberOfThreads, "N",
       "threads to use; 0: all available");
+    o.Number("--rest-density", &Filter::GetRestDensity, &Filter::SetRestDensity, "DENSITY",
+      "rest density rho_0, in mass per volume of the output's length unit; 0: none. With it, "
+      "each particle gets a Mass array, rho_0 times its Volume");
   }
 
   std::string Describe(vtkDataObject* output) override
@@ -191,6 +194,9 @@ protected:
       { { "box", Filter::BOUNDING_BOX }, { "world", Filter::WORLD } },
       "anchor the lattice at the sampling box's corner, or at the prepared frame's origin so "
       "that separately sampled objects share one lattice");
+    o.Number("--rest-density", &Filter::GetRestDensity, &Filter::SetRestDensity, "DENSITY",
+      "rest density rho_0, in mass per volume of the output's length unit; 0: none. With it, "
+      "each particle gets a Mass array, rho_0 times its Volume");
   }
 };
 
@@ -223,7 +229,8 @@ protected:
     o.Number("--seed", &Filter::GetSeed, &Filter::SetSeed, "N",
       "random seed: the same seed gives the same particles, whatever the number of threads");
     o.Number("--rest-density", &Filter::GetRestDensity, &Filter::SetRestDensity, "DENSITY",
-      "rho_0 of the SPH statistics, in mass per volume of the output's length unit");
+      "rest density rho_0, in mass per volume of the output's length unit; 0: none. With it, "
+      "each particle gets a Mass array, rho_0 times its Volume");
   }
 };
 

@@ -215,10 +215,11 @@ OPTIONS = {
         "MinimumDistance": ("--min-distance", "number"), "Density": ("--density", "number"),
         "Trials": ("--trials", "number"), "DistanceNorm": ("--norm", {"euclidean": 0, "geodesic": 1}),
         "Seed": ("--seed", "number"), "FillGaps": ("--fill", "flag"),
-        "NumberOfThreads": ("--threads", "number")})),
+        "NumberOfThreads": ("--threads", "number"), "RestDensity": ("--rest-density", "number")})),
     "grid": (leaven.vtkVolumeGridSampler, dict(PREPARATION, **VOLUME, **{
         "Lattice": ("--lattice", {"sc": 0, "bcc": 1, "fcc": 2, "hcp": 3}),
-        "LatticeOrigin": ("--lattice-origin", {"box": 0, "world": 1})})),
+        "LatticeOrigin": ("--lattice-origin", {"box": 0, "world": 1}),
+        "RestDensity": ("--rest-density", "number")})),
     "bluenoise": (leaven.vtkVolumeBlueNoiseSampler, dict(PREPARATION, **VOLUME, **{
         "Density": ("--density", "number"), "Trials": ("--trials", "number"),
         "Seed": ("--seed", "number"), "Maximal": ("--maximal", "flag"), "Relax": ("--relax", "flag"),
