@@ -262,6 +262,16 @@ class Functions(unittest.TestCase):
         self.assertLess(len(listed), len(plain))
         self.assertIn("Volume", plain.statistics)
 
+    def test_volume_and_mass(self):
+        # Every property of the filter is an option, RestDensity too: a Mass array follows from it.
+        for function in (leaven.sample_surface, leaven.sample_volume_grid, leaven.sample_volume_blue_noise):
+            plain = function(self.source, **INPUT_UNITS)
+            self.assertIn("Volume", plain)
+            self.assertNotIn("Mass", plain)
+            heavy = function(self.source, rest_density=1000.0, **INPUT_UNITS)
+            np.testing.assert_allclose(heavy["Mass"], 1000.0 * heavy["Volume"], rtol=1e-6)
+            self.assertEqual(heavy.parameters["RestDensity"], 1000.0)
+
     def test_automatic_lengths(self):
         big = sphere(radius=2.0)
         bounds = big.GetOutput().GetBounds()
@@ -327,9 +337,10 @@ class SamplingQuality(unittest.TestCase):
         self.assertNotIn("SpacingRatio", self.samples)  # the sampler's result is not changed
 
     def test_numpy_points_and_files(self):
-        spacing = float(self.samples["Spacing"][0])  # what the sampler's (float) Spacing array holds
-        with_spacing = leaven.sampling_quality(self.samples.positions, spacing=spacing)
-        np.testing.assert_array_equal(with_spacing["SpacingRatio"], leaven.sampling_quality(self.samples)["SpacingRatio"])
+        with_spacing = leaven.sampling_quality(self.samples.positions, spacing=self.d)
+        # the same up to the float Spacing array the sampler wrote (the filter reads it as a lower bound)
+        np.testing.assert_allclose(with_spacing["SpacingRatio"], leaven.sampling_quality(self.samples)["SpacingRatio"],
+                                   rtol=1e-7)
         self.assertNotIn("Clearance", with_spacing)  # no mesh
         with self.assertRaises(leaven.LeavenError) as raised:
             leaven.sampling_quality(self.samples.positions)
