@@ -16,13 +16,23 @@ if (LEAVEN_PARAVIEW_GUI)
   file(MAKE_DIRECTORY "${CMAKE_BINARY_DIR}/Testing/Temporary")
   add_test(NAME Gui.DisplayDefaults
     COMMAND ${leaven_xvfb} -n 371
-            "${LEAVEN_PARAVIEW_GUI}" "--script=${CMAKE_CURRENT_SOURCE_DIR}/TestPluginInGui.py" --exit)
+            "${LEAVEN_PARAVIEW_GUI}" -dr "--script=${CMAKE_CURRENT_SOURCE_DIR}/TestPluginInGui.py" --exit)
   set_tests_properties(Gui.DisplayDefaults PROPERTIES
     ENVIRONMENT "PV_PLUGIN_PATH=${LEAVEN_PLUGIN_DIR};LEAVEN_GUI_OUTPUT=${CMAKE_BINARY_DIR}/Testing/Temporary"
     PASS_REGULAR_EXPRESSION "LEAVEN-GUI-OK"
     FAIL_REGULAR_EXPRESSION "LEAVEN-GUI-FAILED|Traceback"
     LABELS "gui"
     TIMEOUT 240)
+
+  # A user's clicks (menus, Properties panel, input dialog) replayed by
+  # ParaView's own test player; the saved state is checked.
+  add_test(NAME Gui.Workflow
+    COMMAND "${LEAVEN_SYSTEM_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestGuiWorkflow.py"
+            "${LEAVEN_XVFB_RUN}" "${LEAVEN_PARAVIEW_GUI}" "${CMAKE_CURRENT_SOURCE_DIR}/LeavenGuiWorkflow.xml"
+            "${LEAVEN_PLUGIN_DIR}" "${CMAKE_BINARY_DIR}/Testing/Temporary")
+  set_tests_properties(Gui.Workflow PROPERTIES
+    LABELS "gui"
+    TIMEOUT 300)
 endif ()
 
 # The obstacle input dialog, played on ParaView's own dialog classes.
