@@ -104,7 +104,9 @@ void ColourBy(pqDataRepresentation* representation, const char* name, int compon
     return;
   }
   vtkSMPVRepresentationProxy::SetScalarColoring(proxy, name, vtkDataObject::POINT, component);
-  vtkSMPVRepresentationProxy::RescaleTransferFunctionToDataRange(proxy, false, false);
+  // A colour map is shared by every output with an array of that name; force
+  // false leaves one whose range was locked (the field's centred map) alone.
+  vtkSMPVRepresentationProxy::RescaleTransferFunctionToDataRange(proxy, false, /*force=*/false);
 }
 
 /// Whether the representation's input has data information with points.

@@ -11,7 +11,8 @@ to the built plugin. Checks, as a user of the GUI meets them:
   noise: solid), with the camera moved so that the whole output is in view;
 - the Signed Distance Field is coloured by SignedDistance with Cool to Warm on
   a range symmetric about 0 ([-m, m], m the largest |value|), kept (automatic
-  rescale Never);
+  rescale Never), also when particles coloured by SignedDistance are shown
+  later (the map is shared by array name);
 - one screenshot per output, written to LEAVEN_GUI_OUTPUT (the build's
   Testing/Temporary) as LeavenGui<Filter>.png.
 
@@ -158,6 +159,16 @@ else:
     view.ResetCamera()
     simple.Render(view)
     screenshot(view, "SignedDistanceField")
+
+    # The map is shared by name: particles coloured by SignedDistance shown
+    # afterwards use it as it is, centred.
+    later = simple.VolumeGridSampler(Input=mesh, Lattice="Face Centered Cubic")
+    later_display = simple.Show(later, view)
+    simple.Render(view)
+    check(list(later_display.ColorArrayName) == ["POINTS", "SignedDistance"], "a later grid sampling's colour")
+    points = list(lut.RGBPoints)
+    check(abs(points[0] + m) < 1e-6 * m and abs(points[-4] - m) < 1e-6 * m,
+          "a later grid sampling changed the centred range to [%s, %s]" % (points[0], points[-4]))
 
 if problems:
     print("LEAVEN-GUI-FAILED: " + "; ".join(problems))
