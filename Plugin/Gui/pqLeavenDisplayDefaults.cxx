@@ -27,6 +27,7 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <string>
 
 namespace
 {
@@ -141,42 +142,43 @@ void ResetCameraOnto(pqRenderView* view, pqDataRepresentation* representation)
 //------------------------------------------------------------------------------
 bool pqLeavenDisplayDefaults::styleFor(const char* xmlName, Style& style)
 {
-  style = Style();
-  if (!xmlName)
+  const std::string name = xmlName ? xmlName : "";
+  Style particles;
+  particles.Spheres = true;
+  particles.ResetCamera = true;
+  if (name == "LeavenSignedDistanceField")
   {
-    return false;
-  }
-  if (std::strcmp(xmlName, "LeavenSignedDistanceField") == 0)
-  {
+    style = Style();
     style.ColorArray = "SignedDistance";
     style.SymmetricRange = true;
-    return true;
   }
-  style.Spheres = true;
-  style.ResetCamera = true;
-  if (std::strcmp(xmlName, "LeavenSurfaceSampler") == 0)
+  else if (name == "LeavenSurfaceSampler")
   {
     // The z component of the normals the output carries for the simulation:
     // it changes with the surface's orientation, so the shape reads even where
     // the lighting is flat, and a patch of flipped normals stands out.
     // (TriangleId only shows the input's cell numbering.)
+    style = particles;
     style.ColorArray = "Normals";
     style.Component = 2;
-    return true;
   }
-  if (std::strcmp(xmlName, "LeavenVolumeGridSampler") == 0)
+  else if (name == "LeavenVolumeGridSampler")
   {
     // Depth below the surface: the layers next to the surface, where the
-    // clearance decides, show as bands.
+    // clearance decides, show as bands in a cut (Clip, Slice).
+    style = particles;
     style.ColorArray = "SignedDistance";
-    return true;
   }
-  if (std::strcmp(xmlName, "LeavenVolumeBlueNoiseSampler") == 0)
+  else if (name == "LeavenVolumeBlueNoiseSampler")
   {
     // Its point arrays (Radius, Spacing) are constant: solid colour.
-    return true;
+    style = particles;
   }
-  return false;
+  else
+  {
+    return false;
+  }
+  return true;
 }
 
 //------------------------------------------------------------------------------
@@ -218,8 +220,7 @@ void pqLeavenDisplayDefaults::watchView(pqView* view)
   if (renderView)
   {
     QObject::connect(renderView, &pqView::representationAdded, this,
-      [this, renderView](pqRepresentation* added) { this->onRepresentationAdded(renderView, added); },
-      Qt::UniqueConnection);
+      [this, renderView](pqRepresentation* added) { this->onRepresentationAdded(renderView, added); });
   }
 }
 
@@ -274,7 +275,7 @@ void pqLeavenDisplayDefaults::apply(
     CentreColourMap(representation, style.ColorArray);
   }
   proxy->UpdateVTKObjects();
-  if (style.ResetCamera)
+  if (style.ResetCamera && HasData(representation)) // an empty output has no bounds
   {
     ResetCameraOnto(view, representation);
   }
