@@ -53,7 +53,8 @@ if (LEAVEN_BUILD_PARAVIEW)
   endif ()
   find_package(VTK REQUIRED
     COMPONENTS CommonCore CommonDataModel CommonExecutionModel FiltersCore FiltersGeometry
-               FiltersSources IOXML Python WrappingPythonCore ${leaven_vtk_gui_components})
+               FiltersSources IOCore IOGeometry IOLegacy IOPLY IOXML Python WrappingPythonCore
+               ${leaven_vtk_gui_components})
 
   # --- VTK module Leaven::Filters (library LeavenFilters) ---------------------
   set(BUILD_SHARED_LIBS ON)
@@ -104,11 +105,20 @@ if (LEAVEN_BUILD_PARAVIEW)
   # lib/pythonX.Y/site-packages/leaven/ -> lib/
   set_target_properties(LeavenFiltersPython PROPERTIES
     INSTALL_RPATH "$ORIGIN/../../..")
-  configure_file(Python/leaven/__init__.py
-    "${CMAKE_BINARY_DIR}/${LEAVEN_PYTHON_DESTINATION}/leaven/__init__.py" @ONLY)
-  install(FILES "${CMAKE_BINARY_DIR}/${LEAVEN_PYTHON_DESTINATION}/leaven/__init__.py"
-    DESTINATION "${LEAVEN_PYTHON_DESTINATION}/leaven"
-    COMPONENT python)
+  # The pure-Python part of the package: __init__.py gets the version, the
+  # others are copied as they are.
+  set(leaven_python_sources __init__.py _errors.py _inputs.py _options.py _results.py api.py)
+  foreach (source IN LISTS leaven_python_sources)
+    set(leaven_python_file "${CMAKE_BINARY_DIR}/${LEAVEN_PYTHON_DESTINATION}/leaven/${source}")
+    if (source STREQUAL "__init__.py")
+      configure_file("Python/leaven/${source}" "${leaven_python_file}" @ONLY)
+    else ()
+      configure_file("Python/leaven/${source}" "${leaven_python_file}" COPYONLY)
+    endif ()
+    install(FILES "${leaven_python_file}"
+      DESTINATION "${LEAVEN_PYTHON_DESTINATION}/leaven"
+      COMPONENT python)
+  endforeach ()
 
   # --- ParaView plugin Leaven (paraview.plugin) ------------------------------
   # The plugin's description is the top-level paraview.plugin; its CMake code
@@ -131,6 +141,9 @@ if (LEAVEN_BUILD_PARAVIEW)
     LIBRARY_SUBDIRECTORY      "${LEAVEN_PLUGIN_SUBDIRECTORY}"
     PLUGINS_FILE_NAME         "leaven.plugins.xml"
     DISABLE_XML_DOCUMENTATION OFF)
+  # --- Command-line tool leaven (build/bin/leaven, <prefix>/bin/leaven) -------
+  add_subdirectory(Apps/leaven)
+
   # Build-tree locations, for the tests and the scripts.
   set(LEAVEN_PLUGIN_DIR "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/${LEAVEN_PLUGIN_SUBDIRECTORY}/Leaven")
   set(LEAVEN_PYTHONPATH "${CMAKE_BINARY_DIR}/${LEAVEN_PYTHON_DESTINATION}")
@@ -170,6 +183,7 @@ if (LEAVEN_BUILD_TESTING)
   if (LEAVEN_BUILD_PARAVIEW)
     add_subdirectory(Testing/Cxx)
     add_subdirectory(Testing/Python)
+    add_subdirectory(Testing/Cli)
     if (LEAVEN_BUILD_GUI)
       add_subdirectory(Testing/Gui)
     endif ()

@@ -19,6 +19,7 @@
 #define vtkLeavenMeshConversion_h
 
 #include "MeshPreparation.h"
+#include "ParticleVolume.h"
 #include "Progress.h"
 #include "TriangleMesh.h"
 
@@ -96,6 +97,18 @@ void AddConstantPointArray(vtkPolyData* output, const char* name, float value);
  * centres (spheres of diameter Spacing touch without overlapping).
  */
 void AddParticleSizeArrays(vtkPolyData* output, double radius, double spacing);
+/// Adds a double point array with one value per point.
+void AddPointArray(vtkDataSet* output, const char* name, const std::vector<double>& values);
+/**
+ * Adds what a simulator reads per particle: the point array "Volume" and, when
+ * \p restDensity > 0, "Mass" = restDensity * Volume (both double), with field
+ * data saying how they were made: VolumeMethod, VolumeKernel,
+ * VolumeSmoothingLength and VolumeSupport (output frame's lengths, 0 for a
+ * lattice), VolumeSum, RestDensity, SecondsVolume, and for blue noise
+ * VolumeTarget, VolumeRawSum, VolumeFirstLayer and VolumeFirstLayerFactor.
+ */
+void AddParticleVolumes(vtkPolyData* output, const ParticleVolumes& volumes, double restDensity,
+  const AxisAlignedMap& toPrepared, OutputFrame frame);
 /// Adds an int point array: for each point, the input cell of core triangle triangles[i].
 void AddSourceCellArray(vtkPolyData* output, const char* name,
   const std::vector<std::int32_t>& triangles, const InputMesh& input);
