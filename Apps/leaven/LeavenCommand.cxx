@@ -128,10 +128,9 @@ Command::~Command() = default;
 void Command::Register(CLI::App& app)
 {
   this->Sub = app.add_subcommand(this->Name, this->Description);
-  this->Sub->add_option("INPUT", this->Input,
-      std::string("the mesh to read: ") + vtkLeavenMeshReader::GetSupportedExtensions())
+  this->Sub->add_option("INPUT", this->Input, this->InputHelp())
     ->required()
-    ->type_name("MESH");
+    ->type_name(this->InputType());
   const char* formats = this->Kind == OutputKind::Image
     ? vtkLeavenImageWriter::GetSupportedExtensions()
     : vtkLeavenParticleWriter::GetSupportedExtensions();
@@ -155,14 +154,38 @@ void Command::ConnectInputs(vtkAlgorithmOutput* mesh)
   this->GetFilter()->SetInputConnection(0, mesh);
 }
 
-vtkSmartPointer<vtkAlgorithm> Command::ReadMesh(const std::string& path)
+std::string Command::InputHelp() const
+{
+  return std::string("the mesh to read: ") + vtkLeavenMeshReader::GetSupportedExtensions();
+}
+
+vtkSmartPointer<vtkAlgorithm> Command::ReadInput(const std::string& path)
+{
+  return ReadMesh(path);
+}
+
+namespace
+{
+vtkSmartPointer<vtkAlgorithm> Read(const std::string& path, bool requireSurface)
 {
   auto reader = vtkSmartPointer<vtkLeavenMeshReader>::New();
   reader->SetFileName(path.c_str());
+  reader->SetRequireSurface(requireSurface);
   Diagnostics::Get().Clear();
   reader->Update();
   ThrowIfFailed("");
   return reader;
+}
+} // namespace
+
+vtkSmartPointer<vtkAlgorithm> Command::ReadMesh(const std::string& path)
+{
+  return Read(path, true);
+}
+
+vtkSmartPointer<vtkAlgorithm> Command::ReadPoints(const std::string& path)
+{
+  return Read(path, false);
 }
 
 std::string Command::LengthUnitOf(vtkDataObject* output)
@@ -251,7 +274,7 @@ int Command::Execute()
   ProgressBar bar(!this->Quiet);
   Diagnostics::Get().SetProgressBar(&bar);
 
-  vtkSmartPointer<vtkAlgorithm> mesh = ReadMesh(this->Input);
+  vtkSmartPointer<vtkAlgorithm> mesh = this->ReadInput(this->Input);
   const double secondsRead = SecondsSince(start);
 
   const Clock::time_point startFilter = Clock::now();

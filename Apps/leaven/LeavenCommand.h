@@ -18,7 +18,10 @@
  *
  * A new subcommand is a FilterCommand<F> subclass with BindOptions() (one
  * line per property) and Describe() (the summary), plus one line in
- * MakeCommands() (LeavenCommands.cxx).
+ * MakeCommands() (LeavenCommands.cxx). A filter that is not a
+ * vtkLeavenAlgorithm (vtkSamplingQuality: it takes particles, not a mesh to
+ * prepare) gets no preparation options, and its subcommand may read its
+ * INPUT otherwise (InputHelp(), ReadInput()).
  */
 
 #ifndef LeavenCommand_h
@@ -254,11 +257,18 @@ protected:
   virtual void ApplyOptions() = 0;
   /// Feeds the filter: the mesh on port 0 (more, e.g. obstacles, in subclasses).
   virtual void ConnectInputs(vtkAlgorithmOutput* mesh);
+  /// What INPUT is, for --help (its type name and help text): a mesh by default.
+  virtual std::string InputType() const { return "MESH"; }
+  virtual std::string InputHelp() const;
+  /// Reads INPUT: ReadMesh() by default.
+  virtual vtkSmartPointer<vtkAlgorithm> ReadInput(const std::string& path);
   /// The result in a few words: "N particles, spacing S (unit)".
   virtual std::string Describe(vtkDataObject* output) = 0;
 
   /// Reads \p path with vtkLeavenMeshReader. \throw std::runtime_error with the reader's message.
   static vtkSmartPointer<vtkAlgorithm> ReadMesh(const std::string& path);
+  /// Same, for a file that may hold points only (particles): RequireSurface off.
+  static vtkSmartPointer<vtkAlgorithm> ReadPoints(const std::string& path);
 
   /// The options shared by every Leaven filter: --normalize, --scale, --output-frame.
   template <class F>
@@ -295,7 +305,10 @@ protected:
   {
     this->Binder = std::make_unique<Options<F>>(app, this->TheFilter.GetPointer());
     this->BindOptions(*this->Binder);
-    BindPreparation(*this->Binder);
+    if constexpr (std::is_base_of_v<vtkLeavenAlgorithm, F>)
+    {
+      BindPreparation(*this->Binder);
+    }
   }
   void ApplyOptions() override { this->Binder->Apply(); }
 

@@ -10,10 +10,13 @@
 #include "vtkDataArray.h"
 #include "vtkFieldData.h"
 #include "vtkImageData.h"
+#include "vtkLeavenMeshReader.h"
 #include "vtkLeavenVolumeAlgorithm.h"
 #include "vtkPointData.h"
 #include "vtkPolyData.h"
+#include "vtkSamplingQuality.h"
 #include "vtkSignedDistanceField.h"
+#include "vtkStringArray.h"
 #include "vtkSurfaceSampler.h"
 #include "vtkVolumeBlueNoiseSampler.h"
 #include "vtkVolumeGridSampler.h"
@@ -284,6 +287,124 @@ protected:
   }
 };
 
+//------------------------------------------------------------------------------
+/// A field of \p output as a number, or NaN.
+double FieldNumber(vtkDataObject* output, const char* name)
+{
+  vtkFieldData* fd = output ? output->GetFieldData() : nullptr;
+  vtkDataArray* array = fd ? fd->GetArray(name) : nullptr;
+  return array && array->GetNumberOfTuples() > 0 ? array->GetComponent(0, 0)
+                                                 : std::numeric_limits<double>::quiet_NaN();
+}
+
+class QualityCommand : public FilterCommand<vtkSamplingQuality>
+{
+public:
+  QualityCommand()
+    : FilterCommand("quality",
+        "measures a particle set: each particle's nearest-neighbour distance over the spacing "
+        "and SPH density, and with --mesh its exact signed distance and clearance, the largest "
+        "gap found by random probes and the fraction inside; the particles are written with "
+        "those arrays and the summaries, which the summary line prints",
+        OutputKind::Particles)
+  {
+  }
+
+protected:
+  std::string InputType() const override { return "PARTICLES"; }
+  std::string InputHelp() const override
+  {
+    return std::string("the particles to read, with their point arrays (a Spacing array gives "
+                       "the spacing): ") +
+      vtkLeavenMeshReader::GetSupportedExtensions() +
+      " (.csv and .xyz are written, not read: use .vtp, .vtk or .ply)";
+  }
+  vtkSmartPointer<vtkAlgorithm> ReadInput(const std::string& path) override
+  {
+    return Command::ReadPoints(path);
+  }
+
+  void BindOptions(Options<Filter>& o) override
+  {
+    auto mesh = std::make_shared<std::string>();
+    o.GetApp()
+      .add_option("--mesh", *mesh,
+        "the surface the particles sample or fill, in their coordinates (a sampler's output "
+        "overlays its input): adds SignedDistance, Clearance, the largest gap and the fraction "
+        "inside")
+      ->type_name("MESH");
+    this->MeshPath = mesh;
+    o.Number("-s,--spacing", &Filter::GetSpacing, &Filter::SetSpacing, "LENGTH",
+      "the intended minimum distance between centres, in the particles' units; 0: the input's "
+      "Spacing point array");
+    o.Number("--rest-density", &Filter::GetRestDensity, &Filter::SetRestDensity, "DENSITY",
+      "rest density rho_0 of the Density array (mass rho_0 * spacing^3); 0: densities relative "
+      "to rho_0");
+    o.Choice("--set", &Filter::GetParticleSet, &Filter::SetParticleSet,
+      { { "automatic", Filter::AUTOMATIC }, { "surface", Filter::SURFACE },
+        { "volume", Filter::VOLUME }, { "inverted", Filter::INVERTED_VOLUME } },
+      "with --mesh: what the particles sample, which decides where the gap probes go "
+      "(automatic: surface when most lie on the mesh, else volume or inverted by where most "
+      "lie)");
+    o.Number("--clearance", &Filter::GetSurfaceClearance, &Filter::SetSurfaceClearance, "FACTOR",
+      "with --mesh, for a volume set: the probes lie at least this many particle radii from the "
+      "surface (the volume samplers' --clearance)");
+    o.Number("--probes", &Filter::GetNumberOfProbes, &Filter::SetNumberOfProbes, "N",
+      "with --mesh: random probe points for the largest gap");
+    o.Number("--seed", &Filter::GetSeed, &Filter::SetSeed, "N",
+      "random seed of the probes: the same seed gives the same result, whatever the threads");
+    o.Number("-j,--threads", &Filter::GetNumberOfThreads, &Filter::SetNumberOfThreads, "N",
+      "threads to use; 0: all available (the result does not depend on it)");
+  }
+
+  void ConnectInputs(vtkAlgorithmOutput* particles) override
+  {
+    FilterCommand::ConnectInputs(particles);
+    this->MeshReader = nullptr;
+    if (!this->MeshPath->empty())
+    {
+      this->MeshReader = Command::ReadMesh(*this->MeshPath);
+    }
+    this->GetTypedFilter()->SetMeshConnection(this->MeshReader ? this->MeshReader->GetOutputPort() : nullptr);
+  }
+
+  /// "N particles, spacing S; minimum spacing ratio R, largest gap G s, inside F, density M (spread P)".
+  std::string Describe(vtkDataObject* output) override
+  {
+    auto* data = vtkDataSet::SafeDownCast(output);
+    char text[400];
+    int used = std::snprintf(text, sizeof(text),
+      "%s particles, spacing %.6g; minimum spacing ratio %.4g",
+      FormatCount(data ? data->GetNumberOfPoints() : 0).c_str(), FieldNumber(output, "QualitySpacing"),
+      FieldNumber(output, "MinimumSpacingRatio"));
+    if (!this->MeshPath->empty() && used > 0 && used < static_cast<int>(sizeof(text)))
+    {
+      used += std::snprintf(text + used, sizeof(text) - used,
+        ", largest gap %.4g spacings, %.4g %% inside (%s set)",
+        FieldNumber(output, "LargestGapRatio"), 100.0 * FieldNumber(output, "FractionInside"),
+        this->ParticleSetOf(output).c_str());
+    }
+    if (used > 0 && used < static_cast<int>(sizeof(text)))
+    {
+      std::snprintf(text + used, sizeof(text) - used, ", density %.6g (spread %.3g %%, %s particles)",
+        FieldNumber(output, "DensityMean"), 100.0 * FieldNumber(output, "DensitySpread"),
+        FormatCount(static_cast<long long>(FieldNumber(output, "DensityParticles"))).c_str());
+    }
+    return text;
+  }
+
+private:
+  static std::string ParticleSetOf(vtkDataObject* output)
+  {
+    vtkFieldData* fd = output ? output->GetFieldData() : nullptr;
+    auto* array = fd ? vtkStringArray::SafeDownCast(fd->GetAbstractArray("ParticleSet")) : nullptr;
+    return array && array->GetNumberOfValues() > 0 ? array->GetValue(0) : std::string("?");
+  }
+
+  std::shared_ptr<std::string> MeshPath;
+  vtkSmartPointer<vtkAlgorithm> MeshReader;
+};
+
 } // namespace
 
 //------------------------------------------------------------------------------
@@ -294,6 +415,7 @@ std::vector<std::unique_ptr<Command>> MakeCommands()
   commands.push_back(std::make_unique<GridCommand>());
   commands.push_back(std::make_unique<BlueNoiseCommand>());
   commands.push_back(std::make_unique<SdfCommand>());
+  commands.push_back(std::make_unique<QualityCommand>());
   return commands;
 }
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Particles for an SPH simulation from one closed mesh, with the `leaven` command
 # line: wall particles on its surface, fluid particles inside it (on a lattice
-# and as blue noise) and its signed distance field. Then it checks that every
+# and as blue noise), the lattice's quality and the mesh's signed distance field. Then it checks that every
 # file holds what the summary line said, and that a bad value writes nothing.
 #
 # usage: Examples/CLI/sample.sh [MESH] [FOLDER]
@@ -43,6 +43,9 @@ summary="$out/summary.txt"
 # Fluid as maximal blue noise, as CSV with full double precision.
 "$leaven" bluenoise "$mesh" -o "$out/fluid-bluenoise.csv" --radius 0.01 --seed 1 "${frame[@]}" \
   | tee -a "$summary"
+# How good the lattice is, measured against the mesh: nearest-neighbour distance over the
+# spacing (read from the file's Spacing array), SPH density, and the largest gap random probes find.
+"$leaven" quality "$out/fluid-fcc.vtk" --mesh "$mesh" -o "$out/fluid-fcc-quality.vtp" | tee -a "$summary"
 # The signed distance field on a 48-cell image, for a look in ParaView.
 "$leaven" sdf "$mesh" -o "$out/sdf.vti" --resolution 48 --tolerance 1e-2 | tee -a "$summary"
 
@@ -67,6 +70,11 @@ blue=$(count bluenoise)
 [ -n "$blue" ] && [ "$blue" -gt 1000 ] || fail "bluenoise: $blue particles"
 head -n 1 "$out/fluid-bluenoise.csv" | grep -q "^x,y,z,Radius" || fail "fluid-bluenoise.csv header"
 [ "$(($(wc -l < "$out/fluid-bluenoise.csv") - 1))" = "$blue" ] || fail "fluid-bluenoise.csv rows"
+
+read -r ratio inside <<< "$(sed -n 's/^leaven quality: .*minimum spacing ratio \([^,]*\),.* \([0-9.]*\) % inside.*/\1 \2/p' "$summary")"
+[ "$(count quality)" = "$fcc" ] || fail "quality: not the $fcc particles of the lattice"
+[ "$ratio" = 1 ] || fail "quality: the lattice's minimum spacing ratio is $ratio, not 1"
+[ "$inside" = 100 ] || fail "quality: $inside % of the lattice inside the mesh, not 100 %"
 
 dims=$(sed -n 's/^leaven sdf: \([0-9]*\) x \([0-9]*\) x \([0-9]*\) image.*/\1 \2 \3/p' "$summary")
 read -r nx ny nz <<< "$dims"

@@ -225,6 +225,11 @@ OPTIONS = {
         "Seed": ("--seed", "number"), "Maximal": ("--maximal", "flag"), "Relax": ("--relax", "flag"),
         "RelaxIterations": ("--relax-iterations", "number"),
         "RestDensity": ("--rest-density", "number")})),
+    "quality": (leaven.vtkSamplingQuality, {
+        "Spacing": ("--spacing", "number"), "RestDensity": ("--rest-density", "number"),
+        "ParticleSet": ("--set", {"automatic": 0, "surface": 1, "volume": 2, "inverted": 3}),
+        "SurfaceClearance": ("--clearance", "number"), "NumberOfProbes": ("--probes", "number"),
+        "Seed": ("--seed", "number"), "NumberOfThreads": ("--threads", "number")}),
     "sdf": (leaven.vtkSignedDistanceField, dict(PREPARATION, **{
         "Resolution": ("--resolution", "number"), "Tolerance": ("--tolerance", "number"),
         "MaximumDepth": ("--max-depth", "number"), "MaximumDegree": ("--max-degree", "number"),
@@ -238,7 +243,7 @@ def filter_properties(cls):
     SetXToY shortcuts and the input/output plumbing."""
     base = set(dir(vtkAlgorithm))
     setters = {n[3:] for n in dir(cls) if n.startswith("Set") and n not in base}
-    plumbing = {"InputData", "Output"}
+    plumbing = {"InputData", "Output", "MeshConnection", "MeshData"}
     return {s for s in setters - plumbing
             if not any(s.startswith(p + "To") for p in setters if p != s)}
 
@@ -454,6 +459,72 @@ def case_obstacles():
     check(not os.path.exists(path("x.vtp")), "missing obstacle: output written")
 
 
+QUALITY = re.compile(r"^leaven quality: ([\d,]+) particles, spacing ([^;]+); minimum spacing ratio ([^,]+)"
+                     r"(, largest gap ([^ ]+) spacings, ([^ ]+) % inside \((\w+) set\))?"
+                     r", density ([^ ]+) \(spread ([^ ]+) %, ([\d,]+) particles\), .* -> (.+)$")
+
+
+def case_quality():
+    """leaven quality against vtkSamplingQuality run directly, on a sampler's output."""
+    make_meshes()
+    run_ok("grid", path("sphere.vtp"), "-o", path("g.vtp"), "-r", 0.04, "-q")
+    out, err = run_ok("quality", path("g.vtp"), "--mesh", path("sphere.vtp"), "-o", path("q.vtp"),
+                      "--rest-density", 1000, "--probes", 20000, "--seed", 2)
+    check(err == "", "quality: stderr %r" % err)
+    match = QUALITY.match(out.strip())
+    check(match is not None, "quality summary line: %r" % out)
+    # The reference: the filter on the same particles and mesh.
+    particles = leaven.vtkLeavenMeshReader()
+    particles.SetFileName(path("g.vtp"))
+    particles.SetRequireSurface(0)
+    mesh = leaven.vtkLeavenMeshReader()
+    mesh.SetFileName(path("sphere.vtp"))
+    f = leaven.vtkSamplingQuality()
+    f.SetInputConnection(particles.GetOutputPort())
+    f.SetMeshConnection(mesh.GetOutputPort())
+    f.SetRestDensity(1000.0)
+    f.SetNumberOfProbes(20000)
+    f.SetSeed(2)
+    f.Update()
+    ref = f.GetOutput()
+    data = read_vtk_data("q.vtp")
+    same_points(positions(data), positions(ref), "quality")
+    arrays, expected = point_arrays(data), point_arrays(ref)
+    for name in ("SpacingRatio", "Density", "SignedDistance", "Clearance", "Volume", "Radius", "Spacing"):
+        check(name in arrays, "quality output lacks %s" % name)
+        if name in arrays and name in expected:
+            check(np.array_equal(arrays[name], expected[name]), "quality %s differs from the filter's" % name)
+    fields = {n: data.GetFieldData().GetAbstractArray(n) for n in ("LargestGapRatio", "MinimumSpacingRatio")}
+    check(all(a is not None for a in fields.values()), "quality field data")
+    # The grid's spacing read from its (float) Spacing array: every ratio at least 1, the lattice's 1.
+    if "SpacingRatio" in arrays:
+        check(arrays["SpacingRatio"].min() >= 1.0 and arrays["SpacingRatio"].min() < 1.0 + 1e-6,
+              "lattice spacing ratio %s" % arrays["SpacingRatio"].min())
+    if match:
+        check(int(match.group(1).replace(",", "")) == data.GetNumberOfPoints(), "summary count")
+        check(abs(float(match.group(2)) - 0.08) < 1e-6, "summary spacing %s" % match.group(2))
+        check(match.group(7) == "Volume", "summary set %s" % match.group(7))
+        gap = data.GetFieldData().GetArray("LargestGapRatio").GetValue(0)
+        check(abs(float(match.group(5)) - gap) <= 1e-3 * gap, "summary gap %s vs %s" % (match.group(5), gap))
+        check(match.group(11) == path("q.vtp"), "summary output %s" % match.group(11))
+    # Without a mesh, on a .ply file (which keeps no Spacing array for VTK's reader): --spacing needed.
+    run_ok("grid", path("sphere.vtp"), "-o", path("g.ply"), "-r", 0.04, "-q")
+    expect_failure(("quality", path("g.ply"), "-o", path("q.csv")), (1,), ["Spacing"], path("q.csv"))
+    out, _ = run_ok("quality", path("g.ply"), "-o", path("q.csv"), "--spacing", 0.04)
+    match = QUALITY.match(out.strip())
+    check(match is not None and match.group(4) is None, "no mesh: no gap in the summary: %r" % out)
+    header, rows = read_text("q.csv", ",")
+    check("SpacingRatio" in header and "Density" in header, "quality csv header %s" % header)
+    if "SpacingRatio" in header:
+        # VTK's PLY reader reads the double positions as floats.
+        ratio = rows[:, header.index("SpacingRatio")].min()
+        check(abs(ratio - 2.0) < 1e-6, "0.08 apart over 0.04: %r" % ratio)
+    expect_failure(("quality", path("g.vtp"), "-o", path("bad.vtp"), "--set", "cloud"), (2,), ["--set"],
+                   path("bad.vtp"))
+    expect_failure(("quality", path("g.vtp"), "-o", path("bad.vtp"), "--mesh", path("missing.obj")), (1,),
+                   ["missing.obj"], path("bad.vtp"))
+
+
 def expect_failure(args, codes, words, output):
     """leaven args must exit with one of codes, print one line naming words, write nothing."""
     before = os.path.exists(output) and open(output, "rb").read()
@@ -512,7 +583,7 @@ def case_errors():
 
 
 CASES = {"Help": case_help, "Surface": case_surface, "Grid": case_grid, "BlueNoise": case_bluenoise,
-         "Sdf": case_sdf, "Readers": case_readers, "Formats": case_formats, "Obstacles": case_obstacles,
+         "Sdf": case_sdf, "Quality": case_quality, "Readers": case_readers, "Formats": case_formats, "Obstacles": case_obstacles,
          "Errors": case_errors}
 
 if __name__ == "__main__":
