@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace leaven {
 
@@ -198,6 +199,42 @@ bool MeshDistance::anyWithin(const Vec3& p, double radius, const Closest& hint) 
     return true;
   return anyWithin(p, radius);
 }
+
+namespace {
+/// Traversal traits collecting the primitives whose box comes within a radius of a box.
+struct NearTraits {
+  const TriangleList* triangles;
+  Box3 box;
+  double radius2;
+  std::vector<std::int32_t>* out;
+
+  double squaredDistanceTo(const CGAL::Bbox_3& b) const {
+    double s = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      const double gap = std::max({b.min(a) - box.max()[a], box.min()[a] - b.max(a), 0.0});
+      s += gap * gap;
+    }
+    return s;
+  }
+  bool go_further() const { return true; }
+  template <class Node> bool do_intersect(const Point&, const Node& node) const {
+    return squaredDistanceTo(node.bbox()) <= radius2;
+  }
+  void intersection(const Point&, const Primitive& primitive) {
+    if (squaredDistanceTo(primitive.id()->bbox()) <= radius2)
+      out->push_back(static_cast<std::int32_t>(primitive.id() - triangles->cbegin()));
+  }
+};
+} // namespace
+
+void MeshDistance::trianglesNear(const Box3& box, double radius, std::vector<std::int32_t>& entries) const {
+  if (box.isEmpty() || !(radius >= 0.0))
+    return;
+  NearTraits traits{&impl_->triangles, box, radius * radius, &entries};
+  impl_->tree.traversal(toCgal(box.center()), traits);
+}
+
+std::size_t MeshDistance::entryCount() const { return impl_->triangles.size(); }
 
 const TriangleMesh& MeshDistance::mesh() const { return impl_->mesh; }
 

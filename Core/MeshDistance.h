@@ -39,6 +39,16 @@ public:
   /// when that one is within the radius, no search at all.
   bool anyWithin(const Vec3& p, double radius, const Closest& hint) const;
 
+  /// Appends to \p entries the tree entries (see entryCount()) whose
+  /// triangle's bounding box comes within \p radius of \p box (Euclidean
+  /// distance between the boxes), in no particular order: a superset of the
+  /// triangles within \p radius of any point of the box. O(log T + k) nodes.
+  void trianglesNear(const Box3& box, double radius, std::vector<std::int32_t>& entries) const;
+  /// The tree's triangles: the mesh's non-degenerate ones (non-zero area
+  /// vector), in mesh order; entry e of closest() and trianglesNear() is the
+  /// e-th of them.
+  std::size_t entryCount() const;
+
   const TriangleMesh& mesh() const;
 
 private:

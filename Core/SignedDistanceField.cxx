@@ -103,7 +103,7 @@ namespace {
 std::atomic<std::size_t> gBuildCount{0};
 
 constexpr char kMagic[8] = {'L', 'V', 'N', 'S', 'D', 'F', '\r', '\n'};
-constexpr std::uint32_t kFormatVersion = 1;
+constexpr std::uint32_t kFormatVersion = 2; // 2: exact fields, signJumpsOffSurface
 constexpr int kMaxRootsPerAxis = 8;
 constexpr int kMaxDepth = 16;            // integer coordinates: 8 roots * 2^(16 + 1) < 2^21
 constexpr double kParityGuard = 0.3;     // weight of the degree p - 1 norm in the estimate
@@ -197,8 +197,8 @@ std::uint64_t mortonKey(const LeafCell& c) {
 
 void validate(const SdfOptions& o) {
   auto fail = [](const std::string& what) { throw InvalidInput("SDF options: " + what); };
-  if (!(std::isfinite(o.tolerance) && o.tolerance > 0.0))
-    fail("tolerance must be finite and positive (got " + std::to_string(o.tolerance) + ")");
+  if (!(std::isfinite(o.tolerance) && o.tolerance >= 0.0))
+    fail("tolerance must be finite and positive, or 0 for an exact field (got " + std::to_string(o.tolerance) + ")");
   if (o.maximumDepth < 0 || o.maximumDepth > kMaxDepth)
     fail("maximumDepth must be in [0, " + std::to_string(kMaxDepth) + "] (got " + std::to_string(o.maximumDepth) + ")");
   if (o.maximumDegree < 1 || o.maximumDegree > kMaxDegree)
@@ -245,6 +245,12 @@ bool inBox(const Box3& box, const Vec3& p) {
   return (box.min().array() <= p.array()).all() && (p.array() <= box.max().array()).all();
 }
 
+/// The mesh bounds grown by padding times their longest side on each side.
+Box3 paddedBox(const Box3& bounds, double padding) {
+  const Vec3 pad = Vec3::Constant(padding * bounds.sizes().maxCoeff());
+  return Box3(bounds.min() - pad, bounds.max() + pad);
+}
+
 } // namespace
 
 namespace sdf {
@@ -256,13 +262,15 @@ struct FieldData {
   Box3 bounds, domain;
   Octree tree;
   double orientation = 1.0; ///< -1 for a mesh wound inward (normals point inside)
+  bool exactOnly = false;   ///< tolerance 0: no octree, every query exact
   std::unique_ptr<MeshDistance> distance;
-  std::unique_ptr<PseudoNormals> pseudo;
+  std::unique_ptr<PseudoNormals> pseudo; ///< pseudonormal signs, and the octree build's shortcuts
   std::unique_ptr<WindingNumber> winding;
 
   void prepareOracles(const TriangleMesh& mesh) {
     distance = std::make_unique<MeshDistance>(mesh);
-    pseudo = std::make_unique<PseudoNormals>(mesh);
+    if (stats.sign == SignMethod::PseudoNormal || !exactOnly)
+      pseudo = std::make_unique<PseudoNormals>(mesh);
     if (stats.sign == SignMethod::WindingNumber)
       winding = std::make_unique<WindingNumber>(mesh, options.windingNumberBeta);
   }
@@ -292,7 +300,7 @@ struct FieldData {
         *bound = std::numeric_limits<double>::infinity();
       return std::numeric_limits<double>::quiet_NaN();
     }
-    if (!inBox(domain, p)) {
+    if (exactOnly || !inBox(domain, p)) {
       if (bound)
         *bound = 0.0;
       return signedFrom(p, distance->closest(p), gradient);
@@ -896,9 +904,7 @@ void Builder::run() {
   diagonal_ = d_.bounds.diagonal().norm();
 
   // Root grid of cubes over the padded box, centred on it.
-  const double longest = d_.bounds.sizes().maxCoeff();
-  const Vec3 pad = Vec3::Constant(o_.padding * longest);
-  const Box3 padded(d_.bounds.min() - pad, d_.bounds.max() + pad);
+  const Box3 padded = paddedBox(d_.bounds, o_.padding);
   const Vec3 sizes = padded.sizes();
   const double shortest = std::max(sizes.minCoeff(), sizes.maxCoeff() / kMaxRootsPerAxis);
   const int perLongest = std::clamp(static_cast<int>(std::lround(sizes.maxCoeff() / shortest)), 1, kMaxRootsPerAxis);
@@ -981,8 +987,6 @@ SignedDistanceField::SignedDistanceField(const TriangleMesh& mesh, const SdfOpti
   d.hash = hashMesh(mesh);
   d.bounds = mesh.bounds();
   const MeshReport report = validateMesh(mesh);
-  const SuspectTriangles suspect = findSuspectTriangles(mesh, report);
-  d.stats.suspectTriangles = suspect.count;
   switch (options.sign) {
   case SignChoice::Automatic:
     d.stats.sign = report.isCleanClosed() ? SignMethod::PseudoNormal : SignMethod::WindingNumber;
@@ -995,13 +999,24 @@ SignedDistanceField::SignedDistanceField(const TriangleMesh& mesh, const SdfOpti
     break;
   }
   d.orientation = report.signedVolume < 0.0 ? -1.0 : 1.0;
+  d.exactOnly = options.tolerance == 0.0;
   d.prepareOracles(mesh); // throws InvalidInput when no triangle has an area
   gBuildCount.fetch_add(1, std::memory_order_relaxed);
 
-  withThreads(options.threads, [&] {
-    Builder builder(d, suspect, progress);
-    builder.run();
-  });
+  if (d.exactOnly) {
+    d.domain = paddedBox(d.bounds, options.padding);
+    d.tree.origin = d.domain.min();
+    d.tree.rootSize = 0.0;
+    d.tree.rootCount = {0, 0, 0};
+    d.stats.signJumpsOffSurface = d.stats.sign == SignMethod::WindingNumber && report.unbalancedEdges > 0;
+  } else {
+    const SuspectTriangles suspect = findSuspectTriangles(mesh, report); // only the octree's sign shortcuts need them
+    d.stats.suspectTriangles = suspect.count;
+    withThreads(options.threads, [&] {
+      Builder builder(d, suspect, progress);
+      builder.run();
+    });
+  }
 
   SdfStats& st = d.stats;
   const Octree& t = d.tree;
@@ -1022,6 +1037,8 @@ SignedDistanceField::SignedDistanceField(const TriangleMesh& mesh, const SdfOpti
     else
       st.maximumFiniteBound = std::max(st.maximumFiniteBound, b);
   }
+  if (!d.exactOnly)
+    st.signJumpsOffSurface = st.unboundedLeaves > 0;
   st.buildSeconds = now() - start;
   progress.report(1.0);
 }
@@ -1040,7 +1057,7 @@ double SignedDistanceField::errorBound(const Vec3& p) const {
   const Impl& d = *impl_;
   if (!p.allFinite())
     return std::numeric_limits<double>::infinity();
-  if (!inBox(d.domain, p))
+  if (d.exactOnly || !inBox(d.domain, p))
     return 0.0;
   Vec3 xi;
   double size;
@@ -1083,6 +1100,9 @@ const SdfStats& SignedDistanceField::stats() const { return impl_->stats; }
 const SdfOptions& SignedDistanceField::options() const { return impl_->options; }
 const MeshDistance& SignedDistanceField::exact() const { return *impl_->distance; }
 std::uint64_t SignedDistanceField::meshHash() const { return impl_->hash; }
+bool SignedDistanceField::isExact() const { return impl_->exactOnly; }
+double SignedDistanceField::orientation() const { return impl_->orientation; }
+const sdf::PseudoNormals* SignedDistanceField::pseudoNormals() const { return impl_->pseudo.get(); }
 std::size_t SignedDistanceField::buildCount() { return gBuildCount.load(); }
 
 // ---------------------------------------------------------------------------
@@ -1168,6 +1188,8 @@ void SignedDistanceField::save(std::ostream& out) const {
   putBox(out, d.bounds);
   putBox(out, d.domain);
   put(out, d.orientation);
+  put<std::uint8_t>(out, d.exactOnly);
+  put<std::uint8_t>(out, s.signJumpsOffSurface);
   const Octree& t = d.tree;
   for (int a = 0; a < 3; ++a)
     put(out, t.origin[a]);
@@ -1237,13 +1259,17 @@ SignedDistanceField SignedDistanceField::load(std::istream& in, const TriangleMe
   d.bounds = getBox(in);
   d.domain = getBox(in);
   d.orientation = get<double>(in);
+  d.exactOnly = get<std::uint8_t>(in) != 0;
+  s.signJumpsOffSurface = get<std::uint8_t>(in) != 0;
+  if (d.exactOnly != (o.tolerance == 0.0))
+    throw InvalidInput("SDF file: corrupt exact-field flag");
   Octree& t = d.tree;
   for (int a = 0; a < 3; ++a)
     t.origin[a] = get<double>(in);
   t.rootSize = get<double>(in);
   for (int a = 0; a < 3; ++a) {
     t.rootCount[a] = get<std::int32_t>(in);
-    if (t.rootCount[a] < 1 || t.rootCount[a] > kMaxRootsPerAxis)
+    if (!d.exactOnly && (t.rootCount[a] < 1 || t.rootCount[a] > kMaxRootsPerAxis))
       throw InvalidInput("SDF file: corrupt root grid");
   }
   t.depthReached = get<std::int32_t>(in);
@@ -1257,6 +1283,12 @@ SignedDistanceField SignedDistanceField::load(std::istream& in, const TriangleMe
   if (!in.read(magic, sizeof magic) || std::memcmp(magic, kMagic, sizeof kMagic) != 0)
     throw InvalidInput("SDF file: missing trailer (truncated or corrupt)");
 
+  if (d.exactOnly) { // no octree
+    if (!t.nodes.empty() || !t.degree.empty() || !t.bound.empty() || !t.coefficients.empty())
+      throw InvalidInput("SDF file: corrupt tree");
+    d.prepareOracles(mesh);
+    return field;
+  }
   // Consistency of the tree: every node index and coefficient range in bounds.
   const std::size_t leaves = t.degree.size();
   const std::size_t roots = static_cast<std::size_t>(t.rootCount[0]) * t.rootCount[1] * t.rootCount[2];

@@ -31,6 +31,10 @@
 
 namespace leaven {
 
+namespace sdf {
+class PseudoNormals;
+}
+
 /// Which inside/outside test the field uses (see SignMethod).
 enum class SignChoice {
   Automatic,    ///< pseudonormals for clean closed meshes (validateMesh: no self-intersection either), winding number otherwise
@@ -44,6 +48,10 @@ struct SdfOptions {
   /// it. Measured: the maximum near-surface error is within it where the
   /// distance is smooth, up to ~4x at medial-axis kinks of thin parts
   /// (errorBound() is what holds everywhere).
+  /// 0: no octree at all (an exact field): every value is the exact signed
+  /// distance (an AABB-tree query and the robust sign, microseconds each) and
+  /// errorBound() is 0; only the exact oracles are built. For callers that
+  /// query few points, or decide exactly anyway (the grid sampler).
   double tolerance = 1e-3;
   int maximumDepth = 10;    ///< octree depth limit (root = 0), at most 16
   int maximumDegree = 6;    ///< polynomial degree limit per leaf, at most 10
@@ -85,7 +93,10 @@ struct SdfStats {
   std::array<int, 3> rootCells{};       ///< root cells per axis (the domain is rootCells * rootCellSize)
   double buildSeconds = 0.0;
   SignMethod sign = SignMethod::PseudoNormal;
-  std::size_t suspectTriangles = 0; ///< on boundary / non-manifold / inconsistent edges, degenerate, duplicate or self-intersecting
+  /// On boundary / non-manifold / inconsistent edges, degenerate, duplicate or
+  /// self-intersecting (counted for octree fields, whose sign shortcuts avoid
+  /// them; 0 in an exact field).
+  std::size_t suspectTriangles = 0;
 
   std::size_t distanceQueries = 0;      ///< exact closest-point queries made by the build
   std::size_t windingQueries = 0;       ///< fast winding number evaluations made by the build
@@ -98,6 +109,12 @@ struct SdfStats {
   double jumpBefore = 0.0;              ///< RMS value jump over shared faces before the post-process
   double jumpAfter = 0.0;               ///< ... and after
   std::size_t unboundedLeaves = 0;      ///< leaves with an infinite errorBound (a sign jump off the surface)
+  /// The robust sign may change away from the surface, so it is not constant
+  /// in surface-free balls (an open mesh: its winding number passes 1/2
+  /// across a hole). Octree fields: some leaf found such a jump
+  /// (unboundedLeaves > 0). Exact fields: the sign is the winding number and
+  /// the mesh is not a cycle (MeshReport::unbalancedEdges > 0).
+  bool signJumpsOffSurface = false;
   double maximumFiniteBound = 0.0;      ///< largest finite errorBound over the leaves (far field: large)
   double secondsRefinement = 0.0, secondsContinuity = 0.0, secondsBounds = 0.0;
 };
@@ -110,7 +127,8 @@ public:
   SignedDistanceField(SignedDistanceField&&) noexcept;
   SignedDistanceField& operator=(SignedDistanceField&&) noexcept;
 
-  /// Approximate signed distance; outside the domain, exactSignedDistance().
+  /// Approximate signed distance; outside the domain, and everywhere in an
+  /// exact field (tolerance 0), exactSignedDistance().
   double value(const Vec3& p) const;
   double value(const Vec3& p, Vec3& gradient) const;
   /// Bound on |value(p) - exact signed distance at p|: 0 outside the domain
@@ -133,6 +151,14 @@ public:
   const SdfOptions& options() const;
   const MeshDistance& exact() const;
   std::uint64_t meshHash() const;
+  /// Built with tolerance 0: no octree, every query exact.
+  bool isExact() const;
+  /// The mesh's angle-weighted pseudonormals when the field signs by them
+  /// (SignMethod::PseudoNormal), else possibly null.
+  const sdf::PseudoNormals* pseudoNormals() const;
+  /// +1, or -1 for a mesh wound inward (its normals point inside): the factor
+  /// the sign tests apply to normals and winding numbers.
+  double orientation() const;
 
   /// Binary format with a magic, a version and the mesh's hash.
   void save(std::ostream& out) const;

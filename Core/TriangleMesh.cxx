@@ -117,6 +117,7 @@ MeshReport validateMesh(const TriangleMesh& mesh) {
     while (j < edges.size() && edges[j].low == edges[i].low && edges[j].high == edges[i].high)
       directionSum += edges[j++].direction;
     const std::size_t uses = j - i;
+    report.unbalancedEdges += directionSum != 0;
     if (uses == 1)
       ++report.boundaryEdges;
     else if (uses > 2)

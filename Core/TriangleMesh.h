@@ -46,6 +46,12 @@ struct MeshReport {
   std::size_t boundaryEdges = 0;       ///< used by one triangle
   std::size_t nonManifoldEdges = 0;    ///< used by three or more triangles
   std::size_t inconsistentEdges = 0;   ///< two triangles traverse it in the same direction
+  /// Edges whose traversals do not cancel (as many in one direction as in the
+  /// other): boundary edges, inconsistent ones, unmatched non-manifold ones.
+  /// With none the triangles form a cycle: their winding number is an integer
+  /// away from the surface, so its side is constant in any ball the surface
+  /// does not enter, even where the mesh is non-manifold or crosses itself.
+  std::size_t unbalancedEdges = 0;
   /// Triangles that cross another one (findSelfIntersections()), in increasing
   /// order; searched only when the mesh is otherwise clean and closed.
   std::vector<std::int32_t> selfIntersecting;

@@ -223,11 +223,11 @@ VolumeDomain::VolumeDomain(const SignedDistanceField& field, const VolumeDomainO
   // Inside a closed mesh, a point at least t from the surface is at least t
   // from the bounding faces; an open mesh's inside is only cut to its bounds
   // (the sampling box).
-  const bool closed = field.stats().unboundedLeaves == 0;
+  const bool closed = !field.stats().signJumpsOffSurface;
   d.surfaces.push_back({&field, !options.invert,
                         grown(bounds, options.invert ? d.t : (closed ? -d.t : 0.0)), closed});
   for (const auto& o : options.obstacles)
-    d.surfaces.push_back({o.get(), false, grown(o->meshBounds(), d.t), o->stats().unboundedLeaves == 0});
+    d.surfaces.push_back({o.get(), false, grown(o->meshBounds(), d.t), !o->stats().signJumpsOffSurface});
 
   const double meshVolume = enclosedVolume(field.exact().mesh());
   d.volume = options.invert ? d.samplingBox.volume() - meshVolume : meshVolume;

@@ -33,8 +33,8 @@ public:
   /// the obstacles. Copies share one exact-query counter.
   /// \pre the meshes are closed: the robust sign is then constant away from the
   /// surface, which block classification relies on (1-Lipschitz signed distance).
-  /// For a field that found sign changes away from the surface (an open mesh:
-  /// SdfStats::unboundedLeaves > 0) classify() only uses the field's bounds,
+  /// For a field whose sign may change away from the surface (an open mesh:
+  /// SdfStats::signJumpsOffSurface) classify() only uses the field's bounds,
   /// and (normal mode) points outside the mesh bounds do not pass.
   /// \throw InvalidInput for a non-positive radius, a negative clearance or
   /// padding, a null obstacle, or more than 62 obstacles.

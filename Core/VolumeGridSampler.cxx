@@ -157,47 +157,22 @@ bool mayComeWithin(const Triangle& t, const Box3& box, double rho) {
   return plane <= rho;
 }
 
-/// What the sampler derives from a mesh alone: its triangles as the exact
-/// distance sees them, the field's pseudonormals and orientation. Kept in a
-/// small cache keyed by the mesh's hash, so that sampling the same field
-/// again (another radius or lattice) does not derive it again.
+/// What the sampler derives from a mesh for one run: its triangles as the
+/// exact distance sees them (entry e of the field's MeshDistance is
+/// triangles[e]), with the field's pseudonormals and orientation. O(T).
 struct MeshData {
-  std::vector<Triangle> triangles; // non-degenerate ones, as MeshDistance keeps
-  std::unique_ptr<sdf::PseudoNormals> normals;
-  double orientation = 1.0;        // as the field's: -1 for a mesh wound inward
+  std::vector<Triangle> triangles;                 // non-degenerate ones, as MeshDistance keeps
+  const sdf::PseudoNormals* normals = nullptr;     // the field's, when it signs by pseudonormals
+  double orientation = 1.0;                        // the field's: -1 for a mesh wound inward
 };
 
 std::shared_ptr<const MeshData> meshData(const SignedDistanceField& field) {
-  struct Entry {
-    std::uint64_t hash;
-    std::size_t vertices, triangles;
-    std::shared_ptr<const MeshData> data;
-  };
-  static std::mutex mutex;
-  static std::vector<Entry> cache; // most recent last
   const TriangleMesh& mesh = field.exact().mesh();
-  const std::uint64_t hash = field.meshHash();
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    for (std::size_t i = 0; i < cache.size(); ++i)
-      if (cache[i].hash == hash && cache[i].vertices == mesh.vertices.size() &&
-          cache[i].triangles == mesh.triangles.size()) {
-        Entry e = cache[i];
-        cache.erase(cache.begin() + static_cast<std::ptrdiff_t>(i));
-        cache.push_back(e);
-        return e.data;
-      }
-  }
   auto data = std::make_shared<MeshData>();
-  // The field's orientation: the sign of the mesh's signed volume, summed as validateMesh() does.
-  double signedVolume = 0.0;
-  for (const auto& tri : mesh.triangles) {
-    const Vec3& a = mesh.vertices[tri[0]];
-    signedVolume += a.dot(mesh.vertices[tri[1]].cross(mesh.vertices[tri[2]])) / 6.0;
-  }
-  data->orientation = signedVolume < 0.0 ? -1.0 : 1.0;
+  data->orientation = field.orientation();
   if (field.stats().sign == SignMethod::PseudoNormal)
-    data->normals = std::make_unique<sdf::PseudoNormals>(mesh);
+    data->normals = field.pseudoNormals();
+  data->triangles.reserve(field.exact().entryCount());
   for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
     const Vec3 area = mesh.areaVector(i);
     if (!(area.squaredNorm() > 0.0)) // as MeshDistance: degenerate triangles are not part of the surface
@@ -215,18 +190,9 @@ std::shared_ptr<const MeshData> meshData(const SignedDistanceField& field) {
     tri.id = static_cast<std::int32_t>(i);
     data->triangles.push_back(tri);
   }
-  // Keep a few meshes (a mesh and its obstacles), at most ~4 million triangles
-  // in all (~1 GB); the newest always stays.
-  std::lock_guard<std::mutex> lock(mutex);
-  cache.push_back({hash, mesh.vertices.size(), mesh.triangles.size(), data});
-  auto total = [&] {
-    std::size_t n = 0;
-    for (const Entry& e : cache)
-      n += e.triangles;
-    return n;
-  };
-  while (cache.size() > 1 && (cache.size() > 6 || total() > (std::size_t(4) << 20)))
-    cache.erase(cache.begin());
+  if (data->triangles.size() != field.exact().entryCount() ||
+      (field.stats().sign == SignMethod::PseudoNormal && !data->normals))
+    throw Error("internal: the grid sampler's triangles do not match the field's distance tree");
   return data;
 }
 
@@ -333,10 +299,269 @@ Surface makeSurface(const SignedDistanceField& field, bool wantInside, double t)
   return s;
 }
 
+// ------------------------------------------- exact distances off the band
+
+/// Exact distances from a brick's lattice points to a mesh, for the points
+/// the classification left farther than rho from it (the SignedDistance
+/// output). The brick is cut into top blocks of about 64 points; each gets
+/// from the distance tree the triangles whose box lies within d(c) + h of it
+/// (c its centre, d(c) from one closest-point query, h its half diagonal):
+/// every point's closest triangle is among them. At a block's centre c each
+/// candidate's exact distance d and unit gradient g bound it on the block:
+/// the distance to a triangle is convex, and at most the distance to the
+/// triangle's point nearest c, so for p = c + delta
+///   d + g . delta  <=  d_T(p)  <=  min(d + g . delta + |delta|^2 / (2 d), d + |delta|).
+/// A child block keeps the candidates whose lower bound comes below the upper
+/// bound of the candidate nearest c somewhere in it. In a leaf block (at most
+/// kLeafPoints points) the candidates are sorted by d; a point evaluates
+/// exactly the one of least upper bound, then those whose lower bound is
+/// below that value (d - |delta| above it ends the scan).
+/// Cost, measured on the shared meshes at r = 0.02: 20 to 45 point-triangle
+/// distances per point, most of them at the block centres; a top block's
+/// tree query and list (hundreds of triangles on dense meshes) the rest.
+class FarDistances {
+public:
+  FarDistances(const LatticeLayout& L, const std::vector<Triangle>& triangles, const MeshDistance& tree)
+      : L_(L), tris_(triangles), tree_(tree),
+        top_(std::max<std::int64_t>(1, static_cast<std::int64_t>(std::cbrt(64.0 / L.sites + 1e-9)))) {}
+
+  /// dist[idx] = exact distance for every point of \p brick with need[idx]
+  /// != 0, idx its local index (k, j, i, m order within the brick).
+  void run(const Block& brick, const std::vector<std::uint8_t>& need, std::vector<double>& dist) {
+    need_ = &need;
+    dist_ = &dist;
+    brick_ = brick;
+    for (std::int64_t k = brick.lo[2]; k < brick.hi[2]; k += top_)
+      for (std::int64_t j = brick.lo[1]; j < brick.hi[1]; j += top_)
+        for (std::int64_t i = brick.lo[0]; i < brick.hi[0]; i += top_) {
+          const Block b{{i, j, k},
+                        {std::min(i + top_, brick.hi[0]), std::min(j + top_, brick.hi[1]), std::min(k + top_, brick.hi[2])}};
+          if (!needed(b))
+            continue;
+          const Box3 box = siteBox(L_, b);
+          const Vec3 c = box.center();
+          hint_ = tree_.closest(c, hint_);
+          const double reach = (std::sqrt(hint_.squaredDistance) + 0.5 * box.diagonal().norm()) * (1.0 + 1e-9);
+          cand_.clear();
+          tree_.trianglesNear(box, reach + slack(c, reach), cand_);
+          visit(b, 0, cand_.size());
+        }
+  }
+
+  std::uint64_t evaluations() const { return evaluations_; }
+
+private:
+  /// Rounding slack for comparisons of distances near \p c: far above the
+  /// error of a point-triangle distance, far below any lattice length.
+  static double slack(const Vec3& c, double length) { return 1e-10 * (c.cwiseAbs().maxCoeff() + length); }
+
+  std::size_t index(std::int64_t i, std::int64_t j, std::int64_t k, int m) const {
+    return static_cast<std::size_t>((((k - brick_.lo[2]) * brick_.cells(1) + (j - brick_.lo[1])) * brick_.cells(0) +
+                                     (i - brick_.lo[0])) * L_.sites + m);
+  }
+
+  bool needed(const Block& b) const {
+    for (std::int64_t k = b.lo[2]; k < b.hi[2]; ++k)
+      for (std::int64_t j = b.lo[1]; j < b.hi[1]; ++j)
+        for (std::int64_t i = b.lo[0]; i < b.hi[0]; ++i)
+          for (int m = 0; m < L_.sites; ++m)
+            if ((*need_)[index(i, j, k, m)])
+              return true;
+    return false;
+  }
+
+  /// The candidates' distance and gradient at c (arrays beside cand_); returns the nearest one's place.
+  std::size_t centreData(const Vec3& c, std::size_t cb, std::size_t ce) {
+    for (auto* v : {&d_, &gx_, &gy_, &gz_, &inv2d_})
+      v->resize(std::max(v->size(), ce));
+    std::size_t nearest = cb;
+    for (std::size_t k = cb; k < ce; ++k) {
+      Vec3 q;
+      bool interior;
+      const double d = std::sqrt(closestPoint(c, tris_[cand_[k]], q, interior));
+      const Vec3 g = d > 0.0 ? Vec3((c - q) / d) : Vec3::Zero();
+      d_[k] = d;
+      inv2d_[k] = d > 0.0 ? 0.5 / d : std::numeric_limits<double>::infinity();
+      gx_[k] = g.x();
+      gy_[k] = g.y();
+      gz_[k] = g.z();
+      if (d < d_[nearest])
+        nearest = k;
+    }
+    evaluations_ += ce - cb;
+    return nearest;
+  }
+
+  /// cand_[cb, ce) is complete for block b's points.
+  void visit(const Block& b, std::size_t cb, std::size_t ce) {
+    if (ce == cb || !needed(b))
+      return;
+    const Vec3 c = siteBox(L_, b).center();
+    const std::size_t nearest = centreData(c, cb, ce);
+    if (b.cellCount() * L_.sites <= kLeafPoints || b.cellCount() == 1) {
+      leaf(b, c, cb, ce, nearest);
+      return;
+    }
+    const std::size_t base = cand_.size();
+    forEachChild(b, [&](const Block& child) {
+      keepFor(child, c, cb, ce, nearest);
+      visit(child, base, cand_.size());
+      cand_.resize(base);
+    });
+  }
+
+  /// The candidate of least upper bound at c + offset (the one to compare the
+  /// others with in a child block centred there). Only candidates with
+  /// d - |offset| below the nearest's upper bound can have it.
+  std::size_t reference(const Vec3& offset, std::size_t cb, std::size_t ce, std::size_t nearest) const {
+    const double offset2 = offset.squaredNorm(), offsetNorm = std::sqrt(offset2);
+    auto upper = [&](std::size_t k) {
+      return std::min(d_[k] + gx_[k] * offset.x() + gy_[k] * offset.y() + gz_[k] * offset.z() + offset2 * inv2d_[k],
+                      d_[k] + offsetNorm);
+    };
+    std::size_t best = nearest;
+    double least = upper(nearest);
+    for (std::size_t k = cb; k < ce; ++k)
+      if (d_[k] - offsetNorm <= least) {
+        const double u = upper(k);
+        if (u < least) {
+          least = u;
+          best = k;
+        }
+      }
+    return best;
+  }
+
+  /// Appends to cand_ the candidates of [cb, ce) that may be the closest somewhere in \p child.
+  void keepFor(const Block& child, const Vec3& c, std::size_t cb, std::size_t ce, std::size_t nearest) {
+    const Box3 box = siteBox(L_, child);
+    const Vec3 offset = box.center() - c, half = 0.5 * box.sizes();
+    const double far = (offset.cwiseAbs() + half).norm(); // the largest |delta| in the child
+    const std::size_t ref = reference(offset, cb, ce, nearest);
+    const double d0 = d_[ref], g0x = gx_[ref], g0y = gy_[ref], g0z = gz_[ref];
+    const double quadratic = far * far * inv2d_[ref], eps = slack(c, d0 + far);
+    for (std::size_t k = cb; k < ce; ++k) {
+      // min over the child of (the lower bound of k) - (each upper bound of the nearest) must not be positive
+      const double ax = gx_[k] - g0x, ay = gy_[k] - g0y, az = gz_[k] - g0z;
+      const double belowQuadratic = (d_[k] - d0) + ax * offset.x() + ay * offset.y() + az * offset.z() -
+                                    std::abs(ax) * half.x() - std::abs(ay) * half.y() - std::abs(az) * half.z() -
+                                    quadratic;
+      if (belowQuadratic > eps)
+        continue;
+      const double belowLipschitz = d_[k] + gx_[k] * offset.x() + gy_[k] * offset.y() + gz_[k] * offset.z() -
+                                    std::abs(gx_[k]) * half.x() - std::abs(gy_[k]) * half.y() -
+                                    std::abs(gz_[k]) * half.z() - d0 - far;
+      if (belowLipschitz <= eps)
+        cand_.push_back(cand_[k]);
+    }
+  }
+
+  void leaf(const Block& b, const Vec3& c, std::size_t cb, std::size_t ce, std::size_t nearest) {
+    order_.clear();
+    for (std::size_t k = cb; k < ce; ++k)
+      order_.push_back({d_[k], k});
+    std::sort(order_.begin(), order_.end());
+    const double eps = slack(c, d_[nearest] + 0.5 * siteBox(L_, b).diagonal().norm());
+    for (std::int64_t k = b.lo[2]; k < b.hi[2]; ++k)
+      for (std::int64_t j = b.lo[1]; j < b.hi[1]; ++j)
+        for (std::int64_t i = b.lo[0]; i < b.hi[0]; ++i)
+          for (int m = 0; m < L_.sites; ++m) {
+            const std::size_t idx = index(i, j, k, m);
+            if ((*need_)[idx])
+              (*dist_)[idx] = pointDistance(L_.position(i, j, k, m), c, eps);
+          }
+  }
+
+  /// The exact distance at p over the leaf's candidates (order_, by distance at c).
+  double pointDistance(const Vec3& p, const Vec3& c, double eps) {
+    const Vec3 delta = p - c;
+    const double delta2 = delta.squaredNorm(), deltaNorm = std::sqrt(delta2);
+    auto linear = [&](std::size_t k) { return d_[k] + gx_[k] * delta.x() + gy_[k] * delta.y() + gz_[k] * delta.z(); };
+    // The least upper bound: candidates with d - |delta| above it cannot have it (upper >= exact >= d - |delta|).
+    std::size_t first = order_.front().second;
+    double leastUpper = std::numeric_limits<double>::infinity();
+    for (const auto& [d, k] : order_) {
+      if (d - deltaNorm > leastUpper)
+        break;
+      const double upper = std::min(linear(k) + delta2 * inv2d_[k], d + deltaNorm);
+      if (upper < leastUpper) {
+        leastUpper = upper;
+        first = k;
+      }
+    }
+    Vec3 q;
+    bool interior;
+    double best2 = closestPoint(p, tris_[cand_[first]], q, interior);
+    double best = std::sqrt(best2);
+    ++evaluations_;
+    for (const auto& [d, k] : order_) {
+      if (d - deltaNorm > best + eps)
+        break;
+      if (k == first || linear(k) > best + eps)
+        continue;
+      const double d2 = closestPoint(p, tris_[cand_[k]], q, interior);
+      ++evaluations_;
+      if (d2 < best2) {
+        best2 = d2;
+        best = std::sqrt(d2);
+      }
+    }
+    return best;
+  }
+
+  /// Calls f for each child of b, split as BrickWorker::visit() splits.
+  template <class F> void forEachChild(const Block& b, F&& f) const {
+    double longest = 0.0;
+    for (int a = 0; a < 3; ++a)
+      longest = std::max(longest, static_cast<double>(b.cells(a)) * L_.geometry.cell[a]);
+    bool split[3];
+    for (int a = 0; a < 3; ++a)
+      split[a] = b.cells(a) > 1 && 2.0 * static_cast<double>(b.cells(a)) * L_.geometry.cell[a] >= longest;
+    for (int c = 0; c < 8; ++c) {
+      Block child = b;
+      bool exists = true;
+      for (int a = 0; a < 3; ++a) {
+        const bool upper = (c >> a) & 1;
+        if (!split[a]) {
+          exists = exists && !upper;
+          continue;
+        }
+        const std::int64_t mid = b.lo[a] + b.cells(a) / 2;
+        (upper ? child.lo[a] : child.hi[a]) = mid;
+      }
+      if (exists)
+        f(child);
+    }
+  }
+
+  const LatticeLayout& L_;
+  const std::vector<Triangle>& tris_;
+  const MeshDistance& tree_;
+  const std::int64_t top_; // top block edge, in cells: about 64 points
+  const std::vector<std::uint8_t>* need_ = nullptr;
+  std::vector<double>* dist_ = nullptr;
+  Block brick_{};
+  MeshDistance::Closest hint_;
+  std::vector<std::int32_t> cand_;                 // a stack of candidate lists, one per open block
+  std::vector<double> d_, gx_, gy_, gz_, inv2d_;  // beside cand_: the data at the block centre
+  std::vector<std::pair<double, std::size_t>> order_;
+  std::uint64_t evaluations_ = 0;
+};
+
 // ---------------------------------------------------------- brick worker
 
 struct Counters {
   std::uint64_t bandBricks = 0, evaluated = 0, groups = 0, fieldSigns = 0, exactSigns = 0;
+  std::uint64_t farPoints = 0, farEvaluations = 0;
+  void add(const Counters& o) {
+    bandBricks += o.bandBricks;
+    evaluated += o.evaluated;
+    groups += o.groups;
+    fieldSigns += o.fieldSigns;
+    exactSigns += o.exactSigns;
+    farPoints += o.farPoints;
+    farEvaluations += o.farEvaluations;
+  }
 };
 
 /// A lattice neighbour of site m: cell offset and site.
@@ -366,15 +591,39 @@ std::vector<std::vector<Neighbour>> nearestNeighbours(const LatticeLayout& L) {
 /// Decides the points of one brick for each surface; reusable scratch.
 class BrickWorker {
 public:
+  /// With \p distances, run() also gives the mesh's exact signed distance of
+  /// the points that pass (distances()).
   BrickWorker(const LatticeLayout& L, const BrickGrid& G, const std::vector<Surface>& surfaces,
               const VolumeDomain& domain, const std::vector<std::vector<Neighbour>>& neighbours, double t, double rho,
-              bool signOnly)
+              bool signOnly, bool distances)
       : L_(L), G_(G), surfaces_(surfaces), domain_(domain), neighbours_(neighbours), t_(t), rho_(rho),
-        signOnly_(signOnly) {}
+        signOnly_(signOnly), distances_(distances),
+        far_(L, *surfaces.front().triangles, surfaces.front().field->exact()) {}
 
   /// Fills alive() (one byte per point of the brick) with the decisions.
   /// Returns false when no point of the brick passes.
   bool run(std::size_t brickId, Counters& n) {
+    if (!classify(brickId, n))
+      return false;
+    if (distances_)
+      signedDistances(n);
+    return true;
+  }
+
+  /// The signed distances to the mesh of the brick's passing points, in local order (distances only).
+  std::vector<double>& distances() { return sd_; }
+
+  /// Every point of the brick passes (alive() is then not filled).
+  bool all() const { return all_; }
+  const std::vector<std::uint8_t>& alive() const { return alive_; }
+  const Block& brick() const { return brick_; }
+  std::size_t localIndex(std::int64_t i, std::int64_t j, std::int64_t k, int m) const {
+    return static_cast<std::size_t>((((k - brick_.lo[2]) * dims_[1] + (j - brick_.lo[1])) * dims_[0] +
+                                     (i - brick_.lo[0])) * L_.sites + m);
+  }
+
+private:
+  bool classify(std::size_t brickId, Counters& n) {
     brick_ = G_.block(L_, brickId);
     brickId_ = brickId;
     for (int a = 0; a < 3; ++a)
@@ -392,22 +641,42 @@ public:
           alive_[idx] = 0;
       });
     }
+    if (distances_)
+      meshDistance_.assign(points_, -1.0); // unknown
     for (const Surface& s : surfaces_)
       if (!surfacePass(s, box, n))
         return false;
     return true;
   }
 
-  /// Every point of the brick passes (alive() is then not filled).
-  bool all() const { return all_; }
-  const std::vector<std::uint8_t>& alive() const { return alive_; }
-  const Block& brick() const { return brick_; }
-  std::size_t localIndex(std::int64_t i, std::int64_t j, std::int64_t k, int m) const {
-    return static_cast<std::size_t>((((k - brick_.lo[2]) * dims_[1] + (j - brick_.lo[1])) * dims_[0] +
-                                     (i - brick_.lo[0])) * L_.sites + m);
+  /// sd_ for the passing points: the band's exact distances where the mesh
+  /// pass found them, FarDistances for the others; negative where the mesh's
+  /// inside is wanted (the points that pass are then inside).
+  void signedDistances(Counters& n) {
+    need_.assign(points_, 0);
+    std::size_t count = 0, far = 0;
+    for (std::size_t idx = 0; idx < points_; ++idx)
+      if (all_ || alive_[idx]) {
+        ++count;
+        if (meshDistance_[idx] < 0.0) {
+          need_[idx] = 1;
+          ++far;
+        }
+      }
+    if (far > 0) {
+      const std::uint64_t before = far_.evaluations();
+      far_.run(brick_, need_, meshDistance_);
+      n.farPoints += far;
+      n.farEvaluations += far_.evaluations() - before;
+    }
+    const double sign = surfaces_.front().wantInside ? -1.0 : 1.0;
+    sd_.clear();
+    sd_.reserve(count);
+    for (std::size_t idx = 0; idx < points_; ++idx)
+      if (all_ || alive_[idx])
+        sd_.push_back(sign * meshDistance_[idx]);
   }
 
-private:
   enum : std::uint8_t { kFar = 1, kNear = 2 }; // d > rho / d <= rho known exactly
 
   template <class F> void forEachPoint(const Block& b, F&& f) const {
@@ -430,6 +699,10 @@ private:
   /// The side of a surface-free point or box centre: the SDF where its value
   /// is farther from 0 than its bound, else the robust sign.
   int freeSign(const Surface& s, const Vec3& p, Counters& n) const {
+    if (s.field->isExact()) {
+      ++n.exactSigns;
+      return s.field->exactInside(p) ? -1 : 1;
+    }
     double e = 0.0;
     const double v = s.field->valueAndBound(p, e);
     if (std::abs(v) > e) {
@@ -475,9 +748,12 @@ private:
     visit(s, brick_, 0, cand_.size(), n); // the brick's list: a superset for its site box
     resolveGroups(s, n);
     bool any = false;
+    const bool mesh = distances_ && &s == &surfaces_.front();
     forEachIndex(brick_, [&](std::size_t idx, std::int64_t i, std::int64_t j, std::int64_t k, int m) {
       if (!alive_[idx])
         return;
+      if (mesh && state_[idx] == kNear)
+        meshDistance_[idx] = dist_[idx]; // exact: the point's candidate list was complete
       const bool distanceOk = signOnly_ || state_[idx] == kFar || dist_[idx] >= t_;
       alive_[idx] = distanceOk && passes(s, sign_[idx] != 0 ? sign_[idx] : closestSign(s, idx, L_.position(i, j, k, m)));
       any |= alive_[idx] != 0;
@@ -762,7 +1038,11 @@ private:
   const VolumeDomain& domain_;
   const std::vector<std::vector<Neighbour>>& neighbours_;
   const double t_, rho_;
-  const bool signOnly_;
+  const bool signOnly_, distances_;
+  FarDistances far_;
+  std::vector<double> meshDistance_; // distances only: per point, the exact distance to the mesh or -1
+  std::vector<std::uint8_t> need_;
+  std::vector<double> sd_;
 
   Block brick_{};
   std::size_t brickId_ = 0;
@@ -783,6 +1063,196 @@ private:
   std::vector<char> done_;
 };
 
+
+// ------------------------------------------------------------- the passes
+
+/// ORs bits [from, to) into a row whose words neighbouring bricks share.
+void setBits(std::uint64_t* row, std::int64_t from, std::int64_t to) {
+  for (std::int64_t w = from / 64; w <= (to - 1) / 64; ++w) {
+    const std::int64_t a0 = std::max(from, w * 64) - w * 64, a1 = std::min(to, w * 64 + 64) - w * 64;
+    const std::uint64_t mask = a1 - a0 == 64 ? ~std::uint64_t(0) : ((std::uint64_t(1) << (a1 - a0)) - 1) << a0;
+    __atomic_fetch_or(row + w, mask, __ATOMIC_RELAXED);
+  }
+}
+
+/// Writes a brick's decisions into the bitset (atomic OR: words are shared).
+void storeBrick(const LatticeLayout& L, const BrickWorker& worker, std::vector<std::uint64_t>& bits) {
+  const Block& b = worker.brick();
+  auto row = [&](std::int64_t j, std::int64_t k) {
+    return bits.data() + static_cast<std::size_t>(k * L.count[1] + j) * L.wordsPerRow;
+  };
+  if (worker.all()) { // whole rows of bits [lo * M, hi * M)
+    for (std::int64_t k = b.lo[2]; k < b.hi[2]; ++k)
+      for (std::int64_t j = b.lo[1]; j < b.hi[1]; ++j)
+        setBits(row(j, k), b.lo[0] * L.sites, b.hi[0] * L.sites);
+    return;
+  }
+  const auto& alive = worker.alive();
+  for (std::int64_t k = b.lo[2]; k < b.hi[2]; ++k)
+    for (std::int64_t j = b.lo[1]; j < b.hi[1]; ++j) {
+      std::uint64_t* r = row(j, k);
+      std::uint64_t word = 0;
+      std::int64_t wordIndex = -1;
+      for (std::int64_t i = b.lo[0]; i < b.hi[0]; ++i)
+        for (int m = 0; m < L.sites; ++m) {
+          if (!alive[worker.localIndex(i, j, k, m)])
+            continue;
+          const std::int64_t bit = i * L.sites + m;
+          if (bit / 64 != wordIndex) {
+            if (wordIndex >= 0)
+              __atomic_fetch_or(r + wordIndex, word, __ATOMIC_RELAXED);
+            wordIndex = bit / 64;
+            word = 0;
+          }
+          word |= std::uint64_t(1) << (bit % 64);
+        }
+      if (wordIndex >= 0)
+        __atomic_fetch_or(r + wordIndex, word, __ATOMIC_RELAXED);
+    }
+}
+
+/// Every lattice point by VolumeDomain::contains(): for fields whose sign may jump off the surface.
+void classifyPointByPoint(const LatticeLayout& L, const VolumeDomain& domain, std::vector<std::uint64_t>& bits,
+                          const Progress& progress) {
+  parallelForWithProgress(
+      static_cast<std::size_t>(L.rows()),
+      [&](std::size_t begin, std::size_t end) {
+        for (std::size_t r = begin; r < end; ++r) {
+          const std::int64_t j = static_cast<std::int64_t>(r) % L.count[1];
+          const std::int64_t k = static_cast<std::int64_t>(r) / L.count[1];
+          std::uint64_t* row = bits.data() + r * static_cast<std::size_t>(L.wordsPerRow);
+          for (std::int64_t i = 0; i < L.count[0]; ++i)
+            for (int m = 0; m < L.sites; ++m)
+              if (domain.contains(L.position(i, j, k, m))) {
+                const std::int64_t bit = i * L.sites + m;
+                row[bit / 64] |= std::uint64_t(1) << (bit % 64);
+              }
+        }
+      },
+      progress, 16);
+}
+
+/// Decides every brick into the bitset; with \p distances, also keeps each
+/// brick's signed distances (of its passing points, in local order).
+void classifyBricks(const LatticeLayout& L, const BrickGrid& G, const std::vector<Surface>& surfaces,
+                    const VolumeDomain& domain, double t, double rho, bool signOnly, std::vector<std::uint64_t>& bits,
+                    std::vector<std::vector<double>>* distances, VolumeGridSamples::Stats& st,
+                    const Progress& progress) {
+  const auto neighbours = nearestNeighbours(L);
+  std::mutex mutex;
+  Counters total;
+  parallelForWithProgress(
+      G.size(),
+      [&](std::size_t begin, std::size_t end) {
+        BrickWorker worker(L, G, surfaces, domain, neighbours, t, rho, signOnly, distances != nullptr);
+        Counters n;
+        for (std::size_t id = begin; id < end; ++id) {
+          if (!worker.run(id, n))
+            continue;
+          storeBrick(L, worker, bits);
+          if (distances)
+            (*distances)[id] = std::move(worker.distances());
+        }
+        std::lock_guard<std::mutex> lock(mutex);
+        total.add(n);
+      },
+      progress, 8); // a chunk of bricks shares one worker's scratch
+  st.bricks = G.size();
+  st.bandBricks = total.bandBricks;
+  st.exactDistances = total.evaluated;
+  st.freeGroups = total.groups;
+  st.fieldSigns = total.fieldSigns;
+  st.exactSigns = total.exactSigns;
+  st.farDistances = total.farPoints;
+  st.farEvaluations = total.farEvaluations;
+}
+
+/// offset[r] = particles in the rows before r (offset.back() = all).
+std::vector<std::uint64_t> rowOffsets(const LatticeLayout& L, const std::vector<std::uint64_t>& bits) {
+  const std::size_t rows = static_cast<std::size_t>(L.rows());
+  const std::size_t wpr = static_cast<std::size_t>(L.wordsPerRow);
+  std::vector<std::uint64_t> offset(rows + 1, 0);
+  parallelFor(0, rows, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t r = begin; r < end; ++r) {
+      std::uint64_t c = 0;
+      for (std::size_t w = 0; w < wpr; ++w)
+        c += static_cast<std::uint64_t>(__builtin_popcountll(bits[r * wpr + w]));
+      offset[r + 1] = c;
+    }
+  }, 256);
+  for (std::size_t r = 0; r < rows; ++r)
+    offset[r + 1] += offset[r];
+  return offset;
+}
+
+/// The output, written brick by brick: a brick's row segment starts at its
+/// row's offset plus the particles of the row before it, so bricks write
+/// disjoint ranges, in lattice order (k, j, i, m) whatever the thread count.
+struct Emission {
+  const LatticeLayout& L;
+  const BrickGrid& G;
+  const std::vector<std::uint64_t>& bits;
+  const std::vector<std::uint64_t>& offset;
+  bool inputUnits;
+  AxisAlignedMap toPrepared;
+  /// With signedDistance non-empty: each brick's values (see classifyBricks()), or
+  /// null to compute them here (exact distance to \p mesh, negative when \p inside).
+  const std::vector<std::vector<double>>* brickDistances = nullptr;
+  const SignedDistanceField* mesh = nullptr;
+  bool inside = true;
+  std::vector<Vec3> positions;
+  std::vector<double> signedDistance;
+
+  void run(const Progress& progress) {
+    parallelForWithProgress(G.size(), [&](std::size_t begin, std::size_t end) {
+      MeshDistance::Closest hint;
+      for (std::size_t id = begin; id < end; ++id)
+        brick(id, hint);
+    }, progress, 8);
+  }
+
+  static int popcount(std::uint64_t w) { return __builtin_popcountll(w); }
+
+  void brick(std::size_t id, MeshDistance::Closest& hint) {
+    const Block b = G.block(L, id);
+    const bool distances = !signedDistance.empty();
+    const double* values = distances && brickDistances ? (*brickDistances)[id].data() : nullptr;
+    const std::int64_t from = b.lo[0] * L.sites, to = b.hi[0] * L.sites;
+    const std::size_t wpr = static_cast<std::size_t>(L.wordsPerRow);
+    for (std::int64_t k = b.lo[2]; k < b.hi[2]; ++k)
+      for (std::int64_t j = b.lo[1]; j < b.hi[1]; ++j) {
+        const std::size_t r = static_cast<std::size_t>(k * L.count[1] + j);
+        const std::uint64_t* row = bits.data() + r * wpr;
+        const std::int64_t w0 = from / 64, w1 = (to - 1) / 64;
+        std::size_t o = static_cast<std::size_t>(offset[r]);
+        for (std::int64_t w = 0; w < w0; ++w)
+          o += static_cast<std::size_t>(popcount(row[w]));
+        o += static_cast<std::size_t>(popcount(row[w0] & ((std::uint64_t(1) << (from % 64)) - 1)));
+        for (std::int64_t w = w0; w <= w1; ++w) {
+          std::uint64_t word = row[w];
+          if (w == w0)
+            word &= ~((std::uint64_t(1) << (from % 64)) - 1);
+          if (w == w1 && to - w * 64 < 64)
+            word &= (std::uint64_t(1) << (to - w * 64)) - 1;
+          for (; word; word &= word - 1) {
+            const std::int64_t bit = w * 64 + __builtin_ctzll(word);
+            const Vec3 p = L.position(bit / L.sites, j, k, static_cast<int>(bit % L.sites));
+            if (values)
+              signedDistance[o] = *values++;
+            else if (distances)
+              signedDistance[o] = exactSigned(p, hint);
+            positions[o++] = inputUnits ? toPrepared.invert(p) : p;
+          }
+        }
+      }
+  }
+
+  double exactSigned(const Vec3& p, MeshDistance::Closest& hint) const {
+    hint = mesh->exact().closest(p, hint);
+    const double d = std::sqrt(hint.squaredDistance);
+    return inside ? -d : d;
+  }
+};
 } // namespace
 
 const char* latticeName(Lattice lattice) {
@@ -911,158 +1381,62 @@ VolumeGridSamples sampleVolumeGrid(const SignedDistanceField& field, const Volum
   const bool signOnly = options.surfaceClearance == 0.0;
   const double rho = 1.01 * std::max(t, L.geometry.nearestNeighbour);
 
-  // A field that found sign changes away from its surface (an open mesh, its
+  // A field whose sign may change away from its surface (an open mesh, its
   // winding number 1/2 across a hole) breaks the surface-free-ball argument:
   // then every lattice point is decided on its own (VolumeDomain::contains(),
   // the SDF with the exact fall-back), which is slower but still exact.
-  bool openSurface = field.stats().unboundedLeaves > 0;
+  bool openSurface = field.stats().signJumpsOffSurface;
   for (const auto& o : options.obstacles)
-    openSurface = openSurface || o->stats().unboundedLeaves > 0;
+    openSurface = openSurface || o->stats().signJumpsOffSurface;
   st.pointByPoint = openSurface;
 
   withThreads(options.threads, [&] {
+    BrickGrid G;
+    for (int a = 0; a < 3; ++a)
+      G.n[a] = (L.count[a] + kBrickCells - 1) / kBrickCells;
     std::vector<std::uint64_t> bits(static_cast<std::size_t>(L.rows() * static_cast<std::uint64_t>(L.wordsPerRow)), 0);
+    std::vector<std::vector<double>> distances; // per brick, with signedDistance: its passing points' values
     if (openSurface) {
       const auto t1 = Clock::now();
-      parallelForWithProgress(
-          static_cast<std::size_t>(L.rows()),
-          [&](std::size_t begin, std::size_t end) {
-            for (std::size_t r = begin; r < end; ++r) {
-              const std::int64_t j = static_cast<std::int64_t>(r) % L.count[1];
-              const std::int64_t k = static_cast<std::int64_t>(r) / L.count[1];
-              std::uint64_t* row = bits.data() + r * static_cast<std::size_t>(L.wordsPerRow);
-              for (std::int64_t i = 0; i < L.count[0]; ++i)
-                for (int m = 0; m < L.sites; ++m)
-                  if (domain.contains(L.position(i, j, k, m))) {
-                    const std::int64_t bit = i * L.sites + m;
-                    row[bit / 64] |= std::uint64_t(1) << (bit % 64);
-                  }
-            }
-          },
-          progress.sub(0.0, 0.85), 16);
+      classifyPointByPoint(L, domain, bits, progress.sub(0.0, 0.85));
       st.exactSigns = domain.exactQueries();
       st.secondsClassify = secondsSince(t1);
     } else {
       const auto t0 = Clock::now();
-      BrickGrid G;
-      for (int a = 0; a < 3; ++a)
-        G.n[a] = (L.count[a] + kBrickCells - 1) / kBrickCells;
       std::vector<Surface> surfaces;
       surfaces.push_back(makeSurface(field, !options.invert, t));
       for (const auto& o : options.obstacles)
         surfaces.push_back(makeSurface(*o, false, t));
       for (Surface& s : surfaces)
         binTriangles(s, L, G, rho);
-      const auto neighbours = nearestNeighbours(L);
       progress.report(0.05);
       st.secondsBins = secondsSince(t0);
-
-      // 1. Decide every brick into the bitset (words shared by neighbouring bricks: atomic OR).
       const auto t1 = Clock::now();
-      std::atomic<std::uint64_t> bandBricks{0}, evaluated{0}, groups{0}, fieldSigns{0}, exactSigns{0};
-      parallelForWithProgress(
-          G.size(),
-          [&](std::size_t begin, std::size_t end) {
-            BrickWorker worker(L, G, surfaces, domain, neighbours, t, rho, signOnly);
-            Counters n;
-            for (std::size_t id = begin; id < end; ++id) {
-              if (!worker.run(id, n))
-                continue;
-              const Block& b = worker.brick();
-              if (worker.all()) { // whole rows of bits [lo * M, hi * M)
-                const std::int64_t from = b.lo[0] * L.sites, to = b.hi[0] * L.sites;
-                for (std::int64_t k = b.lo[2]; k < b.hi[2]; ++k)
-                  for (std::int64_t j = b.lo[1]; j < b.hi[1]; ++j) {
-                    std::uint64_t* row = bits.data() + static_cast<std::size_t>(k * L.count[1] + j) * L.wordsPerRow;
-                    for (std::int64_t w = from / 64; w <= (to - 1) / 64; ++w) {
-                      const std::int64_t a0 = std::max(from, w * 64) - w * 64, a1 = std::min(to, w * 64 + 64) - w * 64;
-                      const std::uint64_t mask = a1 - a0 == 64 ? ~std::uint64_t(0)
-                                                                : ((std::uint64_t(1) << (a1 - a0)) - 1) << a0;
-                      __atomic_fetch_or(row + w, mask, __ATOMIC_RELAXED);
-                    }
-                  }
-                continue;
-              }
-              const auto& alive = worker.alive();
-              for (std::int64_t k = b.lo[2]; k < b.hi[2]; ++k)
-                for (std::int64_t j = b.lo[1]; j < b.hi[1]; ++j) {
-                  std::uint64_t* row = bits.data() + static_cast<std::size_t>(k * L.count[1] + j) * L.wordsPerRow;
-                  std::uint64_t word = 0;
-                  std::int64_t wordIndex = -1;
-                  for (std::int64_t i = b.lo[0]; i < b.hi[0]; ++i)
-                    for (int m = 0; m < L.sites; ++m) {
-                      if (!alive[worker.localIndex(i, j, k, m)])
-                        continue;
-                      const std::int64_t bit = i * L.sites + m;
-                      if (bit / 64 != wordIndex) {
-                        if (wordIndex >= 0)
-                          __atomic_fetch_or(row + wordIndex, word, __ATOMIC_RELAXED);
-                        wordIndex = bit / 64;
-                        word = 0;
-                      }
-                      word |= std::uint64_t(1) << (bit % 64);
-                    }
-                  if (wordIndex >= 0)
-                    __atomic_fetch_or(row + wordIndex, word, __ATOMIC_RELAXED);
-                }
-            }
-            bandBricks += n.bandBricks;
-            evaluated += n.evaluated;
-            groups += n.groups;
-            fieldSigns += n.fieldSigns;
-            exactSigns += n.exactSigns;
-          },
-          progress.sub(0.05, 0.85), 8); // a chunk of bricks shares one worker's scratch
-      st.bricks = G.size();
-      st.bandBricks = bandBricks;
-      st.exactDistances = evaluated;
-      st.freeGroups = groups;
-      st.fieldSigns = fieldSigns;
-      st.exactSigns = exactSigns;
+      if (options.signedDistance)
+        distances.resize(G.size());
+      classifyBricks(L, G, surfaces, domain, t, rho, signOnly, bits, options.signedDistance ? &distances : nullptr,
+                     st, progress.sub(0.05, 0.85));
       st.secondsClassify = secondsSince(t1);
     }
 
-    // 2. Count per row, then emit rows in lattice order (k, j, i, m) at their offsets.
+    // Count per row, then emit brick by brick at the rows' offsets (lattice order k, j, i, m).
     const auto t2 = Clock::now();
-    const std::size_t rows = static_cast<std::size_t>(L.rows());
-    const std::size_t wpr = static_cast<std::size_t>(L.wordsPerRow);
-    std::vector<std::uint64_t> offset(rows + 1, 0);
-    parallelFor(0, rows, [&](std::size_t begin, std::size_t end) {
-      for (std::size_t r = begin; r < end; ++r) {
-        std::uint64_t c = 0;
-        for (std::size_t w = 0; w < wpr; ++w)
-          c += static_cast<std::uint64_t>(__builtin_popcountll(bits[r * wpr + w]));
-        offset[r + 1] = c;
-      }
-    }, 256);
-    for (std::size_t r = 0; r < rows; ++r)
-      offset[r + 1] += offset[r];
-    st.count = offset[rows];
+    const std::vector<std::uint64_t> offset = rowOffsets(L, bits);
+    st.count = offset.back();
     if (st.count > options.maximumParticles)
       throw InvalidInput(std::to_string(st.count) + " particles are above the limit of " +
                          std::to_string(options.maximumParticles) + "; use a larger radius or raise the limit");
-    out.positions.resize(static_cast<std::size_t>(st.count));
-    if (options.signedDistance)
-      out.signedDistance.resize(static_cast<std::size_t>(st.count));
-    parallelForWithProgress(
-        rows,
-        [&](std::size_t begin, std::size_t end) {
-          for (std::size_t r = begin; r < end; ++r) {
-            const std::int64_t j = static_cast<std::int64_t>(r) % L.count[1];
-            const std::int64_t k = static_cast<std::int64_t>(r) / L.count[1];
-            std::size_t o = static_cast<std::size_t>(offset[r]);
-            for (std::size_t w = 0; w < wpr; ++w) {
-              for (std::uint64_t word = bits[r * wpr + w]; word; word &= word - 1) {
-                const std::int64_t bit = static_cast<std::int64_t>(w) * 64 + __builtin_ctzll(word);
-                const Vec3 p = L.position(bit / L.sites, j, k, static_cast<int>(bit % L.sites));
-                if (options.signedDistance)
-                  out.signedDistance[o] = field.value(p);
-                out.positions[o++] = inputUnits ? options.toPrepared.invert(p) : p;
-              }
-            }
-          }
-        },
-        progress.sub(0.85, 1.0), 64);
+    Emission e{L, G, bits, offset, inputUnits, options.toPrepared};
+    e.positions.resize(static_cast<std::size_t>(st.count));
+    if (options.signedDistance) {
+      e.signedDistance.resize(static_cast<std::size_t>(st.count));
+      e.brickDistances = openSurface ? nullptr : &distances;
+      e.mesh = &field;
+      e.inside = !options.invert;
+    }
+    e.run(progress.sub(0.85, 1.0));
+    out.positions = std::move(e.positions);
+    out.signedDistance = std::move(e.signedDistance);
     st.secondsEmit = secondsSince(t2);
   });
   st.densityRatio = st.volume > 0.0 ? static_cast<double>(st.count) * L.geometry.volumePerPoint() / st.volume : 0.0;

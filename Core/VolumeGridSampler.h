@@ -6,14 +6,15 @@
 ///
 /// Exact: a lattice point is kept exactly when VolumeDomain::contains() says
 /// so, i.e. when its exact clearance (exact distance, the field's robust
-/// sign) passes, whatever the SDF's tolerance or error bounds.
+/// sign) passes, whatever the SDF's tolerance or error bounds. An exact field
+/// (SdfOptions::tolerance 0, no octree: kGridFieldTolerance) is all it needs.
 ///
 /// How, with rho = 1.01 * max(clearance, 2r):
 ///  - The lattice is cut into bricks of 16^3 cells, and every triangle is
 ///    listed in the bricks it may come within rho of (bounding box and plane
 ///    tests). A brick without triangles is surface-free with margin rho: one
 ///    side for all of it, from the SDF where |value| exceeds its error bound,
-///    else from the field's exact sign.
+///    else (and always with an exact field) from the field's exact sign.
 ///  - A brick with triangles is split recursively, each block keeping the
 ///    triangles that may come within rho of it. A block left without any is
 ///    surface-free; a small block's points get their exact distance over the
@@ -39,12 +40,19 @@
 /// point-triangle distances in a band of a few s around the surface, k the
 /// candidates of a small block (a few tens, most skipped by a bounding-box
 /// test); O(V / (16 s)^3) bricks, each surface-free one decided by one SDF
-/// query; O(V / s^3 / 64) bitset words; O(N) output, plus one SDF value per
-/// particle for signedDistance. Independent of the SDF's tolerance except for
+/// query (or exact sign); O(V / s^3 / 64) bitset words; O(N) output.
+/// Independent of the SDF's tolerance except for
 /// the few sides it gives. Memory: the output, one bit per lattice point, the
 /// triangle lists of the bricks near the surface, and per thread the scratch
-/// of one brick. The mesh's triangles and pseudonormals are derived once per
-/// mesh and kept in a small cache (keyed by the field's mesh hash).
+/// of one brick. The triangles are derived from the field's mesh in O(T) per
+/// call; the pseudonormals are the field's.
+///
+/// signedDistance (off by default): points within rho already have their
+/// exact distance; the others get it from a search per brick (FarDistances in
+/// the .cxx: candidate triangles from the field's distance tree, pruned with
+/// convexity bounds), 20 to 45 point-triangle distances per particle on the
+/// shared meshes, which costs more than the sampling itself. Emission goes
+/// brick by brick, each brick writing its particles at their rows' offsets.
 ///
 #include "MeshPreparation.h"
 #include "Progress.h"
@@ -87,6 +95,12 @@ struct LatticeGeometry {
 LatticeGeometry latticeGeometry(Lattice lattice, double radius);
 const char* latticeName(Lattice lattice);
 
+/// The field tolerance the grid sampler's filter builds with by default: 0,
+/// an exact field (no octree). The sampler decides every point exactly
+/// whatever the field, so the octree would only settle the sides of a few
+/// surface-free blocks, at the cost of its build.
+constexpr double kGridFieldTolerance = 0.0;
+
 struct VolumeGridOptions {
   double radius = 0.02;             ///< particle radius r, in the prepared frame
   Lattice lattice = Lattice::SimpleCubic;
@@ -96,7 +110,10 @@ struct VolumeGridOptions {
   LatticeOrigin origin = LatticeOrigin::BoundingBox;
   /// Closed meshes' fields (same prepared frame) no particle may enter or come closer to than surfaceClearance * r.
   std::vector<std::shared_ptr<const SignedDistanceField>> obstacles;
-  bool signedDistance = true;       ///< also return each particle's SDF value (one SDF query per particle)
+  /// Also return each particle's exact signed distance to the mesh (negative
+  /// inside): the band's distances plus a search for the particles farther
+  /// in, which costs more than the sampling itself (FarDistances in the .cxx).
+  bool signedDistance = false;
   /// Refuse (InvalidInput) when the count exceeds this: before sampling when the
   /// estimate (volume / volume per point) is 25% above it, else after counting.
   std::uint64_t maximumParticles = 250'000'000;
@@ -107,7 +124,7 @@ struct VolumeGridOptions {
 
 struct VolumeGridSamples {
   std::vector<Vec3> positions;       ///< in the output frame, sorted by lattice index (k, j, i, m)
-  std::vector<double> signedDistance;///< SDF value at each particle (prepared frame; empty unless requested)
+  std::vector<double> signedDistance;///< exact signed distance to the mesh at each particle (prepared frame; empty unless requested)
   double radius = 0.0;               ///< r in the output frame (uniform map; else the prepared r)
   LatticeGeometry lattice;           ///< in the prepared frame
   Vec3 anchor = Vec3::Zero();        ///< lattice anchor (prepared frame)
@@ -124,12 +141,14 @@ struct VolumeGridSamples {
     std::uint64_t freeGroups = 0;     ///< surface-free blocks and points that took a neighbour's side
     std::uint64_t fieldSigns = 0;     ///< sides read from the SDF (|value| > error bound)
     std::uint64_t exactSigns = 0;     ///< sides from the field's robust exact sign (the slow fallback)
+    std::uint64_t farDistances = 0;   ///< signedDistance: particles farther than rho whose exact distance was searched
+    std::uint64_t farEvaluations = 0; ///< point-triangle distances that search took
     bool pointByPoint = false;        ///< a field with sign changes off its surface (open mesh): every point on its own
     double volume = 0.0;              ///< sampled region's volume without obstacles (prepared frame)
     double densityRatio = 0.0;        ///< count * volumePerPoint / volume (1 = lattice rest density)
     double secondsBins = 0.0;         ///< triangle lists per brick
     double secondsClassify = 0.0;
-    double secondsEmit = 0.0;         ///< positions and signed distances
+    double secondsEmit = 0.0;         ///< positions (and, for open meshes, signed distances)
   } stats;
 };
 

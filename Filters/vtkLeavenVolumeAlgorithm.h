@@ -88,9 +88,10 @@ public:
   ///@{
   /**
    * Target error of the signed distance field, relative to the bounding-box
-   * diagonal. Changes the speed, not the output. Default 1e-3.
+   * diagonal; 0 builds no octree (an exact field: every query exact). Changes
+   * the speed, not the output. Default: the sampler's (grid 0, blue noise 1e-2).
    */
-  vtkSetClampMacro(SdfTolerance, double, 1e-8, 1.0);
+  vtkSetClampMacro(SdfTolerance, double, 0.0, 1.0);
   vtkGetMacro(SdfTolerance, double);
   ///@}
 

@@ -33,6 +33,8 @@ vtkVolumeGridSampler::vtkVolumeGridSampler()
   this->MaximumParticles = static_cast<vtkIdType>(defaults.maximumParticles);
   this->NumberOfThreads = defaults.threads;
   this->OutputFrame = static_cast<int>(defaults.outputFrame);
+  this->ComputeSignedDistance = defaults.signedDistance;
+  this->SdfTolerance = leaven::kGridFieldTolerance;
 }
 
 //------------------------------------------------------------------------------
@@ -60,6 +62,7 @@ leaven::VolumeGridOptions vtkVolumeGridSampler::MakeOptions()
   options.maximumParticles = static_cast<std::uint64_t>(this->MaximumParticles);
   options.threads = this->NumberOfThreads;
   options.outputFrame = leaven::filters::MakeOutputFrame(this);
+  options.signedDistance = this->ComputeSignedDistance != 0;
   return options;
 }
 
@@ -79,8 +82,9 @@ int vtkVolumeGridSampler::Sample(const leaven::filters::VolumeFields& fields, vt
 
   lf::SetPointsAndVertices(output, samples.positions);
   lf::AddConstantPointArray(output, "Radius", static_cast<float>(samples.radius));
+  if (options.signedDistance)
   {
-    // The field's value, in the output frame's length unit when that is one.
+    // The exact signed distance, in the output frame's length unit when that is one.
     const bool rescale = options.outputFrame == leaven::OutputFrame::InputUnits &&
       options.toPrepared.isUniform();
     const double unit = rescale ? 1.0 / options.toPrepared.scale.x() : 1.0;
@@ -100,6 +104,7 @@ int vtkVolumeGridSampler::Sample(const leaven::filters::VolumeFields& fields, vt
   lf::AddField(fd, "OutputRadius", samples.radius);
   lf::AddField(fd, "Lattice", std::string(this->GetLatticeAsString()));
   lf::AddField(fd, "LatticeOrigin", std::string(this->GetLatticeOriginAsString()));
+  lf::AddField(fd, "ComputeSignedDistance", static_cast<long long>(options.signedDistance ? 1 : 0));
   this->AddFieldOptionFields(fd, fields);
   lf::AddField(fd, "Particles", static_cast<long long>(stats.count));
   lf::AddField(fd, "Volume", stats.volume);
@@ -115,6 +120,7 @@ int vtkVolumeGridSampler::Sample(const leaven::filters::VolumeFields& fields, vt
   lf::AddField(fd, "ExactDistances", static_cast<long long>(stats.exactDistances));
   lf::AddField(fd, "FieldSigns", static_cast<long long>(stats.fieldSigns));
   lf::AddField(fd, "ExactSigns", static_cast<long long>(stats.exactSigns));
+  lf::AddField(fd, "FarDistances", static_cast<long long>(stats.farDistances));
   lf::AddField(fd, "PointByPoint", static_cast<long long>(stats.pointByPoint ? 1 : 0));
   this->AddFieldResultFields(fd, fields);
   lf::AddField(fd, "SecondsBins", stats.secondsBins);
@@ -138,4 +144,5 @@ void vtkVolumeGridSampler::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Lattice: " << this->GetLatticeAsString() << "\n";
   os << indent << "LatticeOrigin: " << this->GetLatticeOriginAsString() << "\n";
+  os << indent << "ComputeSignedDistance: " << (this->ComputeSignedDistance ? "On" : "Off") << "\n";
 }

@@ -6,10 +6,13 @@
  * volume sampling (Algorithm 2) made exact: particles of radius Radius (r) sit
  * on a lattice whose nearest-neighbour distance is exactly 2r, and a lattice
  * point is kept exactly when its clearance passes: inside the mesh and at
- * least SurfaceClearance * r from its surface (touching counts), decided on
- * the hp-adaptive signed distance field with a fall-back to the exact
- * distance wherever the field's error bound leaves a doubt. The field's
- * tolerance therefore changes the speed, never the output.
+ * least SurfaceClearance * r from its surface (touching counts), decided
+ * with exact point-triangle distances near the surface and the robust sign
+ * elsewhere. By default (SdfTolerance 0) no hp-adaptive field is built at
+ * all: the signed distance "field" is only its exact oracles (the distance
+ * tree, the pseudonormals or the winding number). A positive SdfTolerance
+ * builds the octree, whose values then settle some sides; the output is the
+ * same either way.
  *
  * Inputs:
  * - port 0: the closed mesh (any vtkPolyData, or any vtkDataSet whose surface
@@ -21,13 +24,13 @@
  *
  * Output: a vtkPolyData with one vertex per particle (double-precision points
  * in the OutputFrame, ordered by lattice index), point arrays "Radius" (float,
- * r in the output frame) and "SignedDistance" (float, the field's value at the
- * particle, negative inside; in the output frame when its map is uniform),
- * and field data with every parameter, the particle count, the sampled
+ * r in the output frame) and, with ComputeSignedDistance, "SignedDistance"
+ * (float, the exact signed distance to the mesh at the particle, negative
+ * inside; in the output frame when its map is uniform), and field data with every parameter, the particle count, the sampled
  * volume, the volume per particle of the lattice and the implied density
  * ratio count * volumePerParticle / volume, the lattice's cell and anchor,
- * query counts and timings. For an open mesh (the field finds sign changes
- * away from the surface: inside follows the generalized winding number) every
+ * query counts and timings. For an open mesh (its sign may change away from
+ * the surface: inside follows the generalized winding number) every
  * lattice point is decided on its own, which is slower; PointByPoint records it.
  *
  * The signed distance fields (mesh and obstacles) are cached
@@ -35,8 +38,8 @@
  * changes (its MTime, and then only if the prepared mesh is not the same), or
  * the preparation or a field option (SdfTolerance, SdfMaximumDepth,
  * SdfMaximumDegree) changes; not when Radius, Lattice, SurfaceClearance,
- * Invert, BoxPadding, LatticeOrigin, MaximumParticles, OutputFrame or
- * NumberOfThreads do. GetSdfBuilds() counts the builds.
+ * Invert, BoxPadding, LatticeOrigin, ComputeSignedDistance, MaximumParticles,
+ * OutputFrame or NumberOfThreads do. GetSdfBuilds() counts the builds.
  *
  * An object thinner than the lattice needs gives an empty output and a
  * warning; invalid parameters (a non-positive Scale, too many particles) are
@@ -105,7 +108,19 @@ public:
   const char* GetLatticeOriginAsString() const;
   ///@}
 
-  // SdfTolerance, SdfMaximumDepth, SdfMaximumDegree, MaximumParticles,
+  ///@{
+  /**
+   * Add the point array "SignedDistance": each particle's exact signed
+   * distance to the mesh. The particles do not depend on it; computing it
+   * searches the exact distance of every particle, which takes longer than
+   * the sampling. Default off.
+   */
+  vtkSetMacro(ComputeSignedDistance, vtkTypeBool);
+  vtkGetMacro(ComputeSignedDistance, vtkTypeBool);
+  vtkBooleanMacro(ComputeSignedDistance, vtkTypeBool);
+  ///@}
+
+  // SdfTolerance (here 0 by default: no octree), SdfMaximumDepth, SdfMaximumDegree, MaximumParticles,
   // NumberOfThreads, the obstacles and GetSdfBuilds(): see vtkLeavenVolumeAlgorithm.
 
 protected:
@@ -122,6 +137,7 @@ protected:
 
   int Lattice;
   int LatticeOrigin;
+  vtkTypeBool ComputeSignedDistance;
 
 private:
   vtkVolumeGridSampler(const vtkVolumeGridSampler&) = delete;

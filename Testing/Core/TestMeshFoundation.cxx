@@ -61,6 +61,8 @@ TEST(MeshReport, FindsDefects) {
   MeshReport r = validateMesh(open);
   EXPECT_FALSE(r.closed);
   EXPECT_EQ(r.boundaryEdges, 3u);
+  EXPECT_EQ(r.unbalancedEdges, 3u);
+  EXPECT_EQ(validateMesh(m).unbalancedEdges, 0u);
 
   // Duplicate + one flipped triangle: non-manifold and inconsistent.
   TriangleMesh dup = m;
@@ -68,7 +70,13 @@ TEST(MeshReport, FindsDefects) {
   r = validateMesh(dup);
   EXPECT_EQ(r.duplicateTriangles, 1u);
   EXPECT_EQ(r.nonManifoldEdges, 3u);
+  EXPECT_EQ(r.unbalancedEdges, 3u); // three traversals in one direction, two in the other
   EXPECT_FALSE(r.isCleanClosed());
+  // A reversed and a straight copy of one triangle: the traversals cancel (a cycle), non-manifold as it is.
+  TriangleMesh pair = dup;
+  std::swap(pair.triangles.back()[1], pair.triangles.back()[2]);
+  pair.triangles.push_back(m.triangles[0]);
+  EXPECT_EQ(validateMesh(pair).unbalancedEdges, 0u);
 
   TriangleMesh one = m;
   std::swap(one.triangles[5][1], one.triangles[5][2]);
@@ -76,6 +84,7 @@ TEST(MeshReport, FindsDefects) {
   EXPECT_TRUE(r.closed);
   EXPECT_FALSE(r.consistentlyOriented);
   EXPECT_EQ(r.inconsistentEdges, 3u);
+  EXPECT_EQ(r.unbalancedEdges, 3u);
 
   TriangleMesh degenerate = m;
   degenerate.triangles.push_back({0, 0, 1});

@@ -290,6 +290,61 @@ TEST(SignedDistanceField, LoadRejectsOtherMeshesAndBadFiles) {
   EXPECT_NO_THROW(SignedDistanceField::load(ok, torus));
 }
 
+TEST(SignedDistanceField, ExactFieldAnswersExactlyWithoutAnOctree) {
+  const TriangleMesh torus = shapes::torus();
+  const SignedDistanceField f(torus, withTolerance(0.0));
+  EXPECT_TRUE(f.isExact());
+  EXPECT_EQ(f.stats().leaves, 0u);
+  EXPECT_EQ(f.stats().coefficients, 0u);
+  EXPECT_EQ(f.stats().distanceQueries, 0u);
+  EXPECT_FALSE(f.stats().signJumpsOffSurface);
+  EXPECT_EQ(f.stats().sign, SignMethod::PseudoNormal);
+  // The domain is the padded box an octree would cover.
+  const double longest = f.meshBounds().sizes().maxCoeff();
+  EXPECT_TRUE(f.domain().min().isApprox(f.meshBounds().min() - Vec3::Constant(0.1 * longest), 1e-12));
+  for (const Vec3& p : randomPoints(f.domain(), 3000, 31)) {
+    double bound = -1.0;
+    Vec3 g;
+    const double e = f.exactSignedDistance(p);
+    EXPECT_EQ(f.valueAndBound(p, bound), e);
+    EXPECT_EQ(bound, 0.0);
+    EXPECT_EQ(f.errorBound(p), 0.0);
+    EXPECT_EQ(f.value(p, g), e);
+    EXPECT_NEAR(f.value(p), torusDistance(p), 2e-2); // the mesh approximates the analytic torus
+    if (std::abs(e) > 1e-6)
+      EXPECT_NEAR(g.norm(), 1.0, 1e-9);
+  }
+  // Save and load keep it exact.
+  std::stringstream file;
+  f.save(file);
+  const SignedDistanceField g = SignedDistanceField::load(file, torus);
+  EXPECT_TRUE(g.isExact());
+  for (const Vec3& p : randomPoints(f.domain(), 500, 32))
+    EXPECT_EQ(g.value(p), f.value(p));
+  std::stringstream again;
+  g.save(again);
+  EXPECT_EQ(again.str(), file.str());
+}
+
+TEST(SignedDistanceField, ExactFieldKnowsWhenItsSignJumpsOffTheSurface) {
+  TriangleMesh open = shapes::sphere(1.0, 3);
+  open.triangles.resize(open.triangles.size() - 4);
+  const MeshReport report = validateMesh(open);
+  ASSERT_GT(report.unbalancedEdges, 0u);
+  const SignedDistanceField f(open, withTolerance(0.0));
+  EXPECT_EQ(f.stats().sign, SignMethod::WindingNumber);
+  EXPECT_TRUE(f.stats().signJumpsOffSurface);
+  EXPECT_TRUE(f.exactInside(Vec3(0, 0, 0)));
+  // Closed but crossing itself: winding-number sign, constant off the surface.
+  const TriangleMesh both = leaven::testing::joined(shapes::box(Vec3(-1, -0.5, -0.5), Vec3(0.3, 0.5, 0.5), 2),
+                                                    shapes::box(Vec3(-0.3, -0.35, -0.4), Vec3(1, 0.45, 0.6), 2));
+  EXPECT_EQ(validateMesh(both).unbalancedEdges, 0u);
+  const SignedDistanceField g(both, withTolerance(0.0));
+  EXPECT_EQ(g.stats().sign, SignMethod::WindingNumber);
+  EXPECT_FALSE(g.stats().signJumpsOffSurface);
+  EXPECT_TRUE(g.value(Vec3(-0.15, 0, 0.54)) < 0.0); // inside only the second box, nearest to the first's face
+}
+
 TEST(SignedDistanceField, OpenMeshGetsTheWindingNumberSign) {
   // A sphere with a cap of triangles around the +z pole removed.
   TriangleMesh open = shapes::sphere(1.0, 4);
@@ -445,7 +500,7 @@ TEST(SignedDistanceField, ContinuityRemovesSeams) {
 TEST(SignedDistanceField, OptionsAreCheckedAndAbortWorks) {
   const TriangleMesh sphere = shapes::sphere(1.0, 2);
   for (auto change : std::vector<void (*)(SdfOptions&)>{
-           [](SdfOptions& o) { o.tolerance = 0.0; }, [](SdfOptions& o) { o.tolerance = NAN; },
+           [](SdfOptions& o) { o.tolerance = -1e-3; }, [](SdfOptions& o) { o.tolerance = NAN; },
            [](SdfOptions& o) { o.maximumDepth = -1; }, [](SdfOptions& o) { o.maximumDepth = 17; },
            [](SdfOptions& o) { o.maximumDegree = 0; }, [](SdfOptions& o) { o.maximumDegree = 11; },
            [](SdfOptions& o) { o.initialDegree = 7; }, [](SdfOptions& o) { o.padding = -0.1; },

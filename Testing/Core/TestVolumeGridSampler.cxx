@@ -222,7 +222,9 @@ TEST(VolumeGridSampler, NoPairCloserThanTwoRadiiAndEveryParticleClear) {
   const double r = 0.018;
   for (Lattice lattice : kLattices)
     for (double clearance : {1.0, 0.5}) {
-      const auto res = leaven::sampleVolumeGrid(*field, options(r, lattice, clearance));
+      auto o = options(r, lattice, clearance);
+      o.signedDistance = true;
+      const auto res = leaven::sampleVolumeGrid(*field, o);
       SCOPED_TRACE(std::string(leaven::latticeName(lattice)) + " clearance " + std::to_string(clearance));
       ASSERT_GT(res.positions.size(), 1000u);
       const double spacing = minimumSpacing(res.positions, 2 * r);
@@ -233,7 +235,7 @@ TEST(VolumeGridSampler, NoPairCloserThanTwoRadiiAndEveryParticleClear) {
         const Vec3& p = res.positions[i];
         ASSERT_TRUE(field->exactInside(p));
         ASSERT_GE(distance.distance(p), enforced(clearance, r));
-        ASSERT_LE(std::abs(res.signedDistance[i] - field->exactSignedDistance(p)), field->errorBound(p) + 1e-12);
+        ASSERT_NEAR(res.signedDistance[i], field->exactSignedDistance(p), 1e-14) << "exact, not the field's value";
       }
     }
 }
@@ -342,6 +344,46 @@ TEST(VolumeGridSampler, IdenticalToBruteForceExactClassificationAtCoarseToleranc
   }
 }
 
+TEST(VolumeGridSampler, AnExactFieldGivesTheSameParticlesAndExactSignedDistances) {
+  // Tolerance 0: no octree; the sampler decides the same points (it never
+  // trusted the field's values) and every signed distance is the exact one.
+  const auto torus = leaven::shapes::torus(0.6, 0.22, 40, 20);
+  const auto coarse = makeField(torus, 3e-2), exact = makeField(torus, 0.0);
+  ASSERT_TRUE(exact->isExact());
+  for (Lattice lattice : kLattices)
+    for (double clearance : {1.0, 0.0, 2.5})
+      for (bool invert : {false, true}) {
+        auto o = options(0.021, lattice, clearance);
+        o.invert = invert;
+        o.signedDistance = true;
+        const auto a = leaven::sampleVolumeGrid(*coarse, o), b = leaven::sampleVolumeGrid(*exact, o);
+        SCOPED_TRACE(std::string(leaven::latticeName(lattice)) + " clearance " + std::to_string(clearance) +
+                     (invert ? " inverted" : ""));
+        ASSERT_TRUE(a.positions == b.positions);
+        EXPECT_TRUE(a.signedDistance == b.signedDistance);
+        EXPECT_GT(b.stats.farDistances, 0u);
+        for (std::size_t i = 0; i < b.positions.size(); ++i) {
+          const double d = exact->exact().distance(b.positions[i]);
+          ASSERT_NEAR(b.signedDistance[i], invert ? d : -d, 1e-14);
+        }
+      }
+}
+
+TEST(VolumeGridSampler, SignedDistancesOnlyOnRequest) {
+  const auto field = makeField(leaven::shapes::sphere(0.5, 3), 0.0);
+  auto o = options(0.03, Lattice::SimpleCubic);
+  EXPECT_FALSE(o.signedDistance) << "off by default: the particles do not need them";
+  auto res = leaven::sampleVolumeGrid(*field, o);
+  EXPECT_TRUE(res.signedDistance.empty());
+  EXPECT_EQ(res.stats.farDistances, 0u);
+  o.signedDistance = true;
+  const auto with = leaven::sampleVolumeGrid(*field, o);
+  EXPECT_TRUE(with.positions == res.positions);
+  ASSERT_EQ(with.signedDistance.size(), with.positions.size());
+  for (std::size_t i = 0; i < with.positions.size(); ++i)
+    EXPECT_NEAR(with.signedDistance[i], with.positions[i].norm() - 0.5, 0.01); // the mesh approximates the sphere
+}
+
 TEST(VolumeGridSampler, IdenticalToBruteForceWithWindingNumberSigns) {
   // The field signs by generalized winding number (as for non-clean meshes):
   // the sampler then takes sides from neighbours and the field's exactInside().
@@ -391,21 +433,29 @@ TEST(VolumeGridSampler, OpenMeshIsDecidedPointByPointAndStillExact) {
   }
   ASSERT_LT(kept.size(), open.triangles.size());
   open.triangles = kept;
-  const auto field = makeField(open);
-  ASSERT_EQ(field->stats().sign, leaven::SignMethod::WindingNumber);
-  if (field->stats().unboundedLeaves == 0)
-    GTEST_SKIP() << "the field reports no sign change away from the surface";
-  for (double clearance : {1.0, 0.0})
-    for (bool invert : {false, true}) {
-      auto o = options(0.04, Lattice::SimpleCubic, clearance);
-      o.invert = invert;
-      o.boxPadding = 3.0;
-      const auto res = leaven::sampleVolumeGrid(*field, o);
-      EXPECT_TRUE(res.stats.pointByPoint);
-      SCOPED_TRACE("clearance " + std::to_string(clearance) + (invert ? " inverted" : ""));
-      EXPECT_GT(res.positions.size(), 500u);
-      expectSameSet(res.positions, bruteForce(*field, o));
-    }
+  // The octree field finds the sign change; the exact one knows it from the open edges.
+  for (double tolerance : {1e-2, 0.0}) {
+    const auto field = makeField(open, tolerance);
+    ASSERT_EQ(field->stats().sign, leaven::SignMethod::WindingNumber);
+    ASSERT_TRUE(field->stats().signJumpsOffSurface) << "tolerance " << tolerance;
+    for (double clearance : {1.0, 0.0})
+      for (bool invert : {false, true}) {
+        auto o = options(0.04, Lattice::SimpleCubic, clearance);
+        o.invert = invert;
+        o.boxPadding = 3.0;
+        o.signedDistance = true;
+        const auto res = leaven::sampleVolumeGrid(*field, o);
+        EXPECT_TRUE(res.stats.pointByPoint);
+        SCOPED_TRACE("clearance " + std::to_string(clearance) + (invert ? " inverted" : "") + " tolerance " +
+                     std::to_string(tolerance));
+        EXPECT_GT(res.positions.size(), 500u);
+        expectSameSet(res.positions, bruteForce(*field, o));
+        for (std::size_t i = 0; i < res.positions.size(); ++i) {
+          const double d = field->exact().distance(res.positions[i]);
+          ASSERT_NEAR(res.signedDistance[i], invert ? d : -d, 1e-14);
+        }
+      }
+  }
 }
 
 TEST(VolumeGridSampler, ExactDistancesOnlyNearTheSurface) {
@@ -466,13 +516,16 @@ TEST(VolumeGridSampler, OneAndTwoThreadsGiveIdenticalOutput) {
   for (Lattice lattice : kLattices) {
     auto o = options(0.012, lattice);
     o.obstacles = {obstacle};
+    o.signedDistance = true;
     o.threads = 1;
     const auto a = leaven::sampleVolumeGrid(*field, o);
     o.threads = 2;
     const auto b = leaven::sampleVolumeGrid(*field, o);
     ASSERT_GT(a.positions.size(), 10000u);
     EXPECT_TRUE(a.positions == b.positions) << leaven::latticeName(lattice);
+    ASSERT_EQ(a.signedDistance.size(), a.positions.size());
     EXPECT_TRUE(a.signedDistance == b.signedDistance);
+    EXPECT_EQ(a.stats.farEvaluations, b.stats.farEvaluations);
     EXPECT_EQ(a.stats.exactDistances, b.stats.exactDistances);
     EXPECT_EQ(a.stats.exactSigns, b.stats.exactSigns);
   }

@@ -88,6 +88,8 @@ void TestSphereAndCache()
   MessageCounter messages(sampler);
   sampler->SetInputConnection(sphere->GetOutputPort());
   sampler->SetRadius(0.03);
+  CHECK(sampler->GetComputeSignedDistance() == 0, "no signed distances by default");
+  sampler->ComputeSignedDistanceOn();
   CHECK(Update(sampler) == 1, "sampling a sphere must succeed");
   vtkSmartPointer<vtkPolyData> out = Copy(sampler);
   const vtkIdType n = out->GetNumberOfPoints();
@@ -108,6 +110,17 @@ void TestSphereAndCache()
       worst = std::max(worst, sd->GetValue(i));
     }
     CHECK(worst < -0.03 * 0.95, "every particle at least r inside (SDF value), worst " << worst);
+    double p[3];
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      out->GetPoint(i, p);
+      const double analytic = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) - 0.5;
+      if (!(std::abs(sd->GetValue(i) - analytic) < 2e-3)) // the 64 x 32 sphere is within 1e-3 of the ball
+      {
+        CHECK(false, "SignedDistance " << sd->GetValue(i) << " at " << i << ", the ball's " << analytic);
+        break;
+      }
+    }
   }
   double p[3];
   for (vtkIdType i = 0; i < n; ++i)
@@ -127,7 +140,9 @@ void TestSphereAndCache()
   CHECK(FieldValue(out, "Radius") == 0.03, "Radius field");
   CHECK(FieldValue(out, "SurfaceClearance") == 1.0, "SurfaceClearance field");
   CHECK(FieldValue(out, "Invert") == 0, "Invert field");
-  CHECK(FieldValue(out, "SdfTolerance") == 1e-3, "SdfTolerance field");
+  CHECK(FieldValue(out, "SdfTolerance") == 0.0, "SdfTolerance field: no octree by default");
+  CHECK(FieldValue(out, "SdfLeaves") == 0, "SdfLeaves field: no octree");
+  CHECK(FieldValue(out, "ComputeSignedDistance") == 1, "ComputeSignedDistance field");
   CHECK(std::abs(FieldValue(out, "VolumePerParticle") - 0.06 * 0.06 * 0.06) < 1e-15, "VolumePerParticle field");
   const double ratio = FieldValue(out, "DensityRatio");
   CHECK(ratio > 0.75 && ratio < 0.95, "density ratio of a ball with clearance r " << ratio);
@@ -148,7 +163,9 @@ void TestSphereAndCache()
   sampler->SetBoxPadding(2.0);
   sampler->SetOutputFrame(vtkVolumeGridSampler::INPUT_UNITS);
   sampler->SetNumberOfThreads(1);
+  sampler->ComputeSignedDistanceOff();
   CHECK(Update(sampler) == 1, "other sampling parameters");
+  CHECK(!sampler->GetOutput()->GetPointData()->GetArray("SignedDistance"), "no SignedDistance unless asked");
   CHECK(FieldString(sampler->GetOutput(), "Lattice") == "HexagonalClosePacked", "lattice changed");
   CHECK(FieldValue(sampler->GetOutput(), "SdfRebuilt") == 0, "the field is reused");
   CHECK(sampler->GetSdfBuilds() == 1, "still one field built, got " << sampler->GetSdfBuilds());
@@ -181,6 +198,7 @@ void TestInvertObstaclesFrames()
   sampler->SetRadius(0.025);
   sampler->SetInvert(1);
   sampler->SetBoxPadding(4.0);
+  sampler->ComputeSignedDistanceOn();
   CHECK(Update(sampler) == 1, "inverted sampling");
   vtkSmartPointer<vtkPolyData> out = Copy(sampler);
   double p[3];

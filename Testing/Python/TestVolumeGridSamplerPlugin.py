@@ -58,8 +58,21 @@ check(out.GetNumberOfPoints() == 1000, "10^3 particles expected in the cube, got
 check(field(out, "Particles") == out.GetNumberOfPoints(), "Particles field")
 check(abs(field(out, "DensityRatio") - 1.0) < 1e-9, "density ratio 1 on the cube, got %s" % field(out, "DensityRatio"))
 check(out.GetPointData().GetArray("Radius") is not None, "Radius array")
-check(out.GetPointData().GetArray("SignedDistance") is not None, "SignedDistance array")
+check(out.GetPointData().GetArray("SignedDistance") is None, "no SignedDistance array unless asked")
 check(field(out, "SdfBuilds") == 1, "one field built")
+check(field(out, "SdfLeaves") == 0, "by default an exact field, no octree")
+sampler.ComputeSignedDistance = 1
+sampler.UpdatePipeline()
+out = servermanager.Fetch(sampler)
+sd = out.GetPointData().GetArray("SignedDistance")
+check(sd is not None and sd.GetNumberOfTuples() == 1000, "SignedDistance array on request")
+if sd is not None:
+    # The cube's exact signed distance: minus the distance to the nearest face.
+    points = vtk_to_numpy(out.GetPoints().GetData())
+    exact = -(0.5 - np.abs(points).max(axis=1))
+    check(np.max(np.abs(vtk_to_numpy(sd) - exact)) < 1e-7, "SignedDistance is the exact distance")
+check(field(out, "SdfBuilds") == 1, "asking for signed distances does not rebuild the field")
+sampler.ComputeSignedDistance = 0
 
 for lattice in ("Simple Cubic", "Body Centered Cubic", "Face Centered Cubic", "Hexagonal Close Packed"):
     sampler.Lattice = lattice
@@ -91,7 +104,7 @@ check(servermanager.Fetch(sampler).GetNumberOfPoints() == 1000, "removing the ob
 fresh_proxy = VolumeGridSampler(Input=cube)  # noqa: F821
 fresh_vtk = leaven.vtkVolumeGridSampler()
 names = [p for p in fresh_proxy.ListProperties() if p not in ("Input", "Obstacles")]
-expected = {"Radius", "Lattice", "SurfaceClearance", "Invert", "BoxPadding", "LatticeOrigin",
+expected = {"Radius", "Lattice", "SurfaceClearance", "Invert", "BoxPadding", "LatticeOrigin", "ComputeSignedDistance",
             "NormalizeMesh", "Scale", "OutputFrame", "SdfTolerance", "SdfMaximumDepth",
             "SdfMaximumDegree", "MaximumParticles", "NumberOfThreads"}
 check(set(names) == expected, "property set differs: %s" % sorted(set(names) ^ expected))
