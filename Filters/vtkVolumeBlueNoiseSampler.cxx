@@ -1,5 +1,6 @@
 #include "vtkVolumeBlueNoiseSampler.h"
 
+#include "ParticleVolume.h"
 #include "VolumeBlueNoiseSampler.h"
 #include "vtkLeavenFieldCache.h"
 #include "vtkLeavenMeshConversion.h"
@@ -22,7 +23,6 @@ vtkVolumeBlueNoiseSampler::vtkVolumeBlueNoiseSampler()
   this->Maximal = defaults.maximal;
   this->Relax = defaults.relax;
   this->RelaxIterations = defaults.relaxIterations;
-  this->RestDensity = defaults.restDensity;
   this->MaximumParticles = static_cast<vtkIdType>(defaults.maximumParticles);
   this->NumberOfThreads = defaults.threads;
   this->OutputFrame = static_cast<int>(defaults.outputFrame);
@@ -33,10 +33,12 @@ vtkVolumeBlueNoiseSampler::vtkVolumeBlueNoiseSampler()
 vtkVolumeBlueNoiseSampler::~vtkVolumeBlueNoiseSampler() = default;
 
 //------------------------------------------------------------------------------
-leaven::VolumeBlueNoiseOptions vtkVolumeBlueNoiseSampler::MakeOptions()
+leaven::VolumeBlueNoiseOptions vtkVolumeBlueNoiseSampler::MakeOptions(const leaven::filters::VolumeFields& fields)
 {
   leaven::VolumeBlueNoiseOptions options;
-  this->CopyDomainOptions(options);
+  this->CopyDomainOptions(options, fields);
+  options.toPrepared = fields.mesh->toPrepared;
+  options.obstacles = fields.obstacles;
   options.density = this->Density;
   options.trials = this->Trials;
   options.seed = static_cast<std::uint64_t>(this->Seed);
@@ -57,20 +59,23 @@ int vtkVolumeBlueNoiseSampler::Sample(const leaven::filters::VolumeFields& field
   namespace lf = leaven::filters;
   const lf::CachedField& mesh = *fields.mesh;
 
-  leaven::VolumeBlueNoiseOptions options = this->MakeOptions();
-  options.toPrepared = mesh.toPrepared;
-  options.obstacles = fields.obstacles;
+  const leaven::VolumeBlueNoiseOptions options = this->MakeOptions(fields);
   const leaven::VolumeBlueNoiseSamples samples =
     leaven::sampleVolumeBlueNoise(*mesh.field, options, progress);
   const leaven::VolumeBlueNoiseSamples::Stats& stats = samples.stats;
 
   lf::SetPointsAndVertices(output, samples.positions);
-  lf::AddConstantPointArray(output, "Radius", static_cast<float>(samples.radius));
+  lf::AddParticleSizeArrays(output, samples.radius, 2.0 * samples.radius);
+  lf::AddParticleVolumes(output,
+    leaven::blueNoiseVolumes(samples.positions, *mesh.field, leaven::makeDomainOptions(options),
+      options.toPrepared, options.outputFrame, options.threads),
+    options.restDensity, options.toPrepared, options.outputFrame);
 
   vtkFieldData* fd = output->GetFieldData();
   lf::RecordPreparation(fd, this, mesh.toPrepared, mesh.input);
   // Parameters.
   lf::AddField(fd, "Radius", options.radius);
+  lf::AddField(fd, "RadiusAutomatic", static_cast<long long>(this->Radius == 0.0 ? 1 : 0));
   lf::AddField(fd, "OutputRadius", samples.radius);
   lf::AddField(fd, "Density", options.density);
   lf::AddField(fd, "Trials", static_cast<long long>(options.trials));
@@ -78,7 +83,6 @@ int vtkVolumeBlueNoiseSampler::Sample(const leaven::filters::VolumeFields& field
   lf::AddField(fd, "Maximal", static_cast<long long>(options.maximal ? 1 : 0));
   lf::AddField(fd, "Relax", static_cast<long long>(options.relax ? 1 : 0));
   lf::AddField(fd, "RelaxIterations", static_cast<long long>(options.relaxIterations));
-  lf::AddField(fd, "RestDensity", options.restDensity);
   this->AddFieldOptionFields(fd, fields);
   // Results.
   lf::AddField(fd, "Particles", static_cast<long long>(samples.positions.size()));
@@ -122,5 +126,4 @@ void vtkVolumeBlueNoiseSampler::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Maximal: " << (this->Maximal ? "On" : "Off") << "\n";
   os << indent << "Relax: " << (this->Relax ? "On" : "Off") << "\n";
   os << indent << "RelaxIterations: " << this->RelaxIterations << "\n";
-  os << indent << "RestDensity: " << this->RestDensity << "\n";
 }

@@ -123,15 +123,6 @@ public:
   vtkGetMacro(RelaxIterations, int);
   ///@}
 
-  ///@{
-  /**
-   * rho_0: rest density of the SPH statistics; a particle's mass is
-   * rho_0 * (2r)^3. Default 1000.
-   */
-  vtkSetClampMacro(RestDensity, double, 1e-12, VTK_DOUBLE_MAX);
-  vtkGetMacro(RestDensity, double);
-  ///@}
-
   // SdfTolerance, SdfMaximumDepth, SdfMaximumDegree, MaximumParticles,
   // NumberOfThreads, the obstacles and GetSdfBuilds(): see vtkLeavenVolumeAlgorithm.
 
@@ -140,8 +131,9 @@ protected:
   ~vtkVolumeBlueNoiseSampler() override;
 
 #ifndef __VTK_WRAP__
-  /// The core sampling options these properties stand for (without obstacles and frame map).
-  leaven::VolumeBlueNoiseOptions MakeOptions();
+  /// The core sampling options these properties stand for, on \p fields
+  /// (the resolved radius, the obstacles and the frame map).
+  leaven::VolumeBlueNoiseOptions MakeOptions(const leaven::filters::VolumeFields& fields);
   /// Samples the mesh's field (see vtkLeavenVolumeAlgorithm::Sample()).
   int Sample(const leaven::filters::VolumeFields& fields, vtkPolyData* output,
     const leaven::Progress& progress) override;
@@ -153,7 +145,6 @@ protected:
   vtkTypeBool Maximal;
   vtkTypeBool Relax;
   int RelaxIterations;
-  double RestDensity;
 
 private:
   vtkVolumeBlueNoiseSampler(const vtkVolumeBlueNoiseSampler&) = delete;

@@ -163,6 +163,7 @@ void TestSphere()
   sphere->SetThetaResolution(48);
   sphere->SetPhiResolution(24);
   vtkNew<vtkVolumeBlueNoiseSampler> sampler;
+  UsePaperWorkflow(sampler.GetPointer());
   MessageCounter messages(sampler);
   sampler->SetInputConnection(sphere->GetOutputPort());
   const double r = 0.03;
@@ -228,7 +229,7 @@ void TestSphere()
   // The inscribed polyhedron's volume: a little less than the ball's 0.5236.
   CHECK(volume > 0.51 && volume < 0.5236, "volume " << volume);
   CHECK(std::abs(FieldValue(out, "LatticeRatio") - n * 8 * r * r * r / volume) < 1e-9, "lattice ratio definition");
-  CHECK(std::abs(FieldValue(out, "SuggestedMass") - 1000.0 * volume / n) < 1e-9, "suggested mass definition");
+  CHECK(FieldValue(out, "SuggestedMass") == 0.0, "no rest density given, no suggested mass");
   CHECK(FieldValue(out, "InteriorParticles") > 0 && FieldValue(out, "InteriorParticles") < n, "interior count");
   CHECK(FieldValue(out, "DensityMeanBefore") > 0 && FieldValue(out, "DensityMeanAfter") == FieldValue(out, "DensityMeanBefore"),
     "density statistics without relaxation");
@@ -296,6 +297,7 @@ void TestFramesInvertRelax()
   sphere->SetThetaResolution(48);
   sphere->SetPhiResolution(24);
   vtkNew<vtkVolumeBlueNoiseSampler> sampler;
+  UsePaperWorkflow(sampler.GetPointer());
   MessageCounter messages(sampler);
   sampler->SetInputConnection(sphere->GetOutputPort());
   const double r = 0.04;
@@ -392,6 +394,8 @@ void TestObstacles()
   small->SetPhiResolution(12);
 
   vtkNew<vtkVolumeBlueNoiseSampler> sampler;
+
+  UsePaperWorkflow(sampler.GetPointer());
   MessageCounter messages(sampler);
   sampler->SetInputConnection(cube->GetOutputPort());
   const double r = 0.025;
@@ -452,6 +456,7 @@ void TestObstacles()
 void TestThinAndBad()
 {
   vtkNew<vtkVolumeBlueNoiseSampler> sampler;
+  UsePaperWorkflow(sampler.GetPointer());
   CheckThinAndBad(sampler);
 }
 

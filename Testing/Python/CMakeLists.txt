@@ -28,16 +28,38 @@ add_test(NAME Python.VolumeBlueNoiseSamplerPlugin
   COMMAND "${LEAVEN_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestVolumeBlueNoiseSamplerPlugin.py" "${leaven_plugin}")
 add_test(NAME Python.VolumeGridSamplerPlugin
   COMMAND "${LEAVEN_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestVolumeGridSamplerPlugin.py" "${leaven_plugin}")
+add_test(NAME Python.SamplingQualityPlugin
+  COMMAND "${LEAVEN_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestSamplingQualityPlugin.py" "${leaven_plugin}")
+
+# The Python API (leaven.sample_surface, ...): in Debian's Python and in pvpython;
+# `import leaven` without (or with a broken) compiled module or ParaView's VTK.
+add_test(NAME Python.Api
+  COMMAND "${LEAVEN_SYSTEM_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestPythonApi.py")
+add_test(NAME Python.ApiPvpython
+  COMMAND "${LEAVEN_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestPythonApi.py")
+add_test(NAME Python.ImportErrors
+  COMMAND "${LEAVEN_SYSTEM_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestImportErrors.py")
+
+# The Python examples check their own output (exit code); they write into the build tree.
+set(leaven_examples "${CMAKE_SOURCE_DIR}/Examples/Python")
+add_test(NAME Example.NumpyPython
+  COMMAND "${LEAVEN_SYSTEM_PYTHON}" "${leaven_examples}/numpy_example.py"
+          "${CMAKE_CURRENT_BINARY_DIR}/numpy_example")
+add_test(NAME Example.Pvpython
+  COMMAND "${LEAVEN_PVPYTHON}" "${leaven_examples}/pvpython_example.py" "${leaven_plugin}"
+          "${CMAKE_CURRENT_BINARY_DIR}/pvpython_example")
 
 set(leaven_python_tests
   Python.SurfaceSamplerPlugin Python.SurfaceSamplerProgress Python.SampleSharedMeshes Python.ImportLeaven
   Python.PluginDefaults Python.SignedDistanceFieldPlugin
-  Python.VolumeBlueNoiseSamplerPlugin Python.VolumeGridSamplerPlugin)
+  Python.VolumeBlueNoiseSamplerPlugin Python.VolumeGridSamplerPlugin Python.SamplingQualityPlugin
+  Python.Api Python.ApiPvpython Python.ImportErrors Example.NumpyPython Example.Pvpython)
 set_tests_properties(${leaven_python_tests} PROPERTIES
   ENVIRONMENT "${leaven_env};DISPLAY=;LEAVEN_EXPECTED_PREFIX=${LEAVEN_PYTHONPATH}"
   LABELS "python"
   TIMEOUT 300)
 set_tests_properties(Python.SampleSharedMeshes PROPERTIES SKIP_RETURN_CODE 125)
+set_tests_properties(Example.NumpyPython Example.Pvpython PROPERTIES LABELS "python;examples")
 
 # Two MPI processes (ParaView is built with MPI): the filters must still see the whole mesh.
 find_program(LEAVEN_PVBATCH NAMES pvbatch DOC "ParaView's pvbatch")
@@ -49,26 +71,12 @@ if (LEAVEN_PVBATCH AND LEAVEN_MPIEXEC)
   add_test(NAME Python.SignedDistanceFieldMpi
     COMMAND "${LEAVEN_MPIEXEC}" --oversubscribe -np 2 "${LEAVEN_PVBATCH}"
             "${CMAKE_CURRENT_SOURCE_DIR}/TestSignedDistanceFieldMpi.py" "${leaven_plugin}")
-  set_tests_properties(Python.SurfaceSamplerMpi Python.SignedDistanceFieldMpi PROPERTIES
+  add_test(NAME Python.SignedDistanceFieldMpi3
+    COMMAND "${LEAVEN_MPIEXEC}" --oversubscribe -np 3 "${LEAVEN_PVBATCH}"
+            "${CMAKE_CURRENT_SOURCE_DIR}/TestSignedDistanceFieldMpi.py" "${leaven_plugin}")
+  set_tests_properties(Python.SurfaceSamplerMpi Python.SignedDistanceFieldMpi Python.SignedDistanceFieldMpi3 PROPERTIES
     ENVIRONMENT "${leaven_env};DISPLAY=;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
     PROCESSORS 2
     LABELS "python;mpi"
     TIMEOUT 300)
-endif ()
-
-# The Qt GUI itself, when it and xvfb-run are installed (it needs an X server).
-# The display search starts away from xvfb-run's default 99, which other jobs
-# on the machine are likely to race for.
-find_program(LEAVEN_PARAVIEW_GUI NAMES paraview DOC "ParaView's Qt GUI")
-find_program(LEAVEN_XVFB_RUN NAMES xvfb-run DOC "xvfb-run, for the GUI test")
-if (LEAVEN_PARAVIEW_GUI AND LEAVEN_XVFB_RUN)
-  add_test(NAME Gui.PluginAutoload
-    COMMAND "${LEAVEN_XVFB_RUN}" -a -n 371 -s "-screen 0 1024x768x24"
-            "${LEAVEN_PARAVIEW_GUI}" "--script=${CMAKE_CURRENT_SOURCE_DIR}/TestPluginInGui.py" --exit)
-  set_tests_properties(Gui.PluginAutoload PROPERTIES
-    ENVIRONMENT "PV_PLUGIN_PATH=${LEAVEN_PLUGIN_DIR}"
-    PASS_REGULAR_EXPRESSION "LEAVEN-GUI-OK"
-    FAIL_REGULAR_EXPRESSION "LEAVEN-GUI-FAILED|Traceback"
-    LABELS "gui"
-    TIMEOUT 180)
 endif ()

@@ -1,5 +1,8 @@
 """pvpython: load the built Leaven plugin and check the Volume Blue Noise Sampler proxy.
 
+- Radius defaults to 0 (automatic) on a source that has not run yet and to
+  0.02 of the prepared box's longest side once its bounds are known
+  (vtkSMLeavenLengthDomain, also after Scale and NormalizeMesh);
 - VolumeBlueNoiseSampler(Input=Sphere(...)) gives a plausible count of
   particles, no two closer than 2r, every one inside the ball with clearance r,
   and the output does not depend on the thread count;
@@ -19,7 +22,7 @@ import sys
 
 import numpy as np
 from paraview import servermanager
-from paraview.simple import LoadPlugin, Sphere
+from paraview.simple import Delete, LoadPlugin, Sphere
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkCommand
 from vtkmodules.vtkCommonExecutionModel import vtkAlgorithm
@@ -44,8 +47,38 @@ check("VolumeBlueNoiseSampler" in globals(), "LoadPlugin must define VolumeBlueN
 # --- a sphere: count, spacing, clearance -------------------------------------------
 R, centre = 2.0, np.array([1.0, -2.0, 3.0])
 sphere = Sphere(Radius=R, Center=list(centre), ThetaResolution=48, PhiResolution=24)
-sampler = VolumeBlueNoiseSampler(Input=sphere)  # noqa: F821 (defined by LoadPlugin)
+automatic = VolumeBlueNoiseSampler(Input=sphere)  # noqa: F821 (defined by LoadPlugin)
+# The sphere has not run, so its bounds are not known yet: the length domain
+# (vtkSMLeavenLengthDomain) leaves Radius at 0 = automatic, which the filter
+# resolves to 0.02 of the prepared mesh's longest side when it runs.
+check(automatic.Radius == 0.0, "Radius default on a source that has not run: %s (0 = automatic)" % automatic.Radius)
+automatic.Density = 2.0
+automatic.UpdatePipeline()
+resolved = field(servermanager.Fetch(automatic), "Radius")
+check(abs(resolved - 0.02 * 2.0 * R) < 1e-6 * R, "automatic Radius resolved to 0.02 of the longest side: %s" % resolved)
+Delete(automatic)
+del automatic
+# Once the input's bounds are known, a new proxy shows the real length (what the
+# GUI does: its sources run before a filter can be applied to them), and the
+# domain follows the preparation: Scale stretches the prepared box, NormalizeMesh
+# makes the longest side 1.
+sampler = VolumeBlueNoiseSampler(Input=sphere)  # noqa: F821
+check(abs(sampler.Radius - 0.02 * 2.0 * R) < 1e-9 * R, "Radius default from the bounds: %s" % sampler.Radius)
+radius_property = sampler.GetProperty("Radius").SMProperty
+sampler.Scale = [1.0, 1.0, 3.0]
+radius_property.ResetToDomainDefaults()
+check(abs(sampler.Radius - 0.02 * 3 * 2.0 * R) < 1e-9 * R, "Radius default with Scale 1 1 3: %s" % sampler.Radius)
+sampler.NormalizeMesh = 1
+radius_property.ResetToDomainDefaults()
+check(abs(sampler.Radius - 0.02 * 3) < 1e-9, "Radius default normalised with Scale 1 1 3: %s" % sampler.Radius)
+sampler.Scale = [1.0, 1.0, 1.0]
+radius_property.ResetToDomainDefaults()
+check(abs(sampler.Radius - 0.02) < 1e-9, "Radius default normalised: %s (the paper's 0.02)" % sampler.Radius)
+domain = radius_property.FindDomain("vtkSMLeavenLengthDomain")
+check(domain is not None and domain.GetMinimumExists(0) and domain.GetMinimum(0) == 0.0 and
+      abs(domain.GetMaximum(0) - 0.02) < 1e-9, "Radius range [0, 0.02 * longest prepared side]")
 r = 0.04
+sampler.NormalizeMesh = 1  # the paper's workflow: r relative to the longest side
 sampler.Radius = r
 sampler.SurfaceClearance = 1.0
 sampler.Density = 10.0
@@ -123,7 +156,7 @@ expected = {"Radius", "Density", "Trials", "Seed", "SurfaceClearance", "Invert",
             "Relax", "RelaxIterations", "RestDensity", "NormalizeMesh", "Scale", "OutputFrame",
             "SdfTolerance", "SdfMaximumDepth", "SdfMaximumDegree", "MaximumParticles", "NumberOfThreads"}
 check(set(names) == expected, "property set differs: %s" % sorted(set(names) ^ expected))
-advanced_names = {"Density", "Trials", "Seed", "RestDensity", "SdfTolerance", "SdfMaximumDepth",
+advanced_names = {"Density", "Trials", "Seed", "SdfTolerance", "SdfMaximumDepth",
                   "SdfMaximumDegree", "MaximumParticles", "NumberOfThreads"}
 for name in names:
     smprop = fresh_proxy.GetProperty(name).SMProperty
@@ -145,11 +178,12 @@ for name in names:
 for name in ("Input", "Obstacles"):
     check(fresh_proxy.GetProperty(name).SMProperty.GetDocumentation() is not None, "%s needs a <Documentation>" % name)
 check(hasattr(fresh_vtk, "RemoveAllObstacles"), "the Obstacles clean command exists")
-# Core defaults reach the class (VolumeBlueNoiseOptions{}, SdfOptions{} and kBlueNoiseFieldTolerance).
-core_defaults = {"Radius": 0.02, "Density": 10.0, "Trials": 10, "Seed": 0, "SurfaceClearance": 1.0, "Invert": 0,
-                 "BoxPadding": 1.0, "Maximal": 1, "Relax": 0, "RelaxIterations": 30, "RestDensity": 1000.0,
+# Core defaults reach the class (VolumeBlueNoiseOptions{}, SdfOptions{} and kBlueNoiseFieldTolerance;
+# Radius 0 = automatic, OutputFrame 1 = input units).
+core_defaults = {"Radius": 0.0, "Density": 10.0, "Trials": 10, "Seed": 0, "SurfaceClearance": 1.0, "Invert": 0,
+                 "BoxPadding": 1.0, "Maximal": 1, "Relax": 0, "RelaxIterations": 30, "RestDensity": 0.0,
                  "SdfTolerance": 1e-2, "SdfMaximumDepth": 10, "SdfMaximumDegree": 6,
-                 "MaximumParticles": 250000000, "NumberOfThreads": 0, "OutputFrame": 0}
+                 "MaximumParticles": 250000000, "NumberOfThreads": 0, "OutputFrame": 1}
 for name, value in core_defaults.items():
     check(getattr(fresh_vtk, "Get" + name)() == value,
           "%s: C++ default %s, core default %s" % (name, getattr(fresh_vtk, "Get" + name)(), value))
