@@ -165,7 +165,7 @@ def main():
 
     # Volume Grid Sampler, defaults, cut in half.
     view = new_view()
-    grid = VolumeGridSampler(Input=bunny, Lattice="Face Centered Cubic")  # noqa: F821
+    grid = VolumeGridSampler(Input=bunny, Lattice="Face Centered Cubic", ComputeSignedDistance=1)  # noqa: F821
     n, s = summary(grid, "grid FCC, bunny (defaults)")
     bounds = servermanager.Fetch(grid).GetBounds()
     cut = Clip(Input=grid, ClipType="Plane")

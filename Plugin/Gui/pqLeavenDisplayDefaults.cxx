@@ -164,8 +164,9 @@ bool pqLeavenDisplayDefaults::styleFor(const char* xmlName, Style& style)
   }
   else if (name == "LeavenVolumeGridSampler")
   {
-    // Depth below the surface: the layers next to the surface, where the
-    // clearance decides, show as bands in a cut (Clip, Slice).
+    // Depth below the surface, when ComputeSignedDistance is on (else a solid
+    // colour): the layers next to the surface, where the clearance decides,
+    // show as bands in a cut (Clip, Slice).
     style = particles;
     style.ColorArray = "SignedDistance";
   }
