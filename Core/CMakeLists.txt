@@ -5,6 +5,7 @@ find_package(TBB QUIET)
 
 add_library(LeavenCore STATIC
   MeshDistance.cxx
+  Memory.cxx
   MeshIO.cxx
   MeshPreparation.cxx
   PointGrid.cxx
@@ -15,6 +16,7 @@ add_library(LeavenCore STATIC
   SignedDistanceField.cxx
   SurfaceSampler.cxx
   TriangleMesh.cxx
+  Validation.cxx
   VolumeBlueNoiseSampler.cxx
   VolumeDomain.cxx
   VolumeGridSampler.cxx

@@ -21,6 +21,21 @@ public:
   using Error::Error;
 };
 
+/// A computation would need more than a limit allows (memory, particles,
+/// candidates); what() says how much, the limit, and which option raises it.
+/// Checked before the memory is allocated.
+class LimitExceeded : public InvalidInput {
+public:
+  using InvalidInput::InvalidInput;
+};
+
+/// An allocation failed although the budget allowed it (the machine or a
+/// memory cap refused); what() says what was being allocated and its size.
+class OutOfMemory : public Error {
+public:
+  using Error::Error;
+};
+
 /// The user asked to stop (the progress callback returned false).
 class Aborted : public Error {
 public:

@@ -1,14 +1,27 @@
 #include "MeshPreparation.h"
 
 #include "Errors.h"
+#include "Validation.h"
 
 namespace leaven {
 
+void validateOptions(const PreparationOptions& options) {
+  if (!options.scale.allFinite() || (options.scale.array() <= 0.0).any())
+    throw InvalidInput("Scale must be finite and > 0 on every axis, got (" + formatNumber(options.scale.x()) + ", " +
+                       formatNumber(options.scale.y()) + ", " + formatNumber(options.scale.z()) + ")");
+}
+
+std::string describeLength(const std::string& name, double value, const AxisAlignedMap& toPrepared) {
+  std::string text = name + " " + formatNumber(value);
+  if (toPrepared.scale != Vec3::Ones())
+    text += " (" + formatNumber(value / toPrepared.scale.maxCoeff()) + " in input units)";
+  return text;
+}
+
 PreparedMesh prepareMesh(const TriangleMesh& input, const PreparationOptions& options) {
+  validateOptions(options);
   if (input.triangles.empty())
     throw InvalidInput("the mesh has no triangles");
-  if (!options.scale.allFinite() || (options.scale.array() <= 0.0).any())
-    throw InvalidInput("scale factors must be finite and positive");
   const Box3 box = input.bounds();
   const double longest = box.sizes().maxCoeff();
   if (!(longest > 0.0))

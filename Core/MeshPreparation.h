@@ -7,6 +7,8 @@
 
 #include "TriangleMesh.h"
 
+#include <string>
+
 namespace leaven {
 
 struct PreparationOptions {
@@ -34,6 +36,15 @@ struct PreparedMesh {
   TriangleMesh mesh;         ///< in the prepared frame
   AxisAlignedMap toPrepared; ///< input frame -> prepared frame
 };
+
+/// \throw InvalidInput unless every Scale factor is finite and > 0.
+void validateOptions(const PreparationOptions& options);
+
+/// "MinimumDistance 0.02" for a length \p value in the prepared frame, with
+/// its value in input units appended when \p toPrepared is not the identity
+/// ("MinimumDistance 0.02 (0.5 in input units)"; after a non-uniform scale,
+/// the smallest input length it can stand for).
+std::string describeLength(const std::string& name, double value, const AxisAlignedMap& toPrepared);
 
 /// \throw InvalidInput for an empty mesh, a zero-size bounding box or a scale
 /// factor that is not finite and positive.

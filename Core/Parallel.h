@@ -8,6 +8,7 @@
 #include "Progress.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cstddef>
 #include <iterator>
 
@@ -21,14 +22,17 @@
 
 namespace leaven {
 
-/// The number of threads a request of \p requested (0 = all) stands for.
+/// The number of threads a request of \p requested (0 = all) stands for:
+/// never more than are available (TBB's default concurrency, which follows the
+/// CPU affinity mask), as more only adds overhead to these compute-bound loops.
+/// (validateOptions() warns about a request above it.)
 inline int effectiveThreadCount(int requested) {
 #ifdef LEAVEN_HAVE_TBB
   const int available = tbb::info::default_concurrency();
 #else
   const int available = 1;
 #endif
-  return requested <= 0 ? available : requested;
+  return requested <= 0 ? available : std::min(requested, available);
 }
 
 /// Runs \p f with at most \p threads worker threads (0 = all) for every
@@ -69,16 +73,39 @@ template <class It, class Less> void parallelSort(It first, It last, const Less&
 #endif
 }
 
-/// parallelFor over [0, n) in a few batches, reporting progress and checking
-/// for an abort between batches, from the calling thread.
-template <class Body>
-void parallelForWithProgress(std::size_t n, const Body& body, const Progress& progress,
-                             std::size_t grain = 1, std::size_t batches = 32) {
-  const std::size_t step = std::max<std::size_t>(1, (n + batches - 1) / batches);
-  for (std::size_t b = 0; b < n; b += step) {
-    parallelFor(b, std::min(n, b + step), body, grain);
-    progress.report(static_cast<double>(std::min(n, b + step)) / static_cast<double>(n));
+/// parallelFor over [0, n) in chunks that take about \p seconds each (sized
+/// from the speed of the chunks before), calling \p between(done) from the
+/// calling thread after each chunk, with done the items finished so far. For
+/// abort checks and progress reports: \p between may throw (Aborted), and
+/// the loop then stops after the chunk in flight. So an abort is answered
+/// within about \p seconds whatever the items cost. The chunks are not fixed,
+/// so body must not depend on them (as for parallelFor).
+template <class Body, class Between>
+void parallelForChunked(std::size_t n, const Body& body, const Between& between, std::size_t grain = 1,
+                        double seconds = 0.1) {
+  using Clock = std::chrono::steady_clock;
+  std::size_t step = std::max<std::size_t>(grain, 1) * static_cast<std::size_t>(effectiveThreadCount(0));
+  for (std::size_t b = 0; b < n;) {
+    const std::size_t e = std::min(n, b + step);
+    const auto t0 = Clock::now();
+    parallelFor(b, e, body, grain);
+    const double took = std::chrono::duration<double>(Clock::now() - t0).count();
+    b = e;
+    between(b);
+    // Aim the next chunk at the target time, growing at most fourfold.
+    const double scale = took > 0.0 ? std::min(4.0, seconds / took) : 4.0;
+    step = std::max<std::size_t>(std::max<std::size_t>(grain, 1), static_cast<std::size_t>(static_cast<double>(step) * scale));
   }
+}
+
+/// parallelFor over [0, n) in chunks of about 0.1 s, reporting the fraction
+/// done on \p progress (and so checking for an abort) between them, from the
+/// calling thread.
+template <class Body>
+void parallelForWithProgress(std::size_t n, const Body& body, const Progress& progress, std::size_t grain = 1) {
+  parallelForChunked(n, body, [&](std::size_t done) {
+    progress.report(static_cast<double>(done) / static_cast<double>(n));
+  }, grain);
 }
 
 } // namespace leaven

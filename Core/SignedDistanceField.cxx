@@ -77,11 +77,13 @@
 #include "SignedDistanceField.h"
 
 #include "Errors.h"
+#include "Memory.h"
 #include "Parallel.h"
 #include "SdfBasis.h"
 #include "SdfContinuity.h"
 #include "SdfSign.h"
 #include "SdfTree.h"
+#include "Validation.h"
 #include "WindingNumber.h"
 
 #include <algorithm>
@@ -195,34 +197,30 @@ std::uint64_t mortonKey(const LeafCell& c) {
          spreadBits(static_cast<std::uint64_t>(c.min[2])) << 2;
 }
 
-void validate(const SdfOptions& o) {
-  auto fail = [](const std::string& what) { throw InvalidInput("SDF options: " + what); };
-  if (!(std::isfinite(o.tolerance) && o.tolerance > 0.0))
-    fail("tolerance must be finite and positive (got " + std::to_string(o.tolerance) + ")");
-  if (o.maximumDepth < 0 || o.maximumDepth > kMaxDepth)
-    fail("maximumDepth must be in [0, " + std::to_string(kMaxDepth) + "] (got " + std::to_string(o.maximumDepth) + ")");
-  if (o.maximumDegree < 1 || o.maximumDegree > kMaxDegree)
-    fail("maximumDegree must be in [1, " + std::to_string(kMaxDegree) + "] (got " + std::to_string(o.maximumDegree) + ")");
-  if (o.initialDegree < 1 || o.initialDegree > o.maximumDegree)
-    fail("initialDegree must be in [1, maximumDegree] (got " + std::to_string(o.initialDegree) + ")");
-  if (!(std::isfinite(o.padding) && o.padding >= 0.0))
-    fail("padding must be finite and non-negative (got " + std::to_string(o.padding) + ")");
-  if (o.maximumCoefficients == 0)
-    fail("maximumCoefficients must be positive");
-  if (!(std::isfinite(o.farFieldSlope) && o.farFieldSlope >= 0.0))
-    fail("farFieldSlope must be finite and non-negative (got " + std::to_string(o.farFieldSlope) + ")");
-  if (!(std::isfinite(o.windingNumberBeta) && o.windingNumberBeta > 0.0))
-    fail("windingNumberBeta must be finite and positive (got " + std::to_string(o.windingNumberBeta) + ")");
-  if (!(std::isfinite(o.continuityPenalty) && o.continuityPenalty > 0.0))
-    fail("continuityPenalty must be finite and positive (got " + std::to_string(o.continuityPenalty) + ")");
-  if (!(std::isfinite(o.continuityGradientWeight) && o.continuityGradientWeight >= 0.0))
-    fail("continuityGradientWeight must be finite and non-negative (got " +
-         std::to_string(o.continuityGradientWeight) + ")");
-  if (!(std::isfinite(o.boundRefinement) && o.boundRefinement >= 0.0))
-    fail("boundRefinement must be finite and non-negative (got " + std::to_string(o.boundRefinement) + ")");
-  if (!(std::isfinite(o.boundSafety) && o.boundSafety >= 1.0))
-    fail("boundSafety must be finite and at least 1 (got " + std::to_string(o.boundSafety) + ")");
+} // namespace
+
+std::vector<std::string> validateOptions(const SdfOptions& o, const std::string& prefix) {
+  std::vector<std::string> warnings;
+  const std::string internal = "SdfOptions::";
+  requireInInterval(prefix + "Tolerance", o.tolerance, 0.0, 1.0, true);
+  requireInRange(prefix + "MaximumDepth", o.maximumDepth, 0, kMaxDepth);
+  requireInRange(prefix + "MaximumDegree", o.maximumDegree, 1, kMaxDegree);
+  requireInRange(internal + "initialDegree", o.initialDegree, 1, o.maximumDegree);
+  requireNonNegative(prefix + "Padding", o.padding);
+  requireAtLeast(internal + "maximumCoefficients",
+                 static_cast<long long>(std::min<std::size_t>(o.maximumCoefficients, std::size_t(1) << 62)), 1);
+  requireNonNegative(internal + "farFieldSlope", o.farFieldSlope);
+  requireInRange(internal + "sign", static_cast<long long>(o.sign), 0, 2);
+  requirePositive(internal + "windingNumberBeta", o.windingNumberBeta);
+  requirePositive(internal + "continuityPenalty", o.continuityPenalty);
+  requireNonNegative(internal + "continuityGradientWeight", o.continuityGradientWeight);
+  requireNonNegative(internal + "boundRefinement", o.boundRefinement);
+  requireInInterval(internal + "boundSafety", o.boundSafety, 1.0, std::numeric_limits<double>::max());
+  checkThreads("NumberOfThreads", o.threads, warnings);
+  return warnings;
 }
+
+namespace {
 
 /// True when two axis neighbours of the 3 x 3 x 3 lattice (spacing \p spacing)
 /// have opposite signs although their distances add up to more than their
@@ -390,6 +388,24 @@ private:
   /// the measured bound; leaves whose bound exceeds boundRefinement targets are
   /// split (kinks, where the L2 estimate is content but the bound is not).
   void refine(const Progress& progress, int phase);
+  /// Build memory of a leaf of degree \p degree, for the memory budget: the
+  /// leaf with its exact lattice, its samples and coefficients (allocator
+  /// overhead included), twice the leaf itself for the list's spare capacity.
+  /// With the continuity post-process on, its share too (it runs while the
+  /// leaves are still held): about four shared faces a leaf, each with its
+  /// packed value and derivative jumps at the maximum degree, and eight
+  /// vectors of coefficients for the conjugate gradient (measured: the
+  /// post-process then needs about as much again as the leaves).
+  double leafBytes(int degree) const {
+    const double n = degree + 1, q = o_.maximumDegree + 1;
+    double bytes = 2.0 * sizeof(Leaf) + sizeof(Sample) * n * n * n + sizeof(double) * coefficientCount(degree) + 64.0;
+    if (o_.continuity)
+      bytes += 4.0 * (2.0 * sizeof(double) * q * (q + 1) / 2 + 64.0) + 8.0 * sizeof(double) * coefficientCount(degree);
+    return bytes;
+  }
+  /// What deciding a leaf of degree \p degree may hold at once: a fit one
+  /// degree higher and eight children (at most its degree).
+  double decisionBytes(int degree) const { return leafBytes(degree + 1) + 8.0 * leafBytes(degree); }
   /// The measured bound of a leaf's current fit (see measureBounds()).
   double measuredBound(const Leaf& leaf, const double* coefficients, int degree) const;
   std::array<double, 8> octantBounds(const Leaf& leaf, const double* coefficients, int degree) const;
@@ -691,10 +707,14 @@ void Builder::refine(const Progress& progress, int phase) {
       queue.emplace(ratio(l), i);
   };
   std::size_t total = 0;
-  for (const Leaf& l : leaves_)
+  double bytes = 0.0; // leafBytes() over the leaves: the build's memory
+  for (const Leaf& l : leaves_) {
     total += coefficientCount(l.fit.degree);
+    bytes += leafBytes(l.fit.degree);
+  }
   for (std::size_t i = 0; i < leaves_.size(); ++i)
     consider(static_cast<std::int32_t>(i));
+  const double budget = static_cast<double>(resolveMemoryLimit(o_.memoryLimit));
 
   const double firstWorst = queue.empty() ? 1.0 : queue.top().first;
   double done = 0.0;
@@ -703,9 +723,19 @@ void Builder::refine(const Progress& progress, int phase) {
     const std::size_t batch = std::min(queue.size(), std::max<std::size_t>(256, queue.size() / 4));
     std::vector<std::int32_t> work;
     work.reserve(batch);
+    // The decisions of a batch are held together: take no more than the memory budget allows.
+    double transient = 0.0;
     for (std::size_t b = 0; b < batch; ++b) {
+      const double more = decisionBytes(leaves_[queue.top().second].fit.degree);
+      if (bytes + transient + more > budget)
+        break;
+      transient += more;
       work.push_back(queue.top().second);
       queue.pop();
+    }
+    if (work.empty()) {
+      st.budgetReached = true;
+      break;
     }
     // Spatial order (deterministic): neighbouring cells share tree paths and
     // triangles in cache (measured: a third less time than queue order).
@@ -713,10 +743,11 @@ void Builder::refine(const Progress& progress, int phase) {
         return mortonKey(leaves_[x].cell) < mortonKey(leaves_[y].cell);
       });
     std::vector<Decision> decisions(work.size());
-    parallelFor(0, work.size(), [&](std::size_t begin, std::size_t end) {
+    // In chunks, so that an abort is answered within about 0.1 s of a large batch.
+    parallelForChunked(work.size(), [&](std::size_t begin, std::size_t end) {
       for (std::size_t i = begin; i < end; ++i)
         decisions[i] = decide(leaves_[work[i]], phase);
-    });
+    }, [&](std::size_t) { progress.report(done); });
     for (std::size_t i = 0; i < work.size(); ++i) {
       Decision& dec = decisions[i];
       st.distanceQueries += dec.counters.distance;
@@ -732,12 +763,19 @@ void Builder::refine(const Progress& progress, int phase) {
       const std::size_t removed = coefficientCount(p);
       const std::size_t added = dec.kind == 1 ? coefficientCount(p + 1) - removed
                                               : (childCoefficients > removed ? childCoefficients - removed : 0);
-      if (total + added > o_.maximumCoefficients) {
+      double addedBytes = -leafBytes(p);
+      if (dec.kind == 1)
+        addedBytes += leafBytes(p + 1);
+      else
+        for (const Leaf& c : dec.children)
+          addedBytes += leafBytes(c.fit.degree);
+      if (total + added > o_.maximumCoefficients || bytes + addedBytes > budget) {
         st.budgetReached = true;
         stop = true;
         continue;
       }
       total = total - removed + (dec.kind == 1 ? coefficientCount(p + 1) : childCoefficients);
+      bytes += addedBytes;
       if (dec.kind == 1) {
         ++st.pRefinements;
         leaf.fit = std::move(dec.raised);
@@ -761,11 +799,14 @@ void Builder::refine(const Progress& progress, int phase) {
         consider(slot);
       }
     }
-    // Progress: how far the worst ratio has come down (log scale), never backwards.
+    // Progress: how far the worst ratio has come down (log scale), or how
+    // close the budgets are when they will stop it first; never backwards.
     const double worst = queue.empty() ? 1.0 : queue.top().first;
-    done = std::max(done, firstWorst > 1.0 ? std::clamp(1.0 - std::log(std::max(worst, 1.0)) / std::log(firstWorst),
-                                                        0.0, 1.0)
-                                           : 1.0);
+    done = std::max({done,
+                     firstWorst > 1.0 ? std::clamp(1.0 - std::log(std::max(worst, 1.0)) / std::log(firstWorst), 0.0, 1.0)
+                                      : 1.0,
+                     std::min(1.0, bytes / budget),
+                     std::min(1.0, static_cast<double>(total) / static_cast<double>(o_.maximumCoefficients))});
     progress.report(done);
   }
 }
@@ -973,7 +1014,7 @@ SignedDistanceField::SignedDistanceField() : impl_(std::make_unique<Impl>()) {}
 SignedDistanceField::SignedDistanceField(const TriangleMesh& mesh, const SdfOptions& options, const Progress& progress)
     : impl_(std::make_unique<Impl>()) {
   const double start = now();
-  validate(options);
+  validateOptions(options);
   if (mesh.triangles.empty())
     throw InvalidInput("the mesh has no triangles");
   Impl& d = *impl_;
@@ -1215,7 +1256,7 @@ SignedDistanceField SignedDistanceField::load(std::istream& in, const TriangleMe
   o.continuityGradientWeight = get<double>(in);
   o.boundSafety = get<double>(in);
   o.boundRefinement = get<double>(in);
-  validate(o);
+  validateOptions(o);
   SdfStats& s = d.stats;
   for (std::size_t* v : {&s.leaves, &s.coefficients, &s.bytes, &s.suspectTriangles, &s.distanceQueries,
                          &s.windingQueries, &s.pRefinements, &s.hRefinements, &s.trimmedLeaves, &s.leavesAboveTarget,

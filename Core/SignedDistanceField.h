@@ -49,7 +49,12 @@ struct SdfOptions {
   int maximumDegree = 6;    ///< polynomial degree limit per leaf, at most 10
   double padding = 0.1;     ///< box growth on each side, relative to the longest bounding-box side
   std::size_t maximumCoefficients = 64u << 20; ///< total coefficient budget
-  int threads = 0;          ///< 0 = all
+  /// Bytes the build may hold (leaves with their exact samples, the batch
+  /// being decided); 0 = the default of Memory.h (half the usable memory).
+  /// The refinement stops there (SdfStats::budgetReached), as at the
+  /// coefficient budget: a coarser field, never an allocation failure.
+  std::uint64_t memoryLimit = 0;
+  int threads = 0;          ///< 0 = all; more than available is clamped
 
   int initialDegree = 2;    ///< degree of the root cells' first fit (1..maximumDegree)
   /// Far-field weighting: at distance s from the surface the allowed error is
@@ -92,7 +97,7 @@ struct SdfStats {
   std::size_t pRefinements = 0;         ///< degree raised by one
   std::size_t hRefinements = 0;         ///< cell split into 8
   std::size_t trimmedLeaves = 0;        ///< leaves whose degree was lowered after the refinement
-  bool budgetReached = false;           ///< maximumCoefficients stopped the refinement
+  bool budgetReached = false;           ///< maximumCoefficients or memoryLimit stopped the refinement
   std::size_t leavesAboveTarget = 0;    ///< leaves whose estimate still exceeds their target (depth/degree/budget limits)
   int continuityIterations = 0;         ///< conjugate gradient iterations (at most 50)
   double jumpBefore = 0.0;              ///< RMS value jump over shared faces before the post-process
@@ -101,6 +106,14 @@ struct SdfStats {
   double maximumFiniteBound = 0.0;      ///< largest finite errorBound over the leaves (far field: large)
   double secondsRefinement = 0.0, secondsContinuity = 0.0, secondsBounds = 0.0;
 };
+
+/// Checks every option: \throw InvalidInput naming the first one out of range,
+/// its value and the valid range. Options the filters expose are named as
+/// their properties, with \p prefix ("Sdf" for the volume samplers'
+/// SdfTolerance ...); the others as SdfOptions::member. Tolerance must lie in
+/// (0, 1]. Returns warnings for the documented adjustments (a thread count
+/// above the threads available is clamped to them). The constructor calls it.
+std::vector<std::string> validateOptions(const SdfOptions& options, const std::string& prefix = "");
 
 class SignedDistanceField {
 public:

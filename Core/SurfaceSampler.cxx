@@ -2,11 +2,13 @@
 
 #include "BallCover.h"
 #include "Errors.h"
+#include "Memory.h"
 #include "Parallel.h"
 #include "PoissonGrid.h"
 #include "RadixSort.h"
 #include "RandomStream.h"
 #include "Uninitialized.h"
+#include "Validation.h"
 
 #include <algorithm>
 #include <chrono>
@@ -87,14 +89,14 @@ struct CellKey {
   }
 };
 
-void validate(const SurfaceOptions& o) {
-  if (!(o.minimumDistance > 0.0) || !std::isfinite(o.minimumDistance))
-    throw InvalidInput("MinimumDistance must be positive, got " + std::to_string(o.minimumDistance));
-  if (!(o.density > 0.0) || !std::isfinite(o.density))
-    throw InvalidInput("Density must be positive, got " + std::to_string(o.density));
-  if (o.trials < 1)
-    throw InvalidInput("Trials must be at least 1, got " + std::to_string(o.trials));
-}
+/// Bytes per candidate while the trials run: the candidate (32), its phase
+/// key (8), its place in the sort order (4) and the radix sort's scratch (8).
+constexpr double kBytesPerCandidate = 52.0;
+/// Bytes per sample: the grid's copy and slot (40), the result's position,
+/// normal and triangle (52).
+constexpr double kBytesPerSample = 92.0;
+/// The candidates are indexed with 32 bits.
+constexpr double kMaximumCandidates = 4.0e9;
 
 /// Random candidates on the surface (paper, section 3.1): about
 /// \p expected of them, spread over the triangles in proportion to their area
@@ -576,8 +578,20 @@ private:
 
 } // namespace
 
+std::vector<std::string> validateOptions(const SurfaceOptions& o) {
+  std::vector<std::string> warnings;
+  requirePositive("MinimumDistance", o.minimumDistance);
+  requirePositive("Density", o.density);
+  requireAtLeast("Trials", o.trials, 1);
+  requireInRange("DistanceNorm", static_cast<long long>(o.norm), 0, 1);
+  checkThreads("NumberOfThreads", o.threads, warnings);
+  validateOptions(o.preparation);
+  requireInRange("OutputFrame", static_cast<long long>(o.outputFrame), 0, 1);
+  return warnings;
+}
+
 SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& options, const Progress& progress) {
-  validate(options);
+  validateOptions(options);
   const PreparedMesh prepared = prepareMesh(input, options.preparation);
   const TriangleMesh& mesh = prepared.mesh;
   const double d = options.minimumDistance;
@@ -599,10 +613,19 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
 
   constexpr double kPi = 3.14159265358979323846;
   const double wanted = std::ceil(options.density * area / (kPi * d * d));
-  constexpr double kMaximumCandidates = 1.0e9; // about 48 GB of candidates: refuse before trying
+  // A d-separated set on the surface holds at most about one sample per
+  // sqrt(3)/2 d^2 (the hexagonal packing of discs of diameter d).
+  const double samples = area / (0.5 * std::sqrt(3.0) * d * d);
+  const std::string what = describeLength("MinimumDistance", d, prepared.toPrepared) + " on a surface of area " +
+                           formatNumber(area) + " (prepared frame) gives about " + formatNumber(wanted) +
+                           " candidates (Density " + formatNumber(options.density) + ") and up to " +
+                           formatNumber(samples) + " samples";
   if (wanted > kMaximumCandidates)
-    throw InvalidInput("MinimumDistance " + std::to_string(d) + " on a surface of area " + std::to_string(area) +
-                       " would need " + std::to_string(wanted) + " candidates; raise MinimumDistance or lower Density");
+    throw LimitExceeded(what + ", more than the " + formatNumber(kMaximumCandidates) +
+                        " candidates the sampler can index; raise MinimumDistance or lower Density");
+  checkMemory(what + ", which", wanted * kBytesPerCandidate +
+                                    samples * (kBytesPerSample + static_cast<double>(options.extraBytesPerSample)),
+              options.memoryLimit);
   const SurfaceMetric metric(options.norm, normals, d);
 
   withThreads(options.threads, [&] {

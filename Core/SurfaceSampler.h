@@ -9,6 +9,7 @@
 #include "Progress.h"
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace leaven {
@@ -25,9 +26,15 @@ struct SurfaceOptions {
   DistanceNorm norm = DistanceNorm::Euclidean;
   std::uint64_t seed = 0;
   bool fillGaps = true;          ///< after the trials, fill every gap (maximal sampling)
-  int threads = 0;               ///< 0 = all
+  int threads = 0;               ///< 0 = all; more than available is clamped (validateOptions() warns)
   PreparationOptions preparation;
   OutputFrame outputFrame = OutputFrame::Prepared;
+  /// Bytes the sampling may need (candidates, grid, output); 0 = the default
+  /// of Memory.h (half the usable memory). Checked before allocating.
+  std::uint64_t memoryLimit = 0;
+  /// Bytes the caller allocates per output sample (the filters' points, cells
+  /// and arrays), counted in the budget too.
+  std::size_t extraBytesPerSample = 0;
 };
 
 struct SurfaceSamples {
@@ -50,8 +57,16 @@ struct SurfaceSamples {
   } stats;
 };
 
-/// \pre minimumDistance > 0, density > 0, trials >= 1
-/// \throw InvalidInput for bad options or a mesh without area; Aborted.
+/// Checks every option: \throw InvalidInput naming the first one out of range
+/// (by the filters' property name), its value and the valid range. Returns
+/// warnings for the documented adjustments: a thread count above the
+/// threads available is clamped to them. sampleSurface() calls it too.
+std::vector<std::string> validateOptions(const SurfaceOptions& options);
+
+/// \pre validateOptions(options) does not throw.
+/// \throw InvalidInput for bad options or a mesh without area; LimitExceeded
+/// when the estimated memory exceeds options.memoryLimit (before allocating);
+/// Aborted.
 /// Output order is fixed by the seed (sorted by cell), whatever the thread count.
 SurfaceSamples sampleSurface(const TriangleMesh& mesh, const SurfaceOptions& options,
                              const Progress& progress = {});

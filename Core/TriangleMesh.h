@@ -21,9 +21,12 @@ struct TriangleMesh {
 
   /// Builds a mesh from \p numVertices xyz triples and \p numTriangles index
   /// triples. \throw InvalidInput for an index out of range, a non-finite
-  /// coordinate, or more vertices than 32-bit indices can address.
+  /// coordinate, or more vertices than 32-bit indices can address. Messages
+  /// name vertex i as \p vertexIds[i] when given (the caller's own numbering,
+  /// e.g. the input's point ids before unused points were dropped), else as i.
   static TriangleMesh fromArrays(const double* xyz, std::size_t numVertices,
-                                 const std::int64_t* indices, std::size_t numTriangles);
+                                 const std::int64_t* indices, std::size_t numTriangles,
+                                 const std::int64_t* vertexIds = nullptr);
 
   Vec3 corner(std::size_t t, int k) const { return vertices[triangles[t][k]]; }
   /// Twice the triangle's area times its unit normal (right-hand rule).
@@ -36,6 +39,42 @@ struct TriangleMesh {
   double area() const;
   Box3 bounds() const;
 };
+
+/// The weld tolerance of cleanMesh(), relative to the bounding-box diagonal.
+/// 1e-9: far above the rounding of double coordinates (1e-16 relative, so
+/// vertices a reader split or a transform rounded differently are merged),
+/// far below any length the samplers resolve (their spacing is refused
+/// below about 1e-6 of the box by the memory budget), so two distinct
+/// vertices of a real mesh are never merged.
+constexpr double kWeldTolerance = 1e-9;
+
+/// What cleanMesh() changed.
+struct MeshCleanup {
+  std::size_t weldedVertices = 0;     ///< vertices merged into an earlier one within the tolerance
+  std::size_t collapsedTriangles = 0; ///< triangles left with a repeated vertex by the weld (removed)
+  std::size_t duplicateTriangles = 0; ///< same three vertices as an earlier triangle, same orientation (removed)
+  std::size_t oppositeTriangles = 0;  ///< same three vertices as an earlier triangle, opposite orientation (removed)
+  std::size_t unusedVertices = 0;     ///< vertices no triangle uses (dropped)
+  /// For each triangle of the cleaned mesh, its index in the input mesh (increasing).
+  std::vector<std::int32_t> sourceTriangle;
+  /// For each vertex of the input mesh, its vertex in the cleaned mesh (-1: dropped).
+  std::vector<std::int32_t> vertexMap;
+};
+
+/**
+ * The mesh \p mesh stands for, without the artefacts of how it was stored:
+ * vertices closer than \p relativeTolerance times the bounding-box diagonal
+ * are welded (each to the first earlier vertex that near, so no chain of
+ * merges moves a vertex farther than the tolerance; positions are kept, not
+ * averaged); triangles the weld left with a repeated vertex are removed, and
+ * of triangles with the same three vertices (either orientation) only the
+ * first is kept, so volumes and winding numbers count each face once; unused
+ * vertices are dropped. Vertices and triangles keep their input order.
+ * \p report (optional) says what changed. Deterministic; O(V + T log T)
+ * expected (a hash grid of cell 4 * tolerance, at most 8 cells per vertex).
+ */
+TriangleMesh cleanMesh(const TriangleMesh& mesh, double relativeTolerance = kWeldTolerance,
+                       MeshCleanup* report = nullptr);
 
 /// What validateMesh() found. Edges are undirected pairs of vertex indices.
 struct MeshReport {

@@ -2,11 +2,13 @@
 
 #include "BallCover.h"
 #include "Errors.h"
+#include "Memory.h"
 #include "Parallel.h"
 #include "PointGrid.h"
 #include "PoissonGrid.h"
 #include "RadixSort.h"
 #include "RandomStream.h"
+#include "Validation.h"
 
 #include <algorithm>
 #include <chrono>
@@ -21,18 +23,12 @@ using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 constexpr double kPi = 3.14159265358979323846;
 
-void validate(const VolumeBlueNoiseOptions& o) {
-  if (!(o.radius > 0.0) || !std::isfinite(o.radius))
-    throw InvalidInput("Radius must be positive, got " + std::to_string(o.radius));
-  if (!(o.density > 0.0) || !std::isfinite(o.density))
-    throw InvalidInput("Density must be positive, got " + std::to_string(o.density));
-  if (o.trials < 1)
-    throw InvalidInput("Trials must be at least 1, got " + std::to_string(o.trials));
-  if (o.relax && o.relaxIterations < 0)
-    throw InvalidInput("RelaxIterations must not be negative");
-  if (!(o.restDensity > 0.0))
-    throw InvalidInput("RestDensity must be positive");
-}
+/// Bytes per cell the domain may reach: its brick's state (144 bytes for
+/// 27 cells), key and slots in the grid, the fill's pending list and gap.
+constexpr double kBytesPerCell = 48.0;
+/// Bytes per particle: the grid's copy (32), the result (24), the SPH
+/// statistics' bins and densities (24); relaxation adds its buffers (72).
+constexpr double kBytesPerParticle = 80.0, kRelaxBytesPerParticle = 72.0;
 
 /// Which cells of a brick the domain may reach, and which it holds entirely.
 struct BrickState {
@@ -448,9 +444,30 @@ DensityStatistics sphDensity(const std::vector<Vec3>& positions, const VolumeDom
   return statistics(densities(positions, bins, w, restDensity * 8.0 * r * r * r), interior);
 }
 
+std::vector<std::string> validateOptions(const VolumeBlueNoiseOptions& o) {
+  std::vector<std::string> warnings;
+  VolumeDomainOptions domain;
+  domain.radius = o.radius;
+  domain.surfaceClearance = o.surfaceClearance;
+  domain.boxPadding = o.boxPadding;
+  domain.obstacles = o.obstacles;
+  validateOptions(domain);
+  requirePositive("Density", o.density);
+  requireAtLeast("Trials", o.trials, 1);
+  requireAtLeast("RelaxIterations", o.relaxIterations, 0);
+  requirePositive("RestDensity", o.restDensity);
+  requireAtLeast("MaximumParticles", static_cast<long long>(std::min<std::uint64_t>(o.maximumParticles, 1ull << 62)), 1);
+  checkThreads("NumberOfThreads", o.threads, warnings);
+  if (!o.toPrepared.scale.allFinite() || (o.toPrepared.scale.array() <= 0.0).any() ||
+      !o.toPrepared.translation.allFinite())
+    throw InvalidInput("the preparation map must have finite, positive scale factors");
+  requireInRange("OutputFrame", static_cast<long long>(o.outputFrame), 0, 1);
+  return warnings;
+}
+
 VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, const VolumeBlueNoiseOptions& options,
                                              const Progress& progress) {
-  validate(options);
+  validateOptions(options);
   VolumeDomainOptions domainOptions;
   domainOptions.radius = options.radius;
   domainOptions.surfaceClearance = options.surfaceClearance;
@@ -464,10 +481,24 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
   result.stats.volume = domain.volume();
   // A random close packing holds fewer particles than a simple cubic lattice; refuse before trying.
   const double estimate = result.stats.volume / (d * d * d);
+  const std::string what = describeLength("Radius", r, options.toPrepared) + " gives about " +
+                           formatNumber(estimate) + " particles in a volume of " + formatNumber(result.stats.volume) +
+                           " (prepared frame)";
   if (estimate > static_cast<double>(options.maximumParticles))
-    throw InvalidInput("Radius " + std::to_string(r) + " would give about " + std::to_string(estimate) +
-                       " particles, above the limit of " + std::to_string(options.maximumParticles) +
-                       "; raise the radius or the limit");
+    throw LimitExceeded(what + ", above MaximumParticles " + std::to_string(options.maximumParticles) +
+                        "; raise the radius or the limit");
+  {
+    // Cells of side 2r / sqrt(3) over the sampling box, those the domain may reach.
+    const double cell = d / std::sqrt(3.0);
+    const Vec3 sizes = domain.samplingBox().sizes();
+    const double cells = std::min((sizes.x() / cell + 2) * (sizes.y() / cell + 2) * (sizes.z() / cell + 2),
+                                  2.0 * result.stats.volume / (cell * cell * cell) +
+                                      2.0 * domain.field().exact().mesh().area() / (cell * cell) * 2.0);
+    const double perParticle = kBytesPerParticle + (options.relax ? kRelaxBytesPerParticle : 0.0) +
+                               static_cast<double>(options.extraBytesPerParticle);
+    checkMemory(what + " and " + formatNumber(cells) + " cells, which", cells * kBytesPerCell + estimate * perParticle,
+                options.memoryLimit);
+  }
 
   withThreads(options.threads, [&] {
     const auto t0 = Clock::now();

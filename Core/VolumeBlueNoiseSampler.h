@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace leaven {
@@ -44,7 +45,13 @@ struct VolumeBlueNoiseOptions {
   int relaxIterations = 30;
   double restDensity = 1000.0;   ///< rho_0: SPH particle mass is rho_0 * (2r)^3
   std::uint64_t maximumParticles = 250'000'000; ///< refuse above this (estimated from the volume)
-  int threads = 0;               ///< 0 = all
+  int threads = 0;               ///< 0 = all; more than available is clamped (validateOptions() warns)
+  /// Bytes the sampling may need (cells, particles, statistics); 0 = the
+  /// default of Memory.h (half the usable memory). Checked before allocating.
+  std::uint64_t memoryLimit = 0;
+  /// Bytes the caller allocates per output particle (the filters' points,
+  /// cells and arrays), counted in the budget too.
+  std::size_t extraBytesPerParticle = 0;
   AxisAlignedMap toPrepared;     ///< the field's preparation (input -> prepared frame), for outputFrame
   OutputFrame outputFrame = OutputFrame::Prepared;
 };
@@ -76,8 +83,15 @@ struct VolumeBlueNoiseSamples {
   } stats;
 };
 
+/// Checks every option: \throw InvalidInput naming the first one out of range
+/// (by the filters' property name), its value and the valid range. Returns
+/// warnings for the documented adjustments: a thread count above the
+/// threads available is clamped to them. sampleVolumeBlueNoise() calls it too.
+std::vector<std::string> validateOptions(const VolumeBlueNoiseOptions& options);
+
 /// \pre the field's mesh (and every obstacle's) is closed; see VolumeDomain.
-/// \throw InvalidInput for bad options or too many particles; Aborted.
+/// \throw InvalidInput for bad options; LimitExceeded for too many particles
+/// or more memory than options.memoryLimit (estimated before allocating); Aborted.
 /// The output is identical whatever the thread count.
 VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, const VolumeBlueNoiseOptions& options,
                                              const Progress& progress = {});

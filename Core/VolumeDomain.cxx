@@ -1,6 +1,7 @@
 #include "VolumeDomain.h"
 
 #include "Errors.h"
+#include "Validation.h"
 
 #include <atomic>
 #include <cmath>
@@ -194,21 +195,21 @@ struct VolumeDomain::Impl {
   }
 };
 
-VolumeDomain::VolumeDomain(const SignedDistanceField& field, const VolumeDomainOptions& options)
-    : impl_(std::make_shared<Impl>()) {
-  if (!(std::isfinite(options.radius) && options.radius > 0.0))
-    throw InvalidInput("the particle radius must be finite and positive (got " + std::to_string(options.radius) + ")");
-  if (!(std::isfinite(options.surfaceClearance) && options.surfaceClearance >= 0.0))
-    throw InvalidInput("the surface clearance must be finite and non-negative (got " +
-                       std::to_string(options.surfaceClearance) + ")");
-  if (!(std::isfinite(options.boxPadding) && options.boxPadding >= 0.0))
-    throw InvalidInput("the box padding must be finite and non-negative (got " + std::to_string(options.boxPadding) + ")");
+void validateOptions(const VolumeDomainOptions& options) {
+  requirePositive("Radius", options.radius);
+  requireNonNegative("SurfaceClearance", options.surfaceClearance);
+  requireNonNegative("BoxPadding", options.boxPadding);
   if (options.obstacles.size() > kMaximumObstacles)
     throw InvalidInput("at most " + std::to_string(kMaximumObstacles) + " obstacles are supported (got " +
                        std::to_string(options.obstacles.size()) + "); merge them into fewer meshes");
   for (const auto& o : options.obstacles)
     if (!o)
       throw InvalidInput("an obstacle's signed distance field is missing (null)");
+}
+
+VolumeDomain::VolumeDomain(const SignedDistanceField& field, const VolumeDomainOptions& options)
+    : impl_(std::make_shared<Impl>()) {
+  validateOptions(options);
 
   Impl& d = *impl_;
   d.field = &field;

@@ -27,6 +27,10 @@ struct VolumeDomainOptions {
   std::vector<std::shared_ptr<const SignedDistanceField>> obstacles;
 };
 
+/// \throw InvalidInput naming Radius (finite, > 0), SurfaceClearance or
+/// BoxPadding (finite, >= 0), a null obstacle, or more than 62 obstacles.
+void validateOptions(const VolumeDomainOptions& options);
+
 class VolumeDomain {
 public:
   /// Keeps a reference to \p field (which must outlive the domain) and shares

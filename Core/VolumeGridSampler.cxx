@@ -1,9 +1,11 @@
 #include "VolumeGridSampler.h"
 
 #include "Errors.h"
+#include "Memory.h"
 #include "Parallel.h"
 #include "SdfSign.h"
 #include "SignedDistanceField.h"
+#include "Validation.h"
 
 #include <algorithm>
 #include <atomic>
@@ -796,8 +798,7 @@ const char* latticeName(Lattice lattice) {
 }
 
 LatticeGeometry latticeGeometry(Lattice lattice, double radius) {
-  if (!(std::isfinite(radius) && radius > 0.0))
-    throw InvalidInput("the particle radius must be finite and positive (got " + std::to_string(radius) + ")");
+  requirePositive("Radius", radius);
   const double d = 2.0 * radius; // nearest-neighbour distance
   LatticeGeometry g;
   g.nearestNeighbour = d;
@@ -823,10 +824,17 @@ LatticeGeometry latticeGeometry(Lattice lattice, double radius) {
     g.sites = {{0.25, 1.0 / 6.0, 0.25}, {0.75, 2.0 / 3.0, 0.25}, {0.75, 1.0 / 3.0, 0.75}, {0.25, 5.0 / 6.0, 0.75}};
     break;
   default:
-    throw InvalidInput("unknown lattice type");
+    requireInRange("Lattice", static_cast<long long>(lattice), 0, 3);
   }
   return g;
 }
+
+namespace {
+/// Bytes per output particle: its position and signed distance, and the caller's.
+double particleBytes(const VolumeGridOptions& options) {
+  return 24.0 + (options.signedDistance ? 8.0 : 0.0) + static_cast<double>(options.extraBytesPerParticle);
+}
+} // namespace
 
 VolumeDomainOptions makeDomainOptions(const VolumeGridOptions& options) {
   VolumeDomainOptions d;
@@ -838,17 +846,25 @@ VolumeDomainOptions makeDomainOptions(const VolumeGridOptions& options) {
   return d;
 }
 
+std::vector<std::string> validateOptions(const VolumeGridOptions& o) {
+  std::vector<std::string> warnings;
+  validateOptions(makeDomainOptions(o));
+  requireInRange("Lattice", static_cast<long long>(o.lattice), 0, 3);
+  requireInRange("LatticeOrigin", static_cast<long long>(o.origin), 0, 1);
+  requireAtLeast("MaximumParticles", static_cast<long long>(std::min<std::uint64_t>(o.maximumParticles, 1ull << 62)), 1);
+  checkThreads("NumberOfThreads", o.threads, warnings);
+  if (!o.toPrepared.scale.allFinite() || (o.toPrepared.scale.array() <= 0.0).any() ||
+      !o.toPrepared.translation.allFinite())
+    throw InvalidInput("the preparation map must have finite, positive scale factors");
+  requireInRange("OutputFrame", static_cast<long long>(o.outputFrame), 0, 1);
+  return warnings;
+}
+
 VolumeGridSamples sampleVolumeGrid(const SignedDistanceField& field, const VolumeGridOptions& options,
                                    const Progress& progress) {
   // Check everything before any parallel work.
-  if (options.threads < 0)
-    throw InvalidInput("the thread count must be 0 (all) or positive");
-  if (options.maximumParticles == 0)
-    throw InvalidInput("the particle limit must be positive");
-  if (!options.toPrepared.scale.allFinite() || (options.toPrepared.scale.array() <= 0.0).any() ||
-      !options.toPrepared.translation.allFinite())
-    throw InvalidInput("the preparation map must have finite, positive scale factors");
-  const VolumeDomain domain(field, makeDomainOptions(options)); // validates radius, clearance, padding, obstacles
+  validateOptions(options);
+  const VolumeDomain domain(field, makeDomainOptions(options));
 
   LatticeLayout L;
   L.geometry = latticeGeometry(options.lattice, options.radius);
@@ -866,7 +882,9 @@ VolumeGridSamples sampleVolumeGrid(const SignedDistanceField& field, const Volum
     const double lo = std::floor((box.min()[a] - L.anchor[a]) / L.geometry.cell[a]) - 1.0;
     const double hi = std::ceil((box.max()[a] - L.anchor[a]) / L.geometry.cell[a]) + 1.0;
     if (!(std::isfinite(lo) && std::isfinite(hi) && std::abs(lo) < 0x1p52 && std::abs(hi) < 0x1p52 && hi - lo < 0x1p40))
-      throw InvalidInput("the particle radius is too small for the size of the sampling box");
+      throw LimitExceeded(describeLength("Radius", options.radius, options.toPrepared) +
+                          " is too small for the size of the sampling box (" + formatNumber(box.sizes()[a]) +
+                          " along axis " + std::to_string(a) + ", prepared frame)");
     L.first[a] = static_cast<std::int64_t>(lo);
     L.count[a] = static_cast<std::int64_t>(hi - lo);
     points *= hi - lo;
@@ -878,19 +896,24 @@ VolumeGridSamples sampleVolumeGrid(const SignedDistanceField& field, const Volum
   st.volume = domain.volume();
   const double estimate = std::max(0.0, st.volume) / L.geometry.volumePerPoint();
   const double limit = static_cast<double>(options.maximumParticles);
+  const std::string what = describeLength("Radius", options.radius, options.toPrepared) + " gives about " +
+                           formatNumber(estimate) + " particles (" + latticeName(options.lattice) +
+                           ") in a volume of " + formatNumber(st.volume) + " (prepared frame)";
   // The estimate ignores the clearance shell, so it is high: refuse early only
   // when it is clearly above the limit; the exact count is checked below.
   if (estimate > 1.25 * limit)
-    throw InvalidInput("radius " + std::to_string(options.radius) + " would give about " +
-                       std::to_string(static_cast<std::uint64_t>(estimate)) + " particles, above the limit of " +
-                       std::to_string(options.maximumParticles) + "; use a larger radius or raise the limit");
+    throw LimitExceeded(what + ", above MaximumParticles " + std::to_string(options.maximumParticles) +
+                        "; use a larger radius or raise the limit");
   // The bitset takes one bit per lattice point: refuse more than 8 bytes per allowed particle.
   if (points > 64.0 * limit)
-    throw InvalidInput("the sampling box holds " + std::to_string(static_cast<std::uint64_t>(points)) +
-                       " lattice points (a bitset of " + std::to_string(static_cast<std::uint64_t>(points / 8e6)) +
-                       " MB); use a larger radius or raise the particle limit");
-  st.estimatedCount = static_cast<std::uint64_t>(estimate);
-  st.latticePoints = static_cast<std::uint64_t>(points);
+    throw LimitExceeded("the sampling box holds " + formatNumber(points) + " lattice points (a bitset of " +
+                        formatBytes(points / 8.0) + "), more than 64 per allowed particle (MaximumParticles " +
+                        std::to_string(options.maximumParticles) + "); use a larger radius or raise the limit");
+  const double perParticle = particleBytes(options);
+  checkMemory(what + " and " + formatNumber(points) + " lattice points, which",
+              points / 8.0 + estimate * perParticle, options.memoryLimit);
+  st.estimatedCount = static_cast<std::uint64_t>(std::min(estimate, 0x1p63));
+  st.latticePoints = static_cast<std::uint64_t>(points); // < 64 * limit
 
   out.lattice = L.geometry;
   out.anchor = L.anchor;
@@ -1039,8 +1062,12 @@ VolumeGridSamples sampleVolumeGrid(const SignedDistanceField& field, const Volum
       offset[r + 1] += offset[r];
     st.count = offset[rows];
     if (st.count > options.maximumParticles)
-      throw InvalidInput(std::to_string(st.count) + " particles are above the limit of " +
-                         std::to_string(options.maximumParticles) + "; use a larger radius or raise the limit");
+      throw LimitExceeded(std::to_string(st.count) + " particles are above MaximumParticles " +
+                          std::to_string(options.maximumParticles) + "; use a larger radius or raise the limit");
+    checkMemory(describeLength("Radius", options.radius, options.toPrepared) + " gives " +
+                    std::to_string(st.count) + " particles, which",
+                static_cast<double>(bits.size()) * 8.0 + static_cast<double>(st.count) * perParticle,
+                options.memoryLimit);
     out.positions.resize(static_cast<std::size_t>(st.count));
     if (options.signedDistance)
       out.signedDistance.resize(static_cast<std::size_t>(st.count));

@@ -52,6 +52,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace leaven {
@@ -100,7 +101,14 @@ struct VolumeGridOptions {
   /// Refuse (InvalidInput) when the count exceeds this: before sampling when the
   /// estimate (volume / volume per point) is 25% above it, else after counting.
   std::uint64_t maximumParticles = 250'000'000;
-  int threads = 0;                  ///< 0 = all
+  int threads = 0;                  ///< 0 = all; more than available is clamped (validateOptions() warns)
+  /// Bytes the sampling may need (the lattice's bitset, the particles); 0 =
+  /// the default of Memory.h (half the usable memory). Checked before
+  /// allocating, from the estimate and again from the exact count.
+  std::uint64_t memoryLimit = 0;
+  /// Bytes the caller allocates per output particle (the filters' points,
+  /// cells and arrays), counted in the budget too.
+  std::size_t extraBytesPerParticle = 0;
   AxisAlignedMap toPrepared;        ///< the field's preparation (input -> prepared frame), for outputFrame
   OutputFrame outputFrame = OutputFrame::Prepared;
 };
@@ -133,11 +141,18 @@ struct VolumeGridSamples {
   } stats;
 };
 
+/// Checks every option: \throw InvalidInput naming the first one out of range
+/// (by the filters' property name), its value and the valid range. Returns
+/// warnings for the documented adjustments: a thread count above the
+/// threads available is clamped to them. sampleVolumeGrid() calls it too.
+std::vector<std::string> validateOptions(const VolumeGridOptions& options);
+
 /// Samples \p field's domain (VolumeDomain) with a lattice. The field is only
 /// read, so it can be reused for any radius, lattice or clearance.
 /// \pre the field's mesh (and every obstacle's) is closed and does not cross
 /// itself; see VolumeDomain and the note below.
-/// \throw InvalidInput for bad options or a count above maximumParticles; Aborted.
+/// \throw InvalidInput for bad options; LimitExceeded for a count above
+/// maximumParticles or more memory than memoryLimit (before allocating); Aborted.
 /// The output is identical whatever the thread count.
 VolumeGridSamples sampleVolumeGrid(const SignedDistanceField& field, const VolumeGridOptions& options,
                                    const Progress& progress = {});

@@ -131,4 +131,5 @@ void vtkLeavenAlgorithm::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Scale: (" << this->Scale[0] << ", " << this->Scale[1] << ", " << this->Scale[2]
      << ")\n";
   os << indent << "OutputFrame: " << this->GetOutputFrameAsString() << "\n";
+  os << indent << "MemoryLimit: " << this->MemoryLimit << " MB\n";
 }

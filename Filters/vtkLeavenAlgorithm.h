@@ -77,13 +77,28 @@ public:
   /**
    * Express the output in the prepared frame (PREPARED, the default) or map it
    * back to the input's coordinates (INPUT_UNITS). Lengths written out are
-   * scaled with the points when the map is uniform.
+   * scaled with the points when the map is uniform. Another value is an error
+   * when the filter runs.
    */
-  vtkSetClampMacro(OutputFrame, int, PREPARED, INPUT_UNITS);
+  vtkSetMacro(OutputFrame, int);
   vtkGetMacro(OutputFrame, int);
   void SetOutputFrameToPrepared() { this->SetOutputFrame(PREPARED); }
   void SetOutputFrameToInputUnits() { this->SetOutputFrame(INPUT_UNITS); }
   const char* GetOutputFrameAsString() const;
+  ///@}
+
+  ///@{
+  /**
+   * Memory the filter may use, in megabytes (10^6 bytes): before allocating
+   * its particles, their arrays or its signed distance field it checks its
+   * estimate against this and reports an error, with an empty output, above
+   * it (a field build stops refining there instead). 0 (default): half of
+   * the memory this process may use (the physical memory, the control
+   * group's limit or ulimit -v, whichever is smallest). Negative or NaN is an
+   * error.
+   */
+  vtkSetMacro(MemoryLimit, double);
+  vtkGetMacro(MemoryLimit, double);
   ///@}
 
   /// Dispatches the pipeline passes to the Request*() methods below.
@@ -124,6 +139,7 @@ protected:
   vtkTypeBool NormalizeMesh;
   double Scale[3];
   int OutputFrame;
+  double MemoryLimit = 0.0;
 
 private:
   vtkLeavenAlgorithm(const vtkLeavenAlgorithm&) = delete;

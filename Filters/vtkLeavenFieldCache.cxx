@@ -3,6 +3,7 @@
 #include "vtkDataSet.h"
 
 #include <chrono>
+#include <new>
 #include <utility>
 
 namespace leaven
@@ -17,7 +18,8 @@ bool SameField(const SdfOptions& a, const SdfOptions& b)
   // the options grow, or a changed option would not rebuild the field.
   return a.tolerance == b.tolerance && a.maximumDepth == b.maximumDepth &&
     a.maximumDegree == b.maximumDegree && a.padding == b.padding &&
-    a.maximumCoefficients == b.maximumCoefficients && a.initialDegree == b.initialDegree &&
+    a.maximumCoefficients == b.maximumCoefficients && a.memoryLimit == b.memoryLimit &&
+    a.initialDegree == b.initialDegree &&
     a.farFieldSlope == b.farFieldSlope && a.sign == b.sign &&
     a.windingNumberBeta == b.windingNumberBeta && a.continuity == b.continuity &&
     a.continuityPenalty == b.continuityPenalty &&
@@ -42,6 +44,13 @@ bool FieldCache::SamePreparation(const Key& a, const Key& b)
 }
 
 //------------------------------------------------------------------------------
+bool FieldCache::SameKey(const Key& a, const Key& b)
+{
+  return a.object == b.object && a.mtime == b.mtime && SamePreparation(a, b) &&
+    SameField(a.options, b.options);
+}
+
+//------------------------------------------------------------------------------
 bool FieldCache::Holds(
   vtkDataSet* input, const PreparationOptions& preparation, const SdfOptions& options) const
 {
@@ -54,19 +63,21 @@ bool FieldCache::Holds(
 
 //------------------------------------------------------------------------------
 const CachedField& FieldCache::Get(vtkDataSet* input, vtkAlgorithm* self,
-  const PreparationOptions& preparation, const SdfOptions& options, const Progress& progress)
+  const PreparationOptions& preparation, const SdfOptions& options, const Progress& progress,
+  const std::string& role)
 {
   Key key;
   key.object = input;
   key.mtime = input ? input->GetMTime() : 0;
   key.preparation = preparation;
   key.options = options;
-  return this->Update(input, self, key, progress);
+  return this->Update(input, self, key, progress, role);
 }
 
 //------------------------------------------------------------------------------
 const CachedField& FieldCache::GetMapped(vtkDataSet* input, vtkAlgorithm* self,
-  const AxisAlignedMap& toPrepared, const SdfOptions& options, const Progress& progress)
+  const AxisAlignedMap& toPrepared, const SdfOptions& options, const Progress& progress,
+  const std::string& role)
 {
   Key key;
   key.object = input;
@@ -74,7 +85,7 @@ const CachedField& FieldCache::GetMapped(vtkDataSet* input, vtkAlgorithm* self,
   key.mapped = true;
   key.toPrepared = toPrepared;
   key.options = options;
-  return this->Update(input, self, key, progress);
+  return this->Update(input, self, key, progress, role);
 }
 
 //------------------------------------------------------------------------------
@@ -85,8 +96,8 @@ void FieldCache::Clear()
 }
 
 //------------------------------------------------------------------------------
-const CachedField& FieldCache::Update(
-  vtkDataSet* input, vtkAlgorithm* self, const Key& key, const Progress& progress)
+const CachedField& FieldCache::Update(vtkDataSet* input, vtkAlgorithm* self, const Key& key,
+  const Progress& progress, const std::string& role)
 {
   const bool sameOptions = this->Entry.field && SameField(key.options, this->CachedKey.options);
   if (sameOptions && input && key.object == this->CachedKey.object &&
@@ -95,9 +106,41 @@ const CachedField& FieldCache::Update(
     this->Entry.rebuilt = false;
     return this->Entry;
   }
+  if (this->Failure && input && SameKey(key, this->FailedKey))
+  {
+    std::rethrow_exception(this->Failure); // nothing changed since it failed
+  }
+  this->Failure = nullptr;
+  try
+  {
+    return this->Build(input, self, key, progress, role);
+  }
+  catch (const Aborted&)
+  {
+    throw; // an abort is no failure: the next request builds
+  }
+  catch (const Error&)
+  {
+    this->FailedKey = key;
+    this->Failure = std::current_exception();
+    throw;
+  }
+  catch (const std::bad_alloc&)
+  {
+    this->FailedKey = key;
+    this->Failure = std::current_exception();
+    throw;
+  }
+}
 
+//------------------------------------------------------------------------------
+const CachedField& FieldCache::Build(vtkDataSet* input, vtkAlgorithm* self, const Key& key,
+  const Progress& progress, const std::string& role)
+{
+  ++this->Attempts;
+  const bool sameOptions = this->Entry.field && SameField(key.options, this->CachedKey.options);
   const auto start = std::chrono::steady_clock::now();
-  InputMesh mesh = ToCoreMesh(input, self);
+  InputMesh mesh = ToCoreMesh(input, self, role);
   if (mesh.mesh.triangles.empty())
   {
     this->Clear();

@@ -20,6 +20,12 @@
  * mesh hashes the same (leaven::hashMesh) with the same options: the costly
  * build is skipped whenever the geometry did not really change.
  *
+ * A build that failed (an invalid mesh, a memory budget) is remembered with
+ * its key: asking again with the same key throws the same error at once,
+ * without converting or building again, until the input, the preparation or
+ * a field option changes. (An abort is not remembered: the next request
+ * builds.)
+ *
  * One FieldCache holds one field; a filter with several mesh inputs (a mesh
  * and obstacles) keeps one per input connection.
  */
@@ -35,7 +41,9 @@
 #include "vtkType.h"
 
 #include <cstddef>
+#include <exception>
 #include <memory>
+#include <string>
 #include <vector>
 
 class vtkAlgorithm;
@@ -77,20 +85,21 @@ public:
   /**
    * The field of \p input prepared with \p preparation (leaven::prepareMesh).
    * Builds it when the cached one does not match (see the file comment),
-   * reporting on \p progress; converter warnings go to \p self. An input
-   * without triangles gives a CachedField with a null field (and empties the
-   * cache). \throw leaven::InvalidInput, leaven::Aborted as the core does; the
-   * cache is then empty.
+   * reporting on \p progress; converter warnings go to \p self, beginning with
+   * \p role (see ToCoreMesh()). An input without triangles gives a
+   * CachedField with a null field (and empties the cache). \throw
+   * leaven::InvalidInput, leaven::Aborted as the core does; the cache is then
+   * empty, and the failure is remembered (see the file comment).
    */
   const CachedField& Get(vtkDataSet* input, vtkAlgorithm* self, const PreparationOptions& preparation,
-    const SdfOptions& options, const Progress& progress = {});
+    const SdfOptions& options, const Progress& progress = {}, const std::string& role = "the input");
 
   /**
    * The field of \p input mapped by \p toPrepared instead of being prepared
    * on its own: an obstacle placed in another mesh's prepared frame.
    */
   const CachedField& GetMapped(vtkDataSet* input, vtkAlgorithm* self, const AxisAlignedMap& toPrepared,
-    const SdfOptions& options, const Progress& progress = {});
+    const SdfOptions& options, const Progress& progress = {}, const std::string& role = "the input");
 
   /// The current entry (a null field before the first Get*()).
   const CachedField& Current() const { return this->Entry; }
@@ -100,6 +109,9 @@ public:
 
   /// Fields this cache has built.
   std::size_t GetBuildCount() const { return this->Builds; }
+
+  /// Builds (and conversions) this cache has tried, failed ones included.
+  std::size_t GetAttemptCount() const { return this->Attempts; }
 
   /// Forgets the field.
   void Clear();
@@ -115,11 +127,18 @@ private:
     SdfOptions options;
   };
   static bool SamePreparation(const Key& a, const Key& b);
-  const CachedField& Update(vtkDataSet* input, vtkAlgorithm* self, const Key& key, const Progress& progress);
+  static bool SameKey(const Key& a, const Key& b);
+  const CachedField& Update(vtkDataSet* input, vtkAlgorithm* self, const Key& key, const Progress& progress,
+    const std::string& role);
+  const CachedField& Build(vtkDataSet* input, vtkAlgorithm* self, const Key& key, const Progress& progress,
+    const std::string& role);
 
   Key CachedKey;
   CachedField Entry;
   std::size_t Builds = 0;
+  std::size_t Attempts = 0;
+  Key FailedKey;              // the key of the last failed build
+  std::exception_ptr Failure; // its error; null when none is remembered
 };
 
 } // namespace filters

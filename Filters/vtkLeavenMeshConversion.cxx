@@ -1,6 +1,8 @@
 #include "vtkLeavenMeshConversion.h"
 
 #include "Errors.h"
+#include "Memory.h"
+#include "Validation.h"
 
 #include "vtkLeavenAlgorithm.h"
 
@@ -25,6 +27,7 @@
 #include "vtkStringArray.h"
 #include "vtkTypeInt64Array.h"
 
+#include <algorithm>
 #include <limits>
 #include <new>
 
@@ -110,12 +113,14 @@ public:
     }
   }
 
+  /// The core mesh of the collected triangles: their points (named by their
+  /// input ids in errors), welded and without duplicate triangles (cleanMesh()).
   void Finish(InputMesh& out)
   {
     const vtkIdType numPoints = this->Points ? this->Points->GetNumberOfPoints() : 0;
     std::vector<std::int64_t> remap(static_cast<std::size_t>(numPoints), -1);
     std::vector<double> xyz;
-    std::vector<std::int64_t> indices;
+    std::vector<std::int64_t> indices, ids;
     indices.reserve(this->Indices.size());
     double p[3];
     for (vtkIdType id : this->Indices)
@@ -123,14 +128,26 @@ public:
       std::int64_t& slot = remap[static_cast<std::size_t>(id)];
       if (slot < 0)
       {
-        slot = static_cast<std::int64_t>(xyz.size() / 3);
+        slot = static_cast<std::int64_t>(ids.size());
         this->Points->GetPoint(id, p);
         xyz.insert(xyz.end(), { p[0], p[1], p[2] });
+        ids.push_back(static_cast<std::int64_t>(id));
       }
       indices.push_back(slot);
     }
-    out.mesh = TriangleMesh::fromArrays(xyz.data(), xyz.size() / 3, indices.data(), indices.size() / 3);
-    out.sourceCell = std::move(this->Cells);
+    const TriangleMesh raw =
+      TriangleMesh::fromArrays(xyz.data(), ids.size(), indices.data(), indices.size() / 3, ids.data());
+    MeshCleanup cleanup;
+    out.mesh = cleanMesh(raw, kWeldTolerance, &cleanup);
+    out.sourceCell.resize(cleanup.sourceTriangle.size());
+    for (std::size_t t = 0; t < cleanup.sourceTriangle.size(); ++t)
+    {
+      out.sourceCell[t] = this->Cells[static_cast<std::size_t>(cleanup.sourceTriangle[t])];
+    }
+    out.weldedVertices = static_cast<vtkIdType>(cleanup.weldedVertices);
+    out.collapsedTriangles = static_cast<vtkIdType>(cleanup.collapsedTriangles);
+    out.duplicateTriangles = static_cast<vtkIdType>(cleanup.duplicateTriangles);
+    out.oppositeTriangles = static_cast<vtkIdType>(cleanup.oppositeTriangles);
   }
 
 private:
@@ -190,7 +207,7 @@ void ConvertPolyData(vtkPolyData* input, InputMesh& out)
 } // namespace
 
 //------------------------------------------------------------------------------
-InputMesh ToCoreMesh(vtkDataSet* input, vtkAlgorithm* self)
+InputMesh ToCoreMesh(vtkDataSet* input, vtkAlgorithm* self, const std::string& role)
 {
   InputMesh out;
   if (!input || input->GetNumberOfPoints() == 0)
@@ -198,12 +215,12 @@ InputMesh ToCoreMesh(vtkDataSet* input, vtkAlgorithm* self)
     return out;
   }
 
-  if (auto* polyData = vtkPolyData::SafeDownCast(input))
-  {
-    ConvertPolyData(polyData, out);
-  }
-  else
-  {
+  RunWithContext(role, [&] {
+    if (auto* polyData = vtkPolyData::SafeDownCast(input))
+    {
+      ConvertPolyData(polyData, out);
+      return;
+    }
     out.extractedSurface = true;
     vtkNew<vtkDataSetSurfaceFilter> surface;
     surface->SetInputData(input);
@@ -213,8 +230,8 @@ InputMesh ToCoreMesh(vtkDataSet* input, vtkAlgorithm* self)
     surface->Update();
     vtkPolyData* faces = surface->GetOutput();
     ConvertPolyData(faces, out);
-    auto* original = vtkIdTypeArray::SafeDownCast(
-      faces->GetCellData()->GetArray("vtkLeavenOriginalCellIds"));
+    auto* original =
+      vtkIdTypeArray::SafeDownCast(faces->GetCellData()->GetArray("vtkLeavenOriginalCellIds"));
     if (original)
     {
       for (vtkIdType& cell : out.sourceCell)
@@ -222,22 +239,36 @@ InputMesh ToCoreMesh(vtkDataSet* input, vtkAlgorithm* self)
         cell = original->GetValue(cell);
       }
     }
-  }
+  });
 
   if (out.vertexCells > 0 || out.lineCells > 0)
   {
-    vtkWarningWithObjectMacro(self, << "ignoring " << out.vertexCells << " vertex and "
+    vtkWarningWithObjectMacro(self, << role << ": ignoring " << out.vertexCells << " vertex and "
                                     << out.lineCells << " line cells: only surfaces are sampled");
   }
   if (out.degenerateCells > 0)
   {
-    vtkWarningWithObjectMacro(
-      self, << "ignoring " << out.degenerateCells << " polygons or strips with fewer than 3 points");
+    vtkWarningWithObjectMacro(self, << role << ": ignoring " << out.degenerateCells
+                                    << " polygons or strips with fewer than 3 points");
   }
   if (out.fannedPolygons > 0)
   {
-    vtkWarningWithObjectMacro(self, << out.fannedPolygons
+    vtkWarningWithObjectMacro(self, << role << ": " << out.fannedPolygons
                                     << " degenerate polygons could not be ear-cut and were fan-triangulated");
+  }
+  if (out.duplicateTriangles + out.oppositeTriangles > 0)
+  {
+    vtkWarningWithObjectMacro(self, << role << ": " << out.duplicateTriangles + out.oppositeTriangles
+                                    << " triangles repeat an earlier one (the same three points; "
+                                    << out.oppositeTriangles
+                                    << " of them in the opposite orientation) and were removed, so that "
+                                       "each face counts once in areas, volumes and inside tests");
+  }
+  if (out.collapsedTriangles > 0)
+  {
+    vtkWarningWithObjectMacro(self, << role << ": " << out.collapsedTriangles
+                                    << " triangles have two corners closer than the weld tolerance (1e-9 "
+                                       "of the bounding-box diagonal) and were removed");
   }
   return out;
 }
@@ -274,6 +305,30 @@ AxisAlignedMap PreparationOfBox(const Box3& bounds, const PreparationOptions& op
 }
 
 //------------------------------------------------------------------------------
+std::uint64_t MakeMemoryLimit(vtkLeavenAlgorithm* self)
+{
+  const double megabytes = self->GetMemoryLimit();
+  requireNonNegative("MemoryLimit (megabytes, 0 = automatic)", megabytes);
+  return static_cast<std::uint64_t>(std::min(megabytes * 1e6, 1.8e19));
+}
+
+//------------------------------------------------------------------------------
+void ReportWarnings(vtkAlgorithm* self, const std::vector<std::string>& warnings)
+{
+  for (const std::string& warning : warnings)
+  {
+    vtkWarningWithObjectMacro(self, << warning);
+  }
+}
+
+//------------------------------------------------------------------------------
+void ThrowAllocationFailure(const char* what, double bytes)
+{
+  throw OutOfMemory("out of memory: could not allocate " + std::string(what) + " (" + formatBytes(bytes) +
+    "), although MemoryLimit allowed it; lower MemoryLimit to what the machine has, or coarsen the sampling");
+}
+
+//------------------------------------------------------------------------------
 Progress MakeProgress(vtkAlgorithm* self)
 {
   return Progress([self](double fraction) {
@@ -287,9 +342,7 @@ void SetPointsAndVertices(vtkPolyData* output, const std::vector<Vec3>& position
 {
   const auto n = static_cast<vtkIdType>(positions.size());
   vtkNew<vtkDoubleArray> coordinates;
-  coordinates->SetNumberOfComponents(3);
-  coordinates->SetNumberOfTuples(n);
-  double* xyz = coordinates->GetPointer(0);
+  double* xyz = AllocateArray(coordinates.Get(), n, 3, "the output points");
   for (vtkIdType i = 0; i < n; ++i)
   {
     const Vec3& p = positions[static_cast<std::size_t>(i)];
@@ -303,14 +356,14 @@ void SetPointsAndVertices(vtkPolyData* output, const std::vector<Vec3>& position
 
   vtkNew<vtkIdTypeArray> offsets;
   vtkNew<vtkIdTypeArray> connectivity;
-  offsets->SetNumberOfValues(n + 1);
-  connectivity->SetNumberOfValues(n);
+  vtkIdType* offset = AllocateArray(offsets.Get(), n + 1, 1, "the output's vertex cells");
+  vtkIdType* point = AllocateArray(connectivity.Get(), n, 1, "the output's vertex cells");
   for (vtkIdType i = 0; i < n; ++i)
   {
-    offsets->SetValue(i, i);
-    connectivity->SetValue(i, i);
+    offset[i] = i;
+    point[i] = i;
   }
-  offsets->SetValue(n, n);
+  offset[n] = n;
   vtkNew<vtkCellArray> vertices;
   vertices->SetData(offsets, connectivity);
   output->SetVerts(vertices);
@@ -321,12 +374,13 @@ void AddPointNormals(vtkPolyData* output, const char* name, const std::vector<Ve
 {
   vtkNew<vtkFloatArray> array;
   array->SetName(name);
-  array->SetNumberOfComponents(3);
-  array->SetNumberOfTuples(static_cast<vtkIdType>(normals.size()));
+  float* values = AllocateArray(array.Get(), static_cast<vtkIdType>(normals.size()), 3, name);
   for (std::size_t i = 0; i < normals.size(); ++i)
   {
     const Vec3& n = normals[i];
-    array->SetTuple3(static_cast<vtkIdType>(i), n.x(), n.y(), n.z());
+    values[3 * i] = static_cast<float>(n.x());
+    values[3 * i + 1] = static_cast<float>(n.y());
+    values[3 * i + 2] = static_cast<float>(n.z());
   }
   output->GetPointData()->SetNormals(array);
 }
@@ -336,8 +390,9 @@ void AddConstantPointArray(vtkPolyData* output, const char* name, float value)
 {
   vtkNew<vtkFloatArray> array;
   array->SetName(name);
-  array->SetNumberOfTuples(output->GetNumberOfPoints());
-  array->Fill(value);
+  const vtkIdType n = output->GetNumberOfPoints();
+  float* values = AllocateArray(array.Get(), n, 1, name);
+  std::fill(values, values + n, value);
   output->GetPointData()->AddArray(array);
 }
 
@@ -347,15 +402,14 @@ void AddSourceCellArray(vtkPolyData* output, const char* name,
 {
   vtkNew<vtkIntArray> array;
   array->SetName(name);
-  array->SetNumberOfTuples(static_cast<vtkIdType>(triangles.size()));
+  int* values = AllocateArray(array.Get(), static_cast<vtkIdType>(triangles.size()), 1, name);
   for (std::size_t i = 0; i < triangles.size(); ++i)
   {
     const std::int32_t t = triangles[i];
     const vtkIdType cell = (t >= 0 && static_cast<std::size_t>(t) < input.sourceCell.size())
       ? input.sourceCell[static_cast<std::size_t>(t)]
       : -1;
-    array->SetValue(static_cast<vtkIdType>(i),
-      cell <= std::numeric_limits<int>::max() ? static_cast<int>(cell) : -1);
+    values[i] = cell <= std::numeric_limits<int>::max() ? static_cast<int>(cell) : -1;
   }
   output->GetPointData()->AddArray(array);
 }
@@ -416,11 +470,18 @@ void RecordPreparation(vtkFieldData* fd, vtkLeavenAlgorithm* self,
   const double* scale = self->GetScale();
   AddField(fd, "Scale", Vec3(scale[0], scale[1], scale[2]));
   AddField(fd, "OutputFrame", std::string(self->GetOutputFrameAsString()));
+  AddField(fd, "MemoryLimit", self->GetMemoryLimit());
+  AddField(fd, "MemoryLimitBytes",
+    static_cast<long long>(std::min<std::uint64_t>(
+      resolveMemoryLimit(MakeMemoryLimit(self)), std::numeric_limits<long long>::max())));
   AddField(fd, "ToPreparedScale", toPrepared.scale);
   AddField(fd, "ToPreparedTranslation", toPrepared.translation);
   AddField(fd, "InputTriangles", static_cast<long long>(input.mesh.triangles.size()));
   AddField(fd, "InputVertices", static_cast<long long>(input.mesh.vertices.size()));
   AddField(fd, "InputSurfaceExtracted", static_cast<long long>(input.extractedSurface ? 1 : 0));
+  AddField(fd, "InputWeldedVertices", static_cast<long long>(input.weldedVertices));
+  AddField(fd, "InputDuplicateTriangles",
+    static_cast<long long>(input.duplicateTriangles + input.oppositeTriangles));
 }
 
 //------------------------------------------------------------------------------
@@ -444,7 +505,8 @@ int ReportException(vtkAlgorithm* self, vtkDataObject* output, std::exception_pt
   }
   catch (const std::bad_alloc&)
   {
-    vtkErrorWithObjectMacro(self, << "out of memory");
+    vtkErrorWithObjectMacro(self, << "out of memory: an allocation failed although MemoryLimit allowed it; "
+                                     "lower MemoryLimit to what the machine has, or coarsen the sampling");
   }
   catch (const std::exception& e)
   {

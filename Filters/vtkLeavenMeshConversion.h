@@ -18,6 +18,7 @@
 #ifndef vtkLeavenMeshConversion_h
 #define vtkLeavenMeshConversion_h
 
+#include "Errors.h"
 #include "MeshPreparation.h"
 #include "Progress.h"
 #include "TriangleMesh.h"
@@ -25,6 +26,7 @@
 #include "vtkType.h"
 
 #include <cstdint>
+#include <cstdlib>
 #include <exception>
 #include <string>
 #include <vector>
@@ -44,12 +46,16 @@ namespace filters
 /// A core mesh made from VTK input, plus what it takes to map results back.
 struct InputMesh
 {
-  TriangleMesh mesh;                 ///< only the points that triangles use, renumbered
+  TriangleMesh mesh;                 ///< only the points that triangles use, welded, renumbered
   std::vector<vtkIdType> sourceCell; ///< input cell of each triangle of mesh
   vtkIdType vertexCells = 0;         ///< vertex / poly-vertex cells ignored
   vtkIdType lineCells = 0;           ///< line / poly-line cells ignored
   vtkIdType degenerateCells = 0;     ///< polygons and strips with fewer than 3 points, ignored
   vtkIdType fannedPolygons = 0;      ///< polygons ear cutting failed on, fan-triangulated instead
+  vtkIdType weldedVertices = 0;      ///< points merged into an earlier one (leaven::cleanMesh())
+  vtkIdType collapsedTriangles = 0;  ///< triangles the weld left without area, removed
+  vtkIdType duplicateTriangles = 0;  ///< repeats of an earlier triangle, same orientation, removed
+  vtkIdType oppositeTriangles = 0;   ///< repeats of an earlier triangle, opposite orientation, removed
   bool extractedSurface = false;     ///< the input was not polydata; its surface was used
 };
 
@@ -59,11 +65,56 @@ struct InputMesh
  * vertex and line cells are ignored with a warning. Any other dataset goes
  * through vtkDataSetSurfaceFilter first, and sourceCell then names the input
  * cell each surface face belongs to. Triangles with a repeated point id (as
- * strips use for stitching) have no area and are dropped.
- * Warnings are reported on \p self.
+ * strips use for stitching) have no area and are dropped. Then the mesh is
+ * cleaned (leaven::cleanMesh()): points closer than leaven::kWeldTolerance
+ * times the bounding-box diagonal are welded (readers such as ParaView's OBJ
+ * reader split a point per face corner), and triangles that repeat an earlier
+ * one (either orientation) are removed with a warning.
+ * Warnings are reported on \p self, and they and errors begin with \p role
+ * ("the input", "obstacle 2"); points are named by their input ids.
  * \throw leaven::InvalidInput for non-finite coordinates or too many points.
  */
-InputMesh ToCoreMesh(vtkDataSet* input, vtkAlgorithm* self);
+InputMesh ToCoreMesh(vtkDataSet* input, vtkAlgorithm* self, const std::string& role = "the input");
+
+/// \p message with "<role>: " in front, unless it begins so already.
+inline std::string WithContext(const std::string& role, const char* message)
+{
+  const std::string text(message);
+  return text.compare(0, role.size() + 2, role + ": ") == 0 ? text : role + ": " + text;
+}
+
+/**
+ * Runs \p body; a leaven::Error it throws is thrown again, of the same type,
+ * with its message prefixed by "<role>: " (leaven::Aborted passes unchanged).
+ */
+template <class Body>
+void RunWithContext(const std::string& role, Body&& body)
+{
+  try
+  {
+    body();
+  }
+  catch (const Aborted&)
+  {
+    throw;
+  }
+  catch (const LimitExceeded& e)
+  {
+    throw LimitExceeded(WithContext(role, e.what()));
+  }
+  catch (const InvalidInput& e)
+  {
+    throw InvalidInput(WithContext(role, e.what()));
+  }
+  catch (const OutOfMemory& e)
+  {
+    throw OutOfMemory(WithContext(role, e.what()));
+  }
+  catch (const Error& e)
+  {
+    throw Error(WithContext(role, e.what()));
+  }
+}
 
 /// NormalizeMesh and Scale of \p self as core options.
 PreparationOptions MakePreparationOptions(vtkLeavenAlgorithm* self);
@@ -78,6 +129,51 @@ leaven::OutputFrame MakeOutputFrame(vtkLeavenAlgorithm* self);
  * image's extent. \throw leaven::InvalidInput as prepareMesh() does.
  */
 AxisAlignedMap PreparationOfBox(const Box3& bounds, const PreparationOptions& options);
+
+/// MemoryLimit of \p self in bytes for the core options (0 = the default).
+/// \throw leaven::InvalidInput for a negative or non-finite MemoryLimit.
+std::uint64_t MakeMemoryLimit(vtkLeavenAlgorithm* self);
+
+/// Reports each of \p warnings (from a core validateOptions()) on \p self.
+void ReportWarnings(vtkAlgorithm* self, const std::vector<std::string>& warnings);
+
+/// Bytes SetPointsAndVertices() allocates per point: double coordinates and a
+/// vertex cell (offset and connectivity).
+constexpr std::size_t kPointAndVertexBytes = 3 * sizeof(double) + 2 * sizeof(vtkIdType);
+
+/// \throw leaven::OutOfMemory: "out of memory: could not allocate <what> (<bytes>)".
+[[noreturn]] void ThrowAllocationFailure(const char* what, double bytes);
+
+/**
+ * Gives \p array \p tuples tuples of \p components values in memory
+ * allocated here, not by VTK: a failed VTK allocation aborts the process in
+ * this ParaView build, this one throws leaven::OutOfMemory naming \p what and
+ * the bytes, so the filter reports an error and an empty output. Returns the
+ * first value (uninitialised).
+ */
+template <class Array>
+typename Array::ValueType* AllocateArray(Array* array, vtkIdType tuples, int components, const char* what)
+{
+  using Value = typename Array::ValueType;
+  const double count = static_cast<double>(tuples) * components;
+  void* memory = count > 0 && count * sizeof(Value) < 9.0e18
+    ? std::malloc(static_cast<std::size_t>(count) * sizeof(Value))
+    : nullptr;
+  if (count > 0 && !memory)
+  {
+    ThrowAllocationFailure(what, count * sizeof(Value));
+  }
+  array->SetNumberOfComponents(components);
+  if (count > 0)
+  {
+    array->SetArray(static_cast<Value*>(memory), static_cast<vtkIdType>(count), 0, Array::VTK_DATA_ARRAY_FREE);
+  }
+  else
+  {
+    array->SetNumberOfTuples(0);
+  }
+  return count > 0 ? static_cast<Value*>(memory) : nullptr;
+}
 
 /// A progress that calls self->UpdateProgress() and asks the core to stop
 /// (leaven::Aborted) as soon as self->CheckAbort() is true.
@@ -104,7 +200,8 @@ void AddFieldValues(vtkFieldData* fd, const char* name, const std::vector<long l
 ///@}
 
 /// Records the preparation properties of \p self, the map input -> prepared
-/// frame and the input's cell counts, plus the library version.
+/// frame and the input's counts (triangles, vertices, welded vertices,
+/// duplicate triangles removed), plus the library version.
 void RecordPreparation(vtkFieldData* fd, vtkLeavenAlgorithm* self,
   const AxisAlignedMap& toPrepared, const InputMesh& input);
 

@@ -101,6 +101,7 @@ leaven::SdfOptions vtkLeavenVolumeAlgorithm::MakeSdfOptions()
   options.maximumDepth = this->SdfMaximumDepth;
   options.maximumDegree = this->SdfMaximumDegree;
   options.threads = this->NumberOfThreads;
+  options.memoryLimit = leaven::filters::MakeMemoryLimit(this);
   return options;
 }
 
@@ -129,6 +130,18 @@ int vtkLeavenVolumeAlgorithm::RequestData(vtkInformation* vtkNotUsed(request),
   return lf::RunReportingErrors(this, output, [&]() -> int {
     Caches& caches = *this->FieldCaches;
     const leaven::SdfOptions sdfOptions = this->MakeSdfOptions();
+    {
+      // Every option first, before any input is read: errors name the property.
+      std::vector<std::string> warnings = this->ValidateOptions();
+      for (const std::string& w : leaven::validateOptions(sdfOptions, "Sdf"))
+      {
+        if (std::find(warnings.begin(), warnings.end(), w) == warnings.end())
+        {
+          warnings.push_back(w);
+        }
+      }
+      lf::ReportWarnings(this, warnings);
+    }
     const leaven::PreparationOptions preparation = lf::MakePreparationOptions(this);
     const leaven::Progress progress = lf::MakeProgress(this);
 
@@ -176,8 +189,13 @@ int vtkLeavenVolumeAlgorithm::RequestData(vtkInformation* vtkNotUsed(request),
       used.push_back(&*it);
       const double from = meshTo + (sampleFrom - meshTo) * i / numberOfObstacles;
       const double to = meshTo + (sampleFrom - meshTo) * (i + 1) / numberOfObstacles;
-      const lf::CachedField& obstacle =
-        it->cache.GetMapped(data, this, mesh.toPrepared, sdfOptions, progress.sub(from, to));
+      // Its errors and warnings say which obstacle they are about.
+      const std::string role = "Obstacles input " + std::to_string(i);
+      const lf::CachedField* found = nullptr;
+      lf::RunWithContext(role, [&] {
+        found = &it->cache.GetMapped(data, this, mesh.toPrepared, sdfOptions, progress.sub(from, to), role);
+      });
+      const lf::CachedField& obstacle = *found;
       if (obstacle.rebuilt)
       {
         ++this->SdfBuilds;
@@ -186,7 +204,7 @@ int vtkLeavenVolumeAlgorithm::RequestData(vtkInformation* vtkNotUsed(request),
       }
       if (!obstacle.field)
       {
-        vtkWarningMacro(<< "obstacle " << i << " has no triangle; it is ignored");
+        vtkWarningMacro(<< "Obstacles input " << i << " has no triangle; it is ignored");
         continue;
       }
       fields.obstacles.push_back(obstacle.field);

@@ -24,6 +24,8 @@
 #include "vtkLeavenMeshAlgorithm.h"
 
 #include <memory> // for std::unique_ptr
+#include <string> // for std::string
+#include <vector> // for std::vector
 
 class vtkAlgorithmOutput;
 class vtkDataObject;
@@ -61,9 +63,9 @@ public:
   /**
    * Minimum clearance of a particle centre from the surface (and from the
    * obstacles), in units of r. 1 (default): no particle sphere pokes through;
-   * 0: centres inside.
+   * 0: centres inside. Negative or not finite: an error.
    */
-  vtkSetClampMacro(SurfaceClearance, double, 0.0, VTK_DOUBLE_MAX);
+  vtkSetMacro(SurfaceClearance, double);
   vtkGetMacro(SurfaceClearance, double);
   ///@}
 
@@ -79,34 +81,40 @@ public:
 
   ///@{
   /**
-   * Invert: growth of the bounding box on each side, in units of r. Default 1.
+   * Invert: growth of the bounding box on each side, in units of r (finite,
+   * >= 0, else an error). Default 1.
    */
-  vtkSetClampMacro(BoxPadding, double, 0.0, VTK_DOUBLE_MAX);
+  vtkSetMacro(BoxPadding, double);
   vtkGetMacro(BoxPadding, double);
   ///@}
 
   ///@{
   /**
    * Target error of the signed distance field, relative to the bounding-box
-   * diagonal. Changes the speed, not the output. Default 1e-3.
+   * diagonal, in (0, 1] (else an error). Changes the speed, not the output.
+   * A tiny value refines until MemoryLimit or the depth and degree limits stop
+   * it (field data SdfBudgetReached). Default 1e-3 (1e-2 for the blue-noise
+   * sampler).
    */
-  vtkSetClampMacro(SdfTolerance, double, 1e-8, 1.0);
+  vtkSetMacro(SdfTolerance, double);
   vtkGetMacro(SdfTolerance, double);
   ///@}
 
   ///@{
   /**
-   * Octree depth limit of the signed distance field. Default 10.
+   * Octree depth limit of the signed distance field, in [0, 16] (else an
+   * error). Default 10.
    */
-  vtkSetClampMacro(SdfMaximumDepth, int, 0, 16);
+  vtkSetMacro(SdfMaximumDepth, int);
   vtkGetMacro(SdfMaximumDepth, int);
   ///@}
 
   ///@{
   /**
-   * Polynomial degree limit per octree leaf. Default 6.
+   * Polynomial degree limit per octree leaf, in [1, 10] (else an error).
+   * Default 6.
    */
-  vtkSetClampMacro(SdfMaximumDegree, int, 1, 10);
+  vtkSetMacro(SdfMaximumDegree, int);
   vtkGetMacro(SdfMaximumDegree, int);
   ///@}
 
@@ -114,18 +122,19 @@ public:
   /**
    * Refuse to sample (an error, empty output) more particles than this (the
    * blue-noise sampler: when the sampled volume over (2r)^3 exceeds this).
-   * Default 250 million.
+   * At least 1, else an error. Default 250 million.
    */
-  vtkSetClampMacro(MaximumParticles, vtkIdType, 1, VTK_ID_MAX);
+  vtkSetMacro(MaximumParticles, vtkIdType);
   vtkGetMacro(MaximumParticles, vtkIdType);
   ///@}
 
   ///@{
   /**
    * Number of threads; 0 (default) uses all available ones. Does not change
-   * the output.
+   * the output. More than are available: as many as are, with a warning
+   * (field data ThreadsUsed); negative: an error.
    */
-  vtkSetClampMacro(NumberOfThreads, int, 0, VTK_INT_MAX);
+  vtkSetMacro(NumberOfThreads, int);
   vtkGetMacro(NumberOfThreads, int);
   ///@}
 
@@ -187,6 +196,11 @@ protected:
    */
   virtual int Sample(const leaven::filters::VolumeFields& fields, vtkPolyData* output,
     const leaven::Progress& progress) = 0;
+
+  /// The subclass's core validateOptions() on its options: \throw
+  /// leaven::InvalidInput for one out of range; returns the warnings.
+  /// RequestData() calls it before reading any input.
+  virtual std::vector<std::string> ValidateOptions() = 0;
 
   /// Field data: SurfaceClearance, Invert, BoxPadding, SdfTolerance ...
   /// NumberOfThreads, ThreadsUsed, Obstacles.

@@ -1,7 +1,9 @@
 #include "vtkSignedDistanceField.h"
 
+#include "Memory.h"
 #include "Parallel.h"
 #include "SignedDistanceField.h"
+#include "Validation.h"
 #include "vtkLeavenFieldCache.h"
 #include "vtkLeavenMeshConversion.h"
 
@@ -126,6 +128,7 @@ leaven::SdfOptions vtkSignedDistanceField::MakeOptions()
   options.maximumDegree = this->MaximumDegree;
   options.padding = this->Padding;
   options.threads = this->NumberOfThreads;
+  options.memoryLimit = leaven::filters::MakeMemoryLimit(this);
   return options;
 }
 
@@ -218,8 +221,20 @@ int vtkSignedDistanceField::RequestData(vtkInformation* vtkNotUsed(request),
     return 1; // piece 0 computes the whole image; this one stays empty
   }
 
-  return lf::RunReportingErrors(this, output, [&]() -> int {
+  // An empty or failed output is announced as an empty extent, so that the
+  // executive does not run the filter again on every update to fill the
+  // extent it was promised (RequestInformation() announces again when an
+  // input or property changes).
+  auto announceEmpty = [&]() {
+    vtkInformation* outInfo = outputVector->GetInformationObject(0);
+    const int empty[6] = { 0, -1, 0, -1, 0, -1 };
+    outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), empty, 6);
+    outInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), empty, 6);
+  };
+  const int status = lf::RunReportingErrors(this, output, [&]() -> int {
     const leaven::SdfOptions options = this->MakeOptions();
+    lf::ReportWarnings(this, leaven::validateOptions(options));
+    leaven::requireInRange("Resolution", this->Resolution, 1, 1000000);
     const leaven::PreparationOptions preparation = lf::MakePreparationOptions(this);
     const leaven::Progress progress = lf::MakeProgress(this);
     // Progress: a build takes the first 80 %, sampling the rest.
@@ -229,11 +244,20 @@ int vtkSignedDistanceField::RequestData(vtkInformation* vtkNotUsed(request),
     if (!entry.field)
     {
       vtkWarningMacro(<< "the input has no triangle; the output is empty");
+      announceEmpty();
       return 1;
     }
     const leaven::SignedDistanceField& field = *entry.field;
     const leaven::AxisAlignedMap& toPrepared = entry.toPrepared;
     const ImageGrid grid = MakeGrid(field.meshBounds(), options.padding, this->Resolution);
+    if (field.stats().budgetReached && entry.rebuilt)
+    {
+      vtkWarningMacro(<< "the field stopped refining at its budget (MemoryLimit, or "
+                      << field.stats().coefficients << " coefficients) before reaching Tolerance "
+                      << leaven::formatNumber(options.tolerance) << " everywhere ("
+                      << field.stats().leavesAboveTarget
+                      << " leaves above it); raise MemoryLimit or Tolerance");
+    }
 
     // Geometry in the output frame; the pipeline's extent if it was announced otherwise.
     const bool inputUnits = this->OutputFrame == INPUT_UNITS;
@@ -264,16 +288,18 @@ int vtkSignedDistanceField::RequestData(vtkInformation* vtkNotUsed(request),
     const vtkIdType nx = extent[1] + 1;
     const vtkIdType ny = extent[3] + 1;
     const vtkIdType nz = extent[5] + 1;
-    const vtkIdType count = nx * ny * nz;
+    const vtkIdType count = nx * ny * nz; // < 10^18: Resolution <= 10^6
+    // SignedDistance and Gradient: four doubles a point, checked before allocating.
+    leaven::checkMemory("Resolution " + std::to_string(this->Resolution) + " gives an image of " +
+        std::to_string(nx) + " x " + std::to_string(ny) + " x " + std::to_string(nz) + " = " +
+        leaven::formatNumber(static_cast<double>(count)) + " points, which",
+      4.0 * sizeof(double) * static_cast<double>(count), options.memoryLimit);
     vtkNew<vtkDoubleArray> distance;
     distance->SetName("SignedDistance");
-    distance->SetNumberOfTuples(count);
+    double* d = lf::AllocateArray(distance.Get(), count, 1, "the image's SignedDistance");
     vtkNew<vtkDoubleArray> gradient;
     gradient->SetName("Gradient");
-    gradient->SetNumberOfComponents(3);
-    gradient->SetNumberOfTuples(count);
-    double* d = distance->GetPointer(0);
-    double* g = gradient->GetPointer(0);
+    double* g = lf::AllocateArray(gradient.Get(), count, 3, "the image's Gradient");
 
     const auto start = std::chrono::steady_clock::now();
     leaven::withThreads(options.threads, [&] {
@@ -339,6 +365,11 @@ int vtkSignedDistanceField::RequestData(vtkInformation* vtkNotUsed(request),
     lf::AddField(fd, "SecondsSampling", secondsSampling);
     return 1;
   });
+  if (status == 0 || output->GetNumberOfPoints() == 0)
+  {
+    announceEmpty();
+  }
+  return status;
 }
 
 //------------------------------------------------------------------------------

@@ -78,43 +78,49 @@ public:
   ///@{
   /**
    * Number of image cells along the longest side of the padded box; the
-   * cells are cubes in the prepared frame. Default 64 (65 points).
+   * cells are cubes in the prepared frame, in [1, 1000000] (else an error);
+   * an image above MemoryLimit is an error too. Default 64 (65 points).
    */
-  vtkSetClampMacro(Resolution, int, 1, 4096);
+  vtkSetMacro(Resolution, int);
   vtkGetMacro(Resolution, int);
   ///@}
 
   ///@{
   /**
-   * Target error of the field, relative to the mesh's bounding-box diagonal.
-   * Default 1e-3 (leaven::SdfOptions).
+   * Target error of the field, relative to the mesh's bounding-box diagonal,
+   * in (0, 1] (else an error). A tiny value refines until MemoryLimit or the
+   * depth and degree limits stop it (field data SdfBudgetReached, and a
+   * warning). Default 1e-3 (leaven::SdfOptions).
    */
-  vtkSetClampMacro(Tolerance, double, 1e-8, 1.0);
+  vtkSetMacro(Tolerance, double);
   vtkGetMacro(Tolerance, double);
   ///@}
 
   ///@{
   /**
-   * Octree depth limit (the root cells are depth 0). Default 10.
+   * Octree depth limit (the root cells are depth 0), in [0, 16] (else an
+   * error). Default 10.
    */
-  vtkSetClampMacro(MaximumDepth, int, 0, 16);
+  vtkSetMacro(MaximumDepth, int);
   vtkGetMacro(MaximumDepth, int);
   ///@}
 
   ///@{
   /**
-   * Polynomial degree limit per octree leaf. Default 6.
+   * Polynomial degree limit per octree leaf, in [1, 10] (else an error).
+   * Default 6.
    */
-  vtkSetClampMacro(MaximumDegree, int, 1, 10);
+  vtkSetMacro(MaximumDegree, int);
   vtkGetMacro(MaximumDegree, int);
   ///@}
 
   ///@{
   /**
    * Growth of the mesh's bounding box on each side, relative to its longest
-   * side: the region the field covers and the image shows. Default 0.1.
+   * side: the region the field covers and the image shows (finite, >= 0,
+   * else an error). Default 0.1.
    */
-  vtkSetClampMacro(Padding, double, 0.0, VTK_DOUBLE_MAX);
+  vtkSetMacro(Padding, double);
   vtkGetMacro(Padding, double);
   ///@}
 
@@ -131,9 +137,10 @@ public:
   ///@{
   /**
    * Number of threads; 0 (default) uses all available ones. Does not change
-   * the output.
+   * the output. More than are available: as many as are, with a warning;
+   * negative: an error.
    */
-  vtkSetClampMacro(NumberOfThreads, int, 0, VTK_INT_MAX);
+  vtkSetMacro(NumberOfThreads, int);
   vtkGetMacro(NumberOfThreads, int);
   ///@}
 

@@ -2,6 +2,7 @@
 
 #include "Parallel.h"
 #include "SurfaceSampler.h"
+#include "Validation.h"
 #include "vtkLeavenMeshConversion.h"
 
 #include "vtkDataSet.h"
@@ -49,6 +50,7 @@ const char* vtkSurfaceSampler::GetDistanceNormAsString() const
 //------------------------------------------------------------------------------
 leaven::SurfaceOptions vtkSurfaceSampler::MakeOptions()
 {
+  leaven::requireAtLeast("Seed", this->Seed, 0);
   leaven::SurfaceOptions options;
   options.minimumDistance = this->MinimumDistance;
   options.density = this->Density;
@@ -60,6 +62,10 @@ leaven::SurfaceOptions vtkSurfaceSampler::MakeOptions()
   options.threads = this->NumberOfThreads;
   options.preparation = leaven::filters::MakePreparationOptions(this);
   options.outputFrame = leaven::filters::MakeOutputFrame(this);
+  options.memoryLimit = leaven::filters::MakeMemoryLimit(this);
+  // The output's points and vertex cells, Radius, Normals and TriangleId.
+  options.extraBytesPerSample =
+    leaven::filters::kPointAndVertexBytes + sizeof(float) + 3 * sizeof(float) + sizeof(int);
   return options;
 }
 
@@ -82,6 +88,9 @@ int vtkSurfaceSampler::RequestData(vtkInformation* vtkNotUsed(request),
   }
 
   return lf::RunReportingErrors(this, output, [&]() -> int {
+    // Options first: a bad one is reported before the input is read.
+    const leaven::SurfaceOptions options = this->MakeOptions();
+    lf::ReportWarnings(this, leaven::validateOptions(options));
     const lf::InputMesh mesh = lf::ToCoreMesh(input, this);
     if (mesh.mesh.triangles.empty())
     {
@@ -89,7 +98,6 @@ int vtkSurfaceSampler::RequestData(vtkInformation* vtkNotUsed(request),
       return 1;
     }
 
-    const leaven::SurfaceOptions options = this->MakeOptions();
     const leaven::SurfaceSamples samples =
       leaven::sampleSurface(mesh.mesh, options, lf::MakeProgress(this));
 

@@ -75,25 +75,27 @@ public:
   /**
    * Candidate density rho_S: the sampler draws rho_S * area / (pi d^2)
    * candidates. Higher is closer to maximal before the fill pass, and slower.
-   * Default 40.
+   * Finite and > 0, else an error. Default 40.
    */
-  vtkSetClampMacro(Density, double, 1e-3, VTK_DOUBLE_MAX);
+  vtkSetMacro(Density, double);
   vtkGetMacro(Density, double);
   ///@}
 
   ///@{
   /**
-   * Number of candidates tried per grid cell (at least 1). Default 10.
+   * Number of candidates tried per grid cell (at least 1, else an error).
+   * Default 10.
    */
-  vtkSetClampMacro(Trials, int, 1, VTK_INT_MAX);
+  vtkSetMacro(Trials, int);
   vtkGetMacro(Trials, int);
   ///@}
 
   ///@{
   /**
-   * EUCLIDEAN (default) or GEODESIC distance between samples.
+   * EUCLIDEAN (default) or GEODESIC distance between samples (another value
+   * is an error).
    */
-  vtkSetClampMacro(DistanceNorm, int, EUCLIDEAN, GEODESIC);
+  vtkSetMacro(DistanceNorm, int);
   vtkGetMacro(DistanceNorm, int);
   void SetDistanceNormToEuclidean() { this->SetDistanceNorm(EUCLIDEAN); }
   void SetDistanceNormToGeodesic() { this->SetDistanceNorm(GEODESIC); }
@@ -102,10 +104,10 @@ public:
 
   ///@{
   /**
-   * Random seed. The same seed gives the same output, whatever the number of
-   * threads. Default 0.
+   * Random seed (>= 0, else an error). The same seed gives the same output,
+   * whatever the number of threads. Default 0.
    */
-  vtkSetClampMacro(Seed, int, 0, VTK_INT_MAX);
+  vtkSetMacro(Seed, int);
   vtkGetMacro(Seed, int);
   ///@}
 
@@ -121,9 +123,11 @@ public:
 
   ///@{
   /**
-   * Number of threads; 0 (default) uses all available ones.
+   * Number of threads; 0 (default) uses all available ones. More than are
+   * available: as many as are, with a warning (field data ThreadsUsed);
+   * negative: an error.
    */
-  vtkSetClampMacro(NumberOfThreads, int, 0, VTK_INT_MAX);
+  vtkSetMacro(NumberOfThreads, int);
   vtkGetMacro(NumberOfThreads, int);
   ///@}
 

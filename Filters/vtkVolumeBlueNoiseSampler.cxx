@@ -1,5 +1,6 @@
 #include "vtkVolumeBlueNoiseSampler.h"
 
+#include "Validation.h"
 #include "VolumeBlueNoiseSampler.h"
 #include "vtkLeavenFieldCache.h"
 #include "vtkLeavenMeshConversion.h"
@@ -35,6 +36,7 @@ vtkVolumeBlueNoiseSampler::~vtkVolumeBlueNoiseSampler() = default;
 //------------------------------------------------------------------------------
 leaven::VolumeBlueNoiseOptions vtkVolumeBlueNoiseSampler::MakeOptions()
 {
+  leaven::requireAtLeast("Seed", this->Seed, 0);
   leaven::VolumeBlueNoiseOptions options;
   this->CopyDomainOptions(options);
   options.density = this->Density;
@@ -47,7 +49,16 @@ leaven::VolumeBlueNoiseOptions vtkVolumeBlueNoiseSampler::MakeOptions()
   options.maximumParticles = static_cast<std::uint64_t>(this->MaximumParticles);
   options.threads = this->NumberOfThreads;
   options.outputFrame = leaven::filters::MakeOutputFrame(this);
+  options.memoryLimit = leaven::filters::MakeMemoryLimit(this);
+  // The output's points and vertex cells, and Radius.
+  options.extraBytesPerParticle = leaven::filters::kPointAndVertexBytes + sizeof(float);
   return options;
+}
+
+//------------------------------------------------------------------------------
+std::vector<std::string> vtkVolumeBlueNoiseSampler::ValidateOptions()
+{
+  return leaven::validateOptions(this->MakeOptions());
 }
 
 //------------------------------------------------------------------------------

@@ -70,27 +70,27 @@ public:
   ///@{
   /**
    * rho_V: candidates per cell (of side 2r / sqrt(3)), drawn lazily. The
-   * paper recommends rho_V = Trials. Default 10.
+   * paper recommends rho_V = Trials. Finite and > 0, else an error. Default 10.
    */
-  vtkSetClampMacro(Density, double, 1e-6, VTK_DOUBLE_MAX);
+  vtkSetMacro(Density, double);
   vtkGetMacro(Density, double);
   ///@}
 
   ///@{
   /**
-   * Dart-throwing rounds: each cell tries up to this many of its candidates.
-   * Default 10.
+   * Dart-throwing rounds: each cell tries up to this many of its candidates
+   * (at least 1, else an error). Default 10.
    */
-  vtkSetClampMacro(Trials, int, 1, VTK_INT_MAX);
+  vtkSetMacro(Trials, int);
   vtkGetMacro(Trials, int);
   ///@}
 
   ///@{
   /**
-   * Random seed. The same seed gives the same output, whatever the number of
-   * threads. Default 0.
+   * Random seed (>= 0, else an error). The same seed gives the same output,
+   * whatever the number of threads. Default 0.
    */
-  vtkSetClampMacro(Seed, int, 0, VTK_INT_MAX);
+  vtkSetMacro(Seed, int);
   vtkGetMacro(Seed, int);
   ///@}
 
@@ -117,18 +117,18 @@ public:
 
   ///@{
   /**
-   * Relax: number of iterations. Default 30.
+   * Relax: number of iterations (>= 0, else an error). Default 30.
    */
-  vtkSetClampMacro(RelaxIterations, int, 0, VTK_INT_MAX);
+  vtkSetMacro(RelaxIterations, int);
   vtkGetMacro(RelaxIterations, int);
   ///@}
 
   ///@{
   /**
    * rho_0: rest density of the SPH statistics; a particle's mass is
-   * rho_0 * (2r)^3. Default 1000.
+   * rho_0 * (2r)^3. Finite and > 0, else an error. Default 1000.
    */
-  vtkSetClampMacro(RestDensity, double, 1e-12, VTK_DOUBLE_MAX);
+  vtkSetMacro(RestDensity, double);
   vtkGetMacro(RestDensity, double);
   ///@}
 
@@ -145,6 +145,7 @@ protected:
   /// Samples the mesh's field (see vtkLeavenVolumeAlgorithm::Sample()).
   int Sample(const leaven::filters::VolumeFields& fields, vtkPolyData* output,
     const leaven::Progress& progress) override;
+  std::vector<std::string> ValidateOptions() override;
 #endif
 
   double Density;

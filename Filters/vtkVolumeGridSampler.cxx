@@ -60,7 +60,16 @@ leaven::VolumeGridOptions vtkVolumeGridSampler::MakeOptions()
   options.maximumParticles = static_cast<std::uint64_t>(this->MaximumParticles);
   options.threads = this->NumberOfThreads;
   options.outputFrame = leaven::filters::MakeOutputFrame(this);
+  options.memoryLimit = leaven::filters::MakeMemoryLimit(this);
+  // The output's points and vertex cells, Radius and SignedDistance.
+  options.extraBytesPerParticle = leaven::filters::kPointAndVertexBytes + 2 * sizeof(float);
   return options;
+}
+
+//------------------------------------------------------------------------------
+std::vector<std::string> vtkVolumeGridSampler::ValidateOptions()
+{
+  return leaven::validateOptions(this->MakeOptions());
 }
 
 //------------------------------------------------------------------------------
@@ -86,10 +95,11 @@ int vtkVolumeGridSampler::Sample(const leaven::filters::VolumeFields& fields, vt
     const double unit = rescale ? 1.0 / options.toPrepared.scale.x() : 1.0;
     vtkNew<vtkFloatArray> sd;
     sd->SetName("SignedDistance");
-    sd->SetNumberOfTuples(static_cast<vtkIdType>(samples.signedDistance.size()));
+    float* values = lf::AllocateArray(
+      sd.Get(), static_cast<vtkIdType>(samples.signedDistance.size()), 1, "SignedDistance");
     for (std::size_t i = 0; i < samples.signedDistance.size(); ++i)
     {
-      sd->SetValue(static_cast<vtkIdType>(i), static_cast<float>(samples.signedDistance[i] * unit));
+      values[i] = static_cast<float>(samples.signedDistance[i] * unit);
     }
     output->GetPointData()->AddArray(sd);
   }

@@ -83,9 +83,9 @@ public:
 
   ///@{
   /**
-   * The lattice. Default SIMPLE_CUBIC.
+   * The lattice (another value is an error). Default SIMPLE_CUBIC.
    */
-  vtkSetClampMacro(Lattice, int, SIMPLE_CUBIC, HEXAGONAL_CLOSE_PACKED);
+  vtkSetMacro(Lattice, int);
   vtkGetMacro(Lattice, int);
   void SetLatticeToSimpleCubic() { this->SetLattice(SIMPLE_CUBIC); }
   void SetLatticeToBodyCenteredCubic() { this->SetLattice(BODY_CENTERED_CUBIC); }
@@ -96,9 +96,10 @@ public:
 
   ///@{
   /**
-   * BOUNDING_BOX (default) or WORLD anchoring of the lattice.
+   * BOUNDING_BOX (default) or WORLD anchoring of the lattice (another value
+   * is an error).
    */
-  vtkSetClampMacro(LatticeOrigin, int, BOUNDING_BOX, WORLD);
+  vtkSetMacro(LatticeOrigin, int);
   vtkGetMacro(LatticeOrigin, int);
   void SetLatticeOriginToBoundingBox() { this->SetLatticeOrigin(BOUNDING_BOX); }
   void SetLatticeOriginToWorld() { this->SetLatticeOrigin(WORLD); }
@@ -118,6 +119,7 @@ protected:
   /// Samples the mesh's field (see vtkLeavenVolumeAlgorithm::Sample()).
   int Sample(const leaven::filters::VolumeFields& fields, vtkPolyData* output,
     const leaven::Progress& progress) override;
+  std::vector<std::string> ValidateOptions() override;
 #endif
 
   int Lattice;

@@ -542,7 +542,7 @@ void TestErrors()
   int status = 0;
   vtkSmartPointer<vtkImageData> out = Run(filter, &status);
   CHECK(status == 0, "a zero scale factor must fail");
-  CHECK(messages.Errors >= 1 && messages.Last.find("scale") != std::string::npos,
+  CHECK(messages.Errors >= 1 && messages.Last.find("Scale") != std::string::npos,
     "the error names the scale: " << messages.Last);
   CHECK(out->GetNumberOfPoints() == 0, "no output after an error");
 
@@ -572,7 +572,7 @@ void TestCacheKeyCoversOptions()
   // every member of leaven::SdfOptions but the thread count, so that any
   // changed option rebuilds the field. A member added to or removed from
   // SdfOptions changes its size: update SameField() and this size together.
-  CHECK(sizeof(leaven::SdfOptions) == 104,
+  CHECK(sizeof(leaven::SdfOptions) == 112,
     "leaven::SdfOptions changed (" << sizeof(leaven::SdfOptions)
                                    << " bytes): update leaven::filters::SameField() and this check");
 }

@@ -457,37 +457,36 @@ void TestEmptyInput()
     "no triangles: a warning, got " << messages.Warnings << ": " << messages.Last);
 }
 
-// --- bad parameters: clamped by the setters, or a clean error -----------------
+// --- bad parameters: a clean error naming the parameter (see also TestErrorsAndLimits) --
 void TestBadParameters()
 {
-  vtkNew<vtkSurfaceSampler> sampler;
-  sampler->SetTrials(0);
-  CHECK(sampler->GetTrials() == 1, "Trials clamped to 1");
-  sampler->SetDistanceNorm(5);
-  CHECK(sampler->GetDistanceNorm() == vtkSurfaceSampler::GEODESIC, "DistanceNorm clamped");
-  sampler->SetOutputFrame(-3);
-  CHECK(sampler->GetOutputFrame() == vtkSurfaceSampler::PREPARED, "OutputFrame clamped");
-  sampler->SetNumberOfThreads(-2);
-  CHECK(sampler->GetNumberOfThreads() == 0, "NumberOfThreads clamped to 0");
-  sampler->SetSeed(-1);
-  CHECK(sampler->GetSeed() == 0, "Seed clamped to 0");
-  sampler->SetDensity(-1.0);
-  CHECK(sampler->GetDensity() > 0.0, "Density clamped above 0");
-  sampler->SetMinimumDistance(-1.0);
-  CHECK(sampler->GetMinimumDistance() > 0.0, "MinimumDistance clamped above 0");
-
   const double centre[3] = { 0.0, 0.0, 0.0 };
   vtkSmartPointer<vtkPolyData> sphere = MakeSphere(1.0, centre);
+  vtkNew<vtkSurfaceSampler> sampler;
   MessageCounter messages(sampler);
   int status = 1;
 
-  // A clamped but absurd distance: the core refuses it before allocating.
-  sampler->SetDistanceNormToEuclidean();
-  sampler->SetDensity(40.0);
+  // Out-of-range values are kept by the setters and refused when the filter runs.
+  sampler->SetTrials(0);
+  CHECK(sampler->GetTrials() == 0, "the setter keeps what it is given");
   vtkSmartPointer<vtkPolyData> out = Run(sampler, sphere, &status);
+  CHECK(status == 0 && messages.Errors == 1 && out->GetNumberOfPoints() == 0,
+    "Trials 0: an error and an empty output");
+  CHECK(messages.Last.find("Trials must be >= 1, got 0") != std::string::npos,
+    "the error names the parameter, the range and the value: " << messages.Last);
+  sampler->SetTrials(10);
+
+  // A tiny distance: the core refuses it before allocating, with readable numbers.
+  messages.Reset();
+  sampler->SetMinimumDistance(1e-9);
+  out = Run(sampler, sphere, &status);
   CHECK(status == 0, "a tiny MinimumDistance must fail cleanly");
   CHECK(messages.Errors == 1, "one error for a tiny MinimumDistance");
   CHECK(out->GetNumberOfPoints() == 0, "no output after an error");
+  CHECK(messages.Last.find("MinimumDistance 1e-09") != std::string::npos &&
+      messages.Last.find("0.000000") == std::string::npos &&
+      messages.Last.find("e+") != std::string::npos,
+    "numbers in %g form: " << messages.Last);
 
   // A scale factor of zero is an error too.
   messages.Reset();
@@ -495,7 +494,8 @@ void TestBadParameters()
   sampler->SetScale(1.0, 0.0, 1.0);
   out = Run(sampler, sphere, &status);
   CHECK(status == 0 && messages.Errors == 1, "a zero Scale factor must be an error");
-  CHECK(messages.Last.find("scale") != std::string::npos, "error names the scale: " << messages.Last);
+  CHECK(messages.Last.find("Scale must be finite and > 0 on every axis, got (1, 0, 1)") != std::string::npos,
+    "error names the scale: " << messages.Last);
 
   // And the filter recovers once the parameters are fixed.
   messages.Reset();
