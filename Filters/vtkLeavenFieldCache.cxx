@@ -62,6 +62,18 @@ bool FieldCache::Holds(
 }
 
 //------------------------------------------------------------------------------
+bool FieldCache::Fails(
+  vtkDataSet* input, const PreparationOptions& preparation, const SdfOptions& options) const
+{
+  Key key;
+  key.object = input;
+  key.mtime = input ? input->GetMTime() : 0;
+  key.preparation = preparation;
+  key.options = options;
+  return this->Failure && input && SameKey(key, this->FailedKey);
+}
+
+//------------------------------------------------------------------------------
 const CachedField& FieldCache::Get(vtkDataSet* input, vtkAlgorithm* self,
   const PreparationOptions& preparation, const SdfOptions& options, const Progress& progress,
   const std::string& role)

@@ -107,6 +107,9 @@ public:
   /// True when Get() with these arguments would hand out the cached field without converting the input.
   bool Holds(vtkDataSet* input, const PreparationOptions& preparation, const SdfOptions& options) const;
 
+  /// True when Get() with these arguments would throw the remembered failure.
+  bool Fails(vtkDataSet* input, const PreparationOptions& preparation, const SdfOptions& options) const;
+
   /// Fields this cache has built.
   std::size_t GetBuildCount() const { return this->Builds; }
 

@@ -16,6 +16,7 @@
 #include "vtkInformationVector.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
+#include "vtkPolyData.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 
 #include <algorithm>
@@ -167,28 +168,33 @@ int vtkSignedDistanceField::RequestInformation(vtkInformation* vtkNotUsed(reques
   ImageGrid grid;
   leaven::AxisAlignedMap toPrepared;
   bool known = false;
-  if (!bounds.isEmpty())
+  vtkDataSet* input = vtkDataSet::GetData(inputVector[0], 0);
+  if (!bounds.isEmpty() && this->MayProduceImage(input))
   {
     try
     {
       toPrepared = lf::PreparationOfBox(bounds, lf::MakePreparationOptions(this));
       const leaven::Box3 prepared(toPrepared.apply(bounds.min()), toPrepared.apply(bounds.max()));
       grid = MakeGrid(prepared, this->Padding, this->Resolution);
-      known = true;
+      const double points = (grid.cells[0] + 1.0) * (grid.cells[1] + 1.0) * (grid.cells[2] + 1.0);
+      known = 4.0 * sizeof(double) * points <=
+        static_cast<double>(leaven::resolveMemoryLimit(lf::MakeMemoryLimit(this)));
     }
     catch (const leaven::Error&)
     {
       // A bad Scale or a flat input: RequestData() reports it.
     }
   }
-  if (!known)
-  {
-    grid = ImageGrid();
-    grid.cells[0] = grid.cells[1] = grid.cells[2] = 0;
-  }
 
-  int extent[6];
-  grid.Extent(extent);
+  // Unknown, or sure to fail or to be empty: an empty extent. Consumers keep
+  // the extent announced here as the one they ask for; a non-empty one that
+  // the output then does not fill would have the executive run the filter
+  // again on every update (twice per Fetch in ParaView).
+  int extent[6] = { 0, -1, 0, -1, 0, -1 };
+  if (known)
+  {
+    grid.Extent(extent);
+  }
   double origin[3], spacing[3];
   const bool inputUnits = this->OutputFrame == INPUT_UNITS;
   const leaven::Vec3 o = inputUnits ? toPrepared.invert(grid.origin) : grid.origin;
@@ -202,6 +208,34 @@ int vtkSignedDistanceField::RequestInformation(vtkInformation* vtkNotUsed(reques
   outInfo->Set(vtkDataObject::SPACING(), spacing, 3);
   vtkDataObject::SetPointDataActiveScalarInfo(outInfo, VTK_DOUBLE, 1);
   return 1;
+}
+
+//------------------------------------------------------------------------------
+bool vtkSignedDistanceField::MayProduceImage(vtkDataSet* input)
+{
+  namespace lf = leaven::filters;
+  if (!input)
+  {
+    return false;
+  }
+  if (auto* polyData = vtkPolyData::SafeDownCast(input))
+  {
+    if (polyData->GetNumberOfPolys() + polyData->GetNumberOfStrips() == 0)
+    {
+      return false; // no triangle: an empty output
+    }
+  }
+  try
+  {
+    const leaven::SdfOptions options = this->MakeOptions();
+    leaven::validateOptions(options);
+    leaven::requireInRange("Resolution", this->Resolution, 1, 1000000);
+    return !this->Cache->Fails(input, lf::MakePreparationOptions(this), options);
+  }
+  catch (const leaven::Error&)
+  {
+    return false; // RequestData() reports it
+  }
 }
 
 //------------------------------------------------------------------------------

@@ -55,6 +55,7 @@
 
 #include <memory> // for std::unique_ptr
 
+class vtkDataSet;
 class vtkImageData;
 
 #ifndef __VTK_WRAP__
@@ -179,6 +180,12 @@ protected:
   /// The core field options these properties stand for.
   leaven::SdfOptions MakeOptions();
 #endif
+
+  /// False when RequestData() is sure to give an empty output or an error:
+  /// no input, no polygon, an invalid option, or a field build that failed
+  /// with the same input and options (RequestInformation() then announces an
+  /// empty extent).
+  bool MayProduceImage(vtkDataSet* input);
 
   int Resolution;
   double Tolerance;
