@@ -580,7 +580,7 @@ private:
 
 std::vector<std::string> validateOptions(const SurfaceOptions& o) {
   std::vector<std::string> warnings;
-  requirePositive("MinimumDistance", o.minimumDistance);
+  resolveLength(o.minimumDistance, Box3(Vec3::Zero(), Vec3::Ones()), "MinimumDistance"); // sign and finiteness; 0 = automatic
   requirePositive("Density", o.density);
   requireAtLeast("Trials", o.trials, 1);
   requireInRange("DistanceNorm", static_cast<long long>(o.norm), 0, 1);
@@ -594,10 +594,11 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
   validateOptions(options);
   const PreparedMesh prepared = prepareMesh(input, options.preparation);
   const TriangleMesh& mesh = prepared.mesh;
-  const double d = options.minimumDistance;
+  const double d = resolveLength(options.minimumDistance, mesh.bounds(), "MinimumDistance");
 
   SurfaceSamples result;
   result.toPrepared = prepared.toPrepared;
+  result.minimumDistance = d;
 
   std::vector<double> areas(mesh.triangles.size());
   std::vector<Vec3> normals(mesh.triangles.size());

@@ -53,7 +53,7 @@ struct VolumeBlueNoiseOptions {
   /// cells and arrays), counted in the budget too.
   std::size_t extraBytesPerParticle = 0;
   AxisAlignedMap toPrepared;     ///< the field's preparation (input -> prepared frame), for outputFrame
-  OutputFrame outputFrame = OutputFrame::Prepared;
+  OutputFrame outputFrame = OutputFrame::InputUnits;
 };
 
 /// SPH density (cubic spline, support 4r, mass rho_0 (2r)^3) of the interior

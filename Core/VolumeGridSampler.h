@@ -110,7 +110,7 @@ struct VolumeGridOptions {
   /// cells and arrays), counted in the budget too.
   std::size_t extraBytesPerParticle = 0;
   AxisAlignedMap toPrepared;        ///< the field's preparation (input -> prepared frame), for outputFrame
-  OutputFrame outputFrame = OutputFrame::Prepared;
+  OutputFrame outputFrame = OutputFrame::InputUnits;
 };
 
 struct VolumeGridSamples {

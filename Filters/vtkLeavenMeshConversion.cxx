@@ -397,6 +397,13 @@ void AddConstantPointArray(vtkPolyData* output, const char* name, float value)
 }
 
 //------------------------------------------------------------------------------
+void AddParticleSizeArrays(vtkPolyData* output, double radius, double spacing)
+{
+  AddConstantPointArray(output, "Radius", static_cast<float>(radius));
+  AddConstantPointArray(output, "Spacing", static_cast<float>(spacing));
+}
+
+//------------------------------------------------------------------------------
 void AddSourceCellArray(vtkPolyData* output, const char* name,
   const std::vector<std::int32_t>& triangles, const InputMesh& input)
 {
@@ -470,6 +477,7 @@ void RecordPreparation(vtkFieldData* fd, vtkLeavenAlgorithm* self,
   const double* scale = self->GetScale();
   AddField(fd, "Scale", Vec3(scale[0], scale[1], scale[2]));
   AddField(fd, "OutputFrame", std::string(self->GetOutputFrameAsString()));
+  AddField(fd, "LengthUnit", std::string(self->GetLengthUnitAsString()));
   AddField(fd, "MemoryLimit", self->GetMemoryLimit());
   AddField(fd, "MemoryLimitBytes",
     static_cast<long long>(std::min<std::uint64_t>(

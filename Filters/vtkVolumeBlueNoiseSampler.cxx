@@ -34,11 +34,16 @@ vtkVolumeBlueNoiseSampler::vtkVolumeBlueNoiseSampler()
 vtkVolumeBlueNoiseSampler::~vtkVolumeBlueNoiseSampler() = default;
 
 //------------------------------------------------------------------------------
-leaven::VolumeBlueNoiseOptions vtkVolumeBlueNoiseSampler::MakeOptions()
+leaven::VolumeBlueNoiseOptions vtkVolumeBlueNoiseSampler::MakeOptions(const leaven::filters::VolumeFields* fields)
 {
   leaven::requireAtLeast("Seed", this->Seed, 0);
   leaven::VolumeBlueNoiseOptions options;
-  this->CopyDomainOptions(options);
+  this->CopyDomainOptions(options, fields);
+  if (fields)
+  {
+    options.toPrepared = fields->mesh->toPrepared;
+    options.obstacles = fields->obstacles;
+  }
   options.density = this->Density;
   options.trials = this->Trials;
   options.seed = static_cast<std::uint64_t>(this->Seed);
@@ -58,7 +63,7 @@ leaven::VolumeBlueNoiseOptions vtkVolumeBlueNoiseSampler::MakeOptions()
 //------------------------------------------------------------------------------
 std::vector<std::string> vtkVolumeBlueNoiseSampler::ValidateOptions()
 {
-  return leaven::validateOptions(this->MakeOptions());
+  return leaven::validateOptions(this->MakeOptions(nullptr));
 }
 
 //------------------------------------------------------------------------------
@@ -68,20 +73,19 @@ int vtkVolumeBlueNoiseSampler::Sample(const leaven::filters::VolumeFields& field
   namespace lf = leaven::filters;
   const lf::CachedField& mesh = *fields.mesh;
 
-  leaven::VolumeBlueNoiseOptions options = this->MakeOptions();
-  options.toPrepared = mesh.toPrepared;
-  options.obstacles = fields.obstacles;
+  const leaven::VolumeBlueNoiseOptions options = this->MakeOptions(&fields);
   const leaven::VolumeBlueNoiseSamples samples =
     leaven::sampleVolumeBlueNoise(*mesh.field, options, progress);
   const leaven::VolumeBlueNoiseSamples::Stats& stats = samples.stats;
 
   lf::SetPointsAndVertices(output, samples.positions);
-  lf::AddConstantPointArray(output, "Radius", static_cast<float>(samples.radius));
+  lf::AddParticleSizeArrays(output, samples.radius, 2.0 * samples.radius);
 
   vtkFieldData* fd = output->GetFieldData();
   lf::RecordPreparation(fd, this, mesh.toPrepared, mesh.input);
   // Parameters.
   lf::AddField(fd, "Radius", options.radius);
+  lf::AddField(fd, "RadiusAutomatic", static_cast<long long>(this->Radius == 0.0 ? 1 : 0));
   lf::AddField(fd, "OutputRadius", samples.radius);
   lf::AddField(fd, "Density", options.density);
   lf::AddField(fd, "Trials", static_cast<long long>(options.trials));
