@@ -11,6 +11,8 @@
 
 #include "TriangleMesh.h"
 
+#include <string>
+
 namespace leaven {
 
 struct PreparationOptions {
@@ -47,6 +49,15 @@ struct PreparedMesh {
   TriangleMesh mesh;         ///< in the prepared frame
   AxisAlignedMap toPrepared; ///< input frame -> prepared frame
 };
+
+/// \throw InvalidInput unless every Scale factor is finite and > 0.
+void validateOptions(const PreparationOptions& options);
+
+/// "MinimumDistance 0.02" for a length \p value in the prepared frame, with
+/// its value in input units appended when \p toPrepared is not the identity
+/// ("MinimumDistance 0.02 (0.5 in input units)"; after a non-uniform scale,
+/// the smallest input length it can stand for).
+std::string describeLength(const std::string& name, double value, const AxisAlignedMap& toPrepared);
 
 /// A sampler's length option set to 0 means "automatic": this fraction of the
 /// longest side of the prepared mesh's bounding box (0.02 after normalisation,

@@ -1,7 +1,9 @@
 #include "vtkSignedDistanceField.h"
 
+#include "Memory.h"
 #include "Parallel.h"
 #include "SignedDistanceField.h"
+#include "Validation.h"
 #include "vtkLeavenFieldCache.h"
 #include "vtkLeavenMeshConversion.h"
 
@@ -15,6 +17,7 @@
 #include "vtkInformationVector.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
+#include "vtkPolyData.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 
 #include <algorithm>
@@ -126,6 +129,7 @@ leaven::SdfOptions vtkSignedDistanceField::MakeOptions()
   options.maximumDegree = this->MaximumDegree;
   options.padding = this->Padding;
   options.threads = this->NumberOfThreads;
+  options.memoryLimit = leaven::filters::MakeMemoryLimit(this);
   return options;
 }
 
@@ -213,28 +217,33 @@ int vtkSignedDistanceField::RequestInformation(vtkInformation* vtkNotUsed(reques
   ImageGrid grid;
   leaven::AxisAlignedMap toPrepared;
   bool known = false;
-  if (!bounds.isEmpty())
+  vtkDataSet* input = vtkDataSet::GetData(inputVector[0], 0);
+  if (!bounds.isEmpty() && this->MayProduceImage(input))
   {
     try
     {
       toPrepared = lf::PreparationOfBox(bounds, lf::MakePreparationOptions(this));
       const leaven::Box3 prepared(toPrepared.apply(bounds.min()), toPrepared.apply(bounds.max()));
       grid = MakeGrid(prepared, this->Padding, this->Resolution);
-      known = true;
+      const double points = (grid.cells[0] + 1.0) * (grid.cells[1] + 1.0) * (grid.cells[2] + 1.0);
+      known = 4.0 * sizeof(double) * points <=
+        static_cast<double>(leaven::resolveMemoryLimit(lf::MakeMemoryLimit(this)));
     }
     catch (const leaven::Error&)
     {
       // A bad Scale or a flat input: RequestData() reports it.
     }
   }
-  if (!known)
-  {
-    grid = ImageGrid();
-    grid.cells[0] = grid.cells[1] = grid.cells[2] = 0;
-  }
 
-  int extent[6];
-  grid.Extent(extent);
+  // Unknown, or sure to fail or to be empty: an empty extent. Consumers keep
+  // the extent announced here as the one they ask for; a non-empty one that
+  // the output then does not fill would have the executive run the filter
+  // again on every update (twice per Fetch in ParaView).
+  int extent[6] = { 0, -1, 0, -1, 0, -1 };
+  if (known)
+  {
+    grid.Extent(extent);
+  }
   double origin[3], spacing[3];
   const bool inputUnits = this->OutputFrame == INPUT_UNITS;
   const leaven::Vec3 o = inputUnits ? toPrepared.invert(grid.origin) : grid.origin;
@@ -253,6 +262,34 @@ int vtkSignedDistanceField::RequestInformation(vtkInformation* vtkNotUsed(reques
 }
 
 //------------------------------------------------------------------------------
+bool vtkSignedDistanceField::MayProduceImage(vtkDataSet* input)
+{
+  namespace lf = leaven::filters;
+  if (!input)
+  {
+    return false;
+  }
+  if (auto* polyData = vtkPolyData::SafeDownCast(input))
+  {
+    if (polyData->GetNumberOfPolys() + polyData->GetNumberOfStrips() == 0)
+    {
+      return false; // no triangle: an empty output
+    }
+  }
+  try
+  {
+    const leaven::SdfOptions options = this->MakeOptions();
+    leaven::validateOptions(options);
+    leaven::requireInRange("Resolution", this->Resolution, 1, 1000000);
+    return !this->Cache->Fails(input, lf::MakePreparationOptions(this), options);
+  }
+  catch (const leaven::Error&)
+  {
+    return false; // RequestData() reports it
+  }
+}
+
+//------------------------------------------------------------------------------
 int vtkSignedDistanceField::RequestData(vtkInformation* vtkNotUsed(request),
   vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
@@ -264,8 +301,21 @@ int vtkSignedDistanceField::RequestData(vtkInformation* vtkNotUsed(request),
     vtkErrorMacro(<< "no output image");
     return 0;
   }
-  return lf::RunReportingErrors(this, output, [&]() -> int {
+  // An empty or failed output is announced as an empty extent, so that the
+  // executive does not run the filter again on every update to fill the
+  // extent it was promised (RequestInformation() announces again when an
+  // input or property changes).
+  auto announceEmpty = [&]() {
+    vtkInformation* outInfo = outputVector->GetInformationObject(0);
+    const int empty[6] = { 0, -1, 0, -1, 0, -1 };
+    outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), empty, 6);
+    outInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), empty, 6);
+  };
+  bool noTriangle = false;
+  const int status = lf::RunReportingErrors(this, output, [&]() -> int {
     const leaven::SdfOptions options = this->MakeOptions();
+    lf::ReportWarnings(this, leaven::validateOptions(options));
+    leaven::requireInRange("Resolution", this->Resolution, 1, 1000000);
     const leaven::PreparationOptions preparation = lf::MakePreparationOptions(this);
     const leaven::Progress progress = lf::MakeProgress(this);
     // Progress: a build takes the first 80 %, sampling the rest.
@@ -275,11 +325,20 @@ int vtkSignedDistanceField::RequestData(vtkInformation* vtkNotUsed(request),
     if (!entry.field)
     {
       vtkWarningMacro(<< "the input has no triangle; the output is empty");
+      noTriangle = true;
       return 1;
     }
     const leaven::SignedDistanceField& field = *entry.field;
     const leaven::AxisAlignedMap& toPrepared = entry.toPrepared;
     const ImageGrid grid = MakeGrid(field.meshBounds(), options.padding, this->Resolution);
+    if (field.stats().budgetReached && entry.rebuilt)
+    {
+      vtkWarningMacro(<< "the field stopped refining at its budget (MemoryLimit, or "
+                      << field.stats().coefficients << " coefficients) before reaching Tolerance "
+                      << leaven::formatNumber(options.tolerance) << " everywhere ("
+                      << field.stats().leavesAboveTarget
+                      << " leaves above it); raise MemoryLimit or Tolerance");
+    }
 
     // Geometry in the output frame; the pipeline's extent if it was announced otherwise.
     const bool inputUnits = this->OutputFrame == INPUT_UNITS;
@@ -319,16 +378,20 @@ int vtkSignedDistanceField::RequestData(vtkInformation* vtkNotUsed(request),
     const vtkIdType nx = piece[1] - piece[0] + 1;
     const vtkIdType ny = piece[3] - piece[2] + 1;
     const vtkIdType nz = piece[5] - piece[4] + 1;
-    const vtkIdType count = nx * ny * nz;
+    const vtkIdType count = nx * ny * nz; // < 10^18: Resolution <= 10^6
+    // SignedDistance and Gradient, four doubles a point: the whole image (all
+    // pieces together) must fit MemoryLimit, checked before allocating.
+    const double wholePoints = (extent[1] + 1.0) * (extent[3] + 1.0) * (extent[5] + 1.0);
+    leaven::checkMemory("Resolution " + std::to_string(this->Resolution) + " gives an image of " +
+        std::to_string(extent[1] + 1) + " x " + std::to_string(extent[3] + 1) + " x " +
+        std::to_string(extent[5] + 1) + " = " + leaven::formatNumber(wholePoints) + " points, which",
+      4.0 * sizeof(double) * wholePoints, options.memoryLimit);
     vtkNew<vtkDoubleArray> distance;
     distance->SetName("SignedDistance");
-    distance->SetNumberOfTuples(count);
+    double* d = lf::AllocateArray(distance.Get(), count, 1, "the image's SignedDistance");
     vtkNew<vtkDoubleArray> gradient;
     gradient->SetName("Gradient");
-    gradient->SetNumberOfComponents(3);
-    gradient->SetNumberOfTuples(count);
-    double* d = distance->GetPointer(0);
-    double* g = gradient->GetPointer(0);
+    double* g = lf::AllocateArray(gradient.Get(), count, 3, "the image's Gradient");
 
     const auto start = std::chrono::steady_clock::now();
     leaven::withThreads(options.threads, [&] {
@@ -395,6 +458,11 @@ int vtkSignedDistanceField::RequestData(vtkInformation* vtkNotUsed(request),
     lf::AddField(fd, "SecondsSampling", secondsSampling);
     return 1;
   });
+  if (status == 0 || noTriangle)
+  {
+    announceEmpty();
+  }
+  return status;
 }
 
 //------------------------------------------------------------------------------

@@ -54,19 +54,34 @@ const char* vtkVolumeGridSampler::GetLatticeOriginAsString() const
 }
 
 //------------------------------------------------------------------------------
-leaven::VolumeGridOptions vtkVolumeGridSampler::MakeOptions(const leaven::filters::VolumeFields& fields)
+leaven::VolumeGridOptions vtkVolumeGridSampler::MakeOptions(const leaven::filters::VolumeFields* fields)
 {
   leaven::VolumeGridOptions options;
   this->CopyDomainOptions(options, fields);
-  options.toPrepared = fields.mesh->toPrepared;
-  options.obstacles = fields.obstacles;
+  if (fields)
+  {
+    options.toPrepared = fields->mesh->toPrepared;
+    options.obstacles = fields->obstacles;
+  }
   options.lattice = static_cast<leaven::Lattice>(this->Lattice);
   options.origin = static_cast<leaven::LatticeOrigin>(this->LatticeOrigin);
   options.maximumParticles = static_cast<std::uint64_t>(this->MaximumParticles);
   options.threads = this->NumberOfThreads;
   options.outputFrame = leaven::filters::MakeOutputFrame(this);
   options.signedDistance = this->ComputeSignedDistance != 0;
+  options.memoryLimit = leaven::filters::MakeMemoryLimit(this);
+  // The output's points and vertex cells, Radius and Spacing (float), Volume
+  // (double), and SignedDistance (float) and Mass (double) when asked for.
+  options.extraBytesPerParticle = leaven::filters::kPointAndVertexBytes + 2 * sizeof(float) +
+    sizeof(double) + (this->ComputeSignedDistance ? sizeof(float) : 0) +
+    (this->RestDensity > 0.0 ? sizeof(double) : 0);
   return options;
+}
+
+//------------------------------------------------------------------------------
+std::vector<std::string> vtkVolumeGridSampler::ValidateOptions()
+{
+  return leaven::validateOptions(this->MakeOptions(nullptr));
 }
 
 //------------------------------------------------------------------------------
@@ -76,7 +91,7 @@ int vtkVolumeGridSampler::Sample(const leaven::filters::VolumeFields& fields, vt
   namespace lf = leaven::filters;
   const lf::CachedField& mesh = *fields.mesh;
 
-  const leaven::VolumeGridOptions options = this->MakeOptions(fields);
+  const leaven::VolumeGridOptions options = this->MakeOptions(&fields);
   const leaven::VolumeGridSamples samples =
     leaven::sampleVolumeGrid(*mesh.field, options, progress);
   const leaven::VolumeGridSamples::Stats& stats = samples.stats;
@@ -95,10 +110,11 @@ int vtkVolumeGridSampler::Sample(const leaven::filters::VolumeFields& fields, vt
     const double unit = rescale ? 1.0 / options.toPrepared.scale.x() : 1.0;
     vtkNew<vtkFloatArray> sd;
     sd->SetName("SignedDistance");
-    sd->SetNumberOfTuples(static_cast<vtkIdType>(samples.signedDistance.size()));
+    float* values = lf::AllocateArray(
+      sd.Get(), static_cast<vtkIdType>(samples.signedDistance.size()), 1, "SignedDistance");
     for (std::size_t i = 0; i < samples.signedDistance.size(); ++i)
     {
-      sd->SetValue(static_cast<vtkIdType>(i), static_cast<float>(samples.signedDistance[i] * unit));
+      values[i] = static_cast<float>(samples.signedDistance[i] * unit);
     }
     output->GetPointData()->AddArray(sd);
   }

@@ -86,9 +86,9 @@ public:
 
   ///@{
   /**
-   * The lattice. Default SIMPLE_CUBIC.
+   * The lattice (another value is an error). Default SIMPLE_CUBIC.
    */
-  vtkSetClampMacro(Lattice, int, SIMPLE_CUBIC, HEXAGONAL_CLOSE_PACKED);
+  vtkSetMacro(Lattice, int);
   vtkGetMacro(Lattice, int);
   void SetLatticeToSimpleCubic() { this->SetLattice(SIMPLE_CUBIC); }
   void SetLatticeToBodyCenteredCubic() { this->SetLattice(BODY_CENTERED_CUBIC); }
@@ -99,9 +99,10 @@ public:
 
   ///@{
   /**
-   * BOUNDING_BOX (default) or WORLD anchoring of the lattice.
+   * BOUNDING_BOX (default) or WORLD anchoring of the lattice (another value
+   * is an error).
    */
-  vtkSetClampMacro(LatticeOrigin, int, BOUNDING_BOX, WORLD);
+  vtkSetMacro(LatticeOrigin, int);
   vtkGetMacro(LatticeOrigin, int);
   void SetLatticeOriginToBoundingBox() { this->SetLatticeOrigin(BOUNDING_BOX); }
   void SetLatticeOriginToWorld() { this->SetLatticeOrigin(WORLD); }
@@ -129,11 +130,14 @@ protected:
 
 #ifndef __VTK_WRAP__
   /// The core sampling options these properties stand for, on \p fields
-  /// (the resolved radius, the obstacles and the frame map).
-  leaven::VolumeGridOptions MakeOptions(const leaven::filters::VolumeFields& fields);
+  /// (the resolved radius, the obstacles and the frame map); without them
+  /// (null: checking options before any input is read) an automatic radius
+  /// stands as 1.
+  leaven::VolumeGridOptions MakeOptions(const leaven::filters::VolumeFields* fields);
   /// Samples the mesh's field (see vtkLeavenVolumeAlgorithm::Sample()).
   int Sample(const leaven::filters::VolumeFields& fields, vtkPolyData* output,
     const leaven::Progress& progress) override;
+  std::vector<std::string> ValidateOptions() override;
 #endif
 
   int Lattice;
