@@ -93,13 +93,19 @@ void CentreColourMap(pqDataRepresentation* representation, const char* name)
   lut->UpdateVTKObjects();
 }
 
+/// Whether the output has the point array \p name.
+bool HasPointArray(pqDataRepresentation* representation, const char* name)
+{
+  vtkPVDataInformation* info = representation->getInputDataInformation();
+  return name && info && info->GetPointDataInformation()->GetArrayInformation(name);
+}
+
 /// Colour by the point array \p name (component \p component, -1 magnitude),
 /// or solid colour when \p name is nullptr or the output has no such array.
 void ColourBy(pqDataRepresentation* representation, const char* name, int component)
 {
   vtkSMProxy* proxy = representation->getProxy();
-  vtkPVDataInformation* info = representation->getInputDataInformation();
-  if (!name || !info || !info->GetPointDataInformation()->GetArrayInformation(name))
+  if (!HasPointArray(representation, name))
   {
     vtkSMPVRepresentationProxy::SetScalarColoring(proxy, nullptr, vtkDataObject::POINT);
     return;
@@ -171,8 +177,19 @@ bool pqLeavenDisplayDefaults::styleFor(const char* xmlName, Style& style)
   }
   else if (name == "LeavenVolumeBlueNoiseSampler")
   {
-    // Its point arrays (Radius, Spacing) are constant: solid colour.
+    // The SPH volume of each particle (its Radius and Spacing are constant):
+    // where the packing is looser than the interior's, next to the surface
+    // and the obstacles, or where Relax evened it out.
     style = particles;
+    style.ColorArray = "Volume";
+  }
+  else if (name == "LeavenSamplingQuality")
+  {
+    // Its measurement: nearest-neighbour distance over the spacing, below 1
+    // where two particles are too close. The particles stay where they were.
+    style = particles;
+    style.ColorArray = "SpacingRatio";
+    style.ResetCamera = false;
   }
   else
   {
@@ -265,7 +282,7 @@ void pqLeavenDisplayDefaults::apply(
   pqRenderView* view, pqDataRepresentation* representation, const Style& style)
 {
   vtkSMProxy* proxy = representation->getProxy();
-  if (style.Spheres)
+  if (style.Spheres && HasPointArray(representation, "Spacing")) // Sampling Quality: any points
   {
     ShowAsSpheres(proxy);
   }

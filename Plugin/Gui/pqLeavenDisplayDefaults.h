@@ -13,6 +13,8 @@
  *   scale function: diameter = the guaranteed minimum distance, so two
  *   particles at that distance touch and none overlap), colours them
  *   (styleFor() says by what and why) and points the camera at them;
+ * - for Sampling Quality: the same spheres where the particles have a Spacing
+ *   array, coloured by SpacingRatio;
  * - for the Signed Distance Field: colours by SignedDistance with the
  *   diverging preset Cool to Warm on a range symmetric about 0 ([-m, m], m the
  *   largest |value|), so white is the surface, blue inside, red outside, and

@@ -6,8 +6,8 @@ through the menus, the Properties panel and the input dialog.
   it: 0.02 of the sphere's diameter), its output is shown as spheres of
   diameter Spacing, coloured by Normals (component Z), the sphere hidden;
 - the Volume Blue Noise Sampler's Input is the big sphere and its Obstacles the
-  small one (picked in the input dialog), Radius 0.02, shown as spheres in a
-  solid colour;
+  small one (picked in the input dialog), Radius 0.02, shown as spheres
+  coloured by their SPH Volume;
 - the QtTesting checks in the XML passed (the dialog opened on Input, the
   representation and colour toolbars showed Point Gaussian and Normals).
 
@@ -76,7 +76,7 @@ if os.path.isfile(state_path):
         check(values(noise, "Input") == [big.get("id")], "blue noise Input: %s" % values(noise, "Input"))
         check(values(noise, "Obstacles") == [small.get("id")], "blue noise Obstacles: %s" % values(noise, "Obstacles"))
         check(float(values(noise, "Radius")[0]) == 0.02, "blue noise Radius %s" % values(noise, "Radius"))
-        for name, sampler, colour in (("Surface Sampler", surface, "Normals"), ("Volume Blue Noise Sampler", noise, "")):
+        for name, sampler, colour in (("Surface Sampler", surface, "Normals"), ("Volume Blue Noise Sampler", noise, "Volume")):
             shown = display(sampler)
             check(shown is not None, "%s has no display" % name)
             if shown is None:

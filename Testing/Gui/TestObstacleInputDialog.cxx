@@ -11,6 +11,7 @@
 //   Obstacles is the obstacle, and that runs (the field data counts it);
 // - OK with no obstacle gives a filter that runs without one;
 // - Cancel creates no filter;
+// - Sampling Quality's optional Mesh is asked for the same way;
 // - with the mesh and the obstacle both selected, the Filters menu disables the
 //   volume samplers (their Input takes one mesh): the user selects the mesh.
 //
@@ -101,9 +102,10 @@ void SelectForPort(pqChangeInputDialog* dialog, const char* port, QList<pqPipeli
   }
 }
 
-/// Filters > Volume Blue Noise Sampler with the mesh selected, \p play
-/// answering the modal input dialog from inside its event loop.
-pqPipelineSource* CreateWithDialog(pqPipelineSource* mesh, std::function<void(pqChangeInputDialog*)> play)
+/// Filters > \p filter with \p mesh selected, \p play answering the modal
+/// input dialog from inside its event loop.
+pqPipelineSource* CreateWithDialog(pqPipelineSource* mesh, std::function<void(pqChangeInputDialog*)> play,
+  const char* filter = "LeavenVolumeBlueNoiseSampler")
 {
   pqActiveObjects::instance().setActiveSource(mesh);
   bool played = false;
@@ -118,10 +120,10 @@ pqPipelineSource* CreateWithDialog(pqPipelineSource* mesh, std::function<void(pq
     }
   });
   poll.start();
-  pqPipelineSource* filter = pqFiltersMenuReaction::createFilter("filters", "LeavenVolumeBlueNoiseSampler");
+  pqPipelineSource* created = pqFiltersMenuReaction::createFilter("filters", filter);
   poll.stop();
   Check(played, "creating the filter opens the input dialog");
-  return filter;
+  return created;
 }
 
 /// Runs the sampler (a coarse radius, the mesh in its own units) and returns
@@ -188,6 +190,26 @@ void TestCancel(pqPipelineSource* mesh)
 {
   pqPipelineSource* filter = CreateWithDialog(mesh, [](pqChangeInputDialog* dialog) { dialog->reject(); });
   Check(filter == nullptr, "Cancel creates no filter");
+}
+
+/// Sampling Quality's optional Mesh port is asked for the same way.
+void TestQualityMesh(pqPipelineSource* particles, pqPipelineSource* mesh)
+{
+  pqPipelineSource* filter = CreateWithDialog(
+    particles,
+    [&](pqChangeInputDialog* dialog) {
+      SelectForPort(dialog, "Mesh", { mesh });
+      dialog->accept();
+    },
+    "LeavenSamplingQuality");
+  Check(filter != nullptr, "OK creates Sampling Quality");
+  if (filter)
+  {
+    Check(vtkSMPropertyHelper(filter->getProxy(), "Input").GetAsProxy(0) == particles->getProxy() &&
+        vtkSMPropertyHelper(filter->getProxy(), "Mesh").GetAsProxy(0) == mesh->getProxy(),
+      "Sampling Quality's Input and Mesh");
+    pqApplicationCore::instance()->getObjectBuilder()->destroy(filter);
+  }
 }
 
 /// The Filters menu's state for \p xmlName with the current selection, as
@@ -259,6 +281,7 @@ int main(int argc, char* argv[])
   TestWithObstacle(mesh, obstacle);
   TestWithoutObstacle(mesh);
   TestCancel(mesh);
+  TestQualityMesh(obstacle, mesh);
   TestMenu(mesh, obstacle);
 
   if (Failures)

@@ -8,7 +8,9 @@ to the built plugin. Checks, as a user of the GUI meets them:
   of diameter 4), shows as spheres (Point Gaussian, shader Sphere, scaled by the
   point array Spacing, GaussianRadius 0.5, no scale function), coloured as the
   plugin's display defaults say (surface: Normals Z; grid: SignedDistance; blue
-  noise: solid), with the camera moved so that the whole output is in view;
+  noise: Volume), with the camera moved so that the whole output is in view;
+- Sampling Quality on the blue-noise particles shows them as the same spheres,
+  coloured by SpacingRatio;
 - the Signed Distance Field is coloured by SignedDistance with Cool to Warm on
   a range symmetric about 0 ([-m, m], m the largest |value|), kept (automatic
   rescale Never), also when particles coloured by SignedDistance are shown
@@ -112,7 +114,7 @@ else:
     samplers = (
         ("SurfaceSampler", "MinimumDistance", ("Normals", 2)),
         ("VolumeGridSampler", "Radius", ("SignedDistance", None)),
-        ("VolumeBlueNoiseSampler", "Radius", None),
+        ("VolumeBlueNoiseSampler", "Radius", ("Volume", None)),
     )
     shown = []
     for name, length, colour in samplers:
@@ -134,6 +136,17 @@ else:
         simple.Render(view)
         screenshot(view, name)
         shown.append(sampler)
+
+    # Sampling Quality on the blue noise: the same spheres, coloured by its measurement.
+    quality = simple.SamplingQuality(Input=shown[-1])
+    quality_display = simple.Show(quality, view)
+    simple.Hide(shown[-1], view)
+    simple.Render(view)
+    check_spheres("SamplingQuality", quality_display, ("SpacingRatio", None))
+    ratio = quality.PointData["SpacingRatio"].GetRange()
+    check(ratio[0] >= 1.0 - 1e-6, "SpacingRatio below 1: %s" % (ratio,))
+    screenshot(view, "SamplingQuality")
+    simple.Hide(quality, view)
 
     # The signed distance field: a slice coloured by SignedDistance, diverging and centred on 0.
     field = simple.SignedDistanceField(Input=mesh, Resolution=24)
