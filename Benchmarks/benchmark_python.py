@@ -11,7 +11,8 @@ turn, times
 - the same function given (vertices, triangles) numpy arrays;
 and, for each call, the core's own phases as the filter records them in the
 output's field data (surface: SecondsTrials + SecondsFill; grid: SecondsSdf
-+ SecondsBins + SecondsClassify + SecondsEmit: what the C++ benchmarks time).
++ SecondsBins + SecondsClassify + SecondsEmit: what the C++ benchmarks time;
+both plus SecondsVolume, the per-particle Volume array).
 The wall time minus the core's time of the same call is what the layers
 around the core add (conversion to the core mesh, preparation, the output
 polydata, and for the API options, observers and the result object); it
@@ -81,8 +82,8 @@ def main(folder, runs, threads):
     print("numpy (vertices, triangles) -> vtkPolyData (copies, checks): median %.4f s, min %.4f s\n"
           % (statistics.median(conversions), min(conversions)))
 
-    surface_phases = ("SecondsTrials", "SecondsFill")
-    grid_phases = ("SecondsSdf", "SecondsBins", "SecondsClassify", "SecondsEmit")
+    surface_phases = ("SecondsTrials", "SecondsFill", "SecondsVolume")
+    grid_phases = ("SecondsSdf", "SecondsBins", "SecondsClassify", "SecondsEmit", "SecondsVolume")
     cases = [  # name, function, its options, filter class, its properties, the core's phases
         ("surface euclidean", leaven.sample_surface, dict(min_distance=0.02, norm="euclidean"),
          leaven.vtkSurfaceSampler, dict(MinimumDistance=0.02, DistanceNorm=0), surface_phases),
@@ -96,7 +97,7 @@ def main(folder, runs, threads):
         properties = dict(properties, NormalizeMesh=1, Scale=(12.0, 12.0, 12.0), OutputFrame=0,
                           NumberOfThreads=threads)
         def core_of(fd):
-            return sum(fd.GetArray(phase).GetValue(0) for phase in phases)
+            return sum(fd.GetArray(phase).GetValue(0) for phase in phases if fd.GetArray(phase))
         raw, api, numpy_api = [], [], []
         for _ in range(runs):
             seconds, output = timed(lambda: raw_filter(cls, mesh, **properties))
