@@ -5,6 +5,7 @@ find_package(TBB QUIET)
 
 add_library(LeavenCore STATIC
   MeshDistance.cxx
+  Memory.cxx
   MeshIO.cxx
   MeshPreparation.cxx
   ParticleVolume.cxx
@@ -18,6 +19,7 @@ add_library(LeavenCore STATIC
   SphDensity.cxx
   SurfaceSampler.cxx
   TriangleMesh.cxx
+  Validation.cxx
   VolumeBlueNoiseSampler.cxx
   VolumeDomain.cxx
   VolumeGridSampler.cxx

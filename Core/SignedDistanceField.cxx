@@ -77,11 +77,13 @@
 #include "SignedDistanceField.h"
 
 #include "Errors.h"
+#include "Memory.h"
 #include "Parallel.h"
 #include "SdfBasis.h"
 #include "SdfContinuity.h"
 #include "SdfSign.h"
 #include "SdfTree.h"
+#include "Validation.h"
 #include "WindingNumber.h"
 
 #include <algorithm>
@@ -103,7 +105,7 @@ namespace {
 std::atomic<std::size_t> gBuildCount{0};
 
 constexpr char kMagic[8] = {'L', 'V', 'N', 'S', 'D', 'F', '\r', '\n'};
-constexpr std::uint32_t kFormatVersion = 1;
+constexpr std::uint32_t kFormatVersion = 2; // 2: exact fields, signJumpsOffSurface
 constexpr int kMaxRootsPerAxis = 8;
 constexpr int kMaxDepth = 16;            // integer coordinates: 8 roots * 2^(16 + 1) < 2^21
 constexpr double kParityGuard = 0.3;     // weight of the degree p - 1 norm in the estimate
@@ -195,34 +197,30 @@ std::uint64_t mortonKey(const LeafCell& c) {
          spreadBits(static_cast<std::uint64_t>(c.min[2])) << 2;
 }
 
-void validate(const SdfOptions& o) {
-  auto fail = [](const std::string& what) { throw InvalidInput("SDF options: " + what); };
-  if (!(std::isfinite(o.tolerance) && o.tolerance > 0.0))
-    fail("tolerance must be finite and positive (got " + std::to_string(o.tolerance) + ")");
-  if (o.maximumDepth < 0 || o.maximumDepth > kMaxDepth)
-    fail("maximumDepth must be in [0, " + std::to_string(kMaxDepth) + "] (got " + std::to_string(o.maximumDepth) + ")");
-  if (o.maximumDegree < 1 || o.maximumDegree > kMaxDegree)
-    fail("maximumDegree must be in [1, " + std::to_string(kMaxDegree) + "] (got " + std::to_string(o.maximumDegree) + ")");
-  if (o.initialDegree < 1 || o.initialDegree > o.maximumDegree)
-    fail("initialDegree must be in [1, maximumDegree] (got " + std::to_string(o.initialDegree) + ")");
-  if (!(std::isfinite(o.padding) && o.padding >= 0.0))
-    fail("padding must be finite and non-negative (got " + std::to_string(o.padding) + ")");
-  if (o.maximumCoefficients == 0)
-    fail("maximumCoefficients must be positive");
-  if (!(std::isfinite(o.farFieldSlope) && o.farFieldSlope >= 0.0))
-    fail("farFieldSlope must be finite and non-negative (got " + std::to_string(o.farFieldSlope) + ")");
-  if (!(std::isfinite(o.windingNumberBeta) && o.windingNumberBeta > 0.0))
-    fail("windingNumberBeta must be finite and positive (got " + std::to_string(o.windingNumberBeta) + ")");
-  if (!(std::isfinite(o.continuityPenalty) && o.continuityPenalty > 0.0))
-    fail("continuityPenalty must be finite and positive (got " + std::to_string(o.continuityPenalty) + ")");
-  if (!(std::isfinite(o.continuityGradientWeight) && o.continuityGradientWeight >= 0.0))
-    fail("continuityGradientWeight must be finite and non-negative (got " +
-         std::to_string(o.continuityGradientWeight) + ")");
-  if (!(std::isfinite(o.boundRefinement) && o.boundRefinement >= 0.0))
-    fail("boundRefinement must be finite and non-negative (got " + std::to_string(o.boundRefinement) + ")");
-  if (!(std::isfinite(o.boundSafety) && o.boundSafety >= 1.0))
-    fail("boundSafety must be finite and at least 1 (got " + std::to_string(o.boundSafety) + ")");
+} // namespace
+
+std::vector<std::string> validateOptions(const SdfOptions& o, const std::string& prefix) {
+  std::vector<std::string> warnings;
+  const std::string internal = "SdfOptions::";
+  requireInInterval(prefix + "Tolerance", o.tolerance, 0.0, 1.0); // 0: an exact field, no octree
+  requireInRange(prefix + "MaximumDepth", o.maximumDepth, 0, kMaxDepth);
+  requireInRange(prefix + "MaximumDegree", o.maximumDegree, 1, kMaxDegree);
+  requireInRange(internal + "initialDegree", o.initialDegree, 1, o.maximumDegree);
+  requireNonNegative(prefix + "Padding", o.padding);
+  requireAtLeast(internal + "maximumCoefficients",
+                 static_cast<long long>(std::min<std::size_t>(o.maximumCoefficients, std::size_t(1) << 62)), 1);
+  requireNonNegative(internal + "farFieldSlope", o.farFieldSlope);
+  requireInRange(internal + "sign", static_cast<long long>(o.sign), 0, 2);
+  requirePositive(internal + "windingNumberBeta", o.windingNumberBeta);
+  requirePositive(internal + "continuityPenalty", o.continuityPenalty);
+  requireNonNegative(internal + "continuityGradientWeight", o.continuityGradientWeight);
+  requireNonNegative(internal + "boundRefinement", o.boundRefinement);
+  requireInInterval(internal + "boundSafety", o.boundSafety, 1.0, std::numeric_limits<double>::max());
+  checkThreads("NumberOfThreads", o.threads, warnings);
+  return warnings;
 }
+
+namespace {
 
 /// True when two axis neighbours of the 3 x 3 x 3 lattice (spacing \p spacing)
 /// have opposite signs although their distances add up to more than their
@@ -245,6 +243,12 @@ bool inBox(const Box3& box, const Vec3& p) {
   return (box.min().array() <= p.array()).all() && (p.array() <= box.max().array()).all();
 }
 
+/// The mesh bounds grown by padding times their longest side on each side.
+Box3 paddedBox(const Box3& bounds, double padding) {
+  const Vec3 pad = Vec3::Constant(padding * bounds.sizes().maxCoeff());
+  return Box3(bounds.min() - pad, bounds.max() + pad);
+}
+
 } // namespace
 
 namespace sdf {
@@ -256,13 +260,15 @@ struct FieldData {
   Box3 bounds, domain;
   Octree tree;
   double orientation = 1.0; ///< -1 for a mesh wound inward (normals point inside)
+  bool exactOnly = false;   ///< tolerance 0: no octree, every query exact
   std::unique_ptr<MeshDistance> distance;
-  std::unique_ptr<PseudoNormals> pseudo;
+  std::unique_ptr<PseudoNormals> pseudo; ///< pseudonormal signs, and the octree build's shortcuts
   std::unique_ptr<WindingNumber> winding;
 
   void prepareOracles(const TriangleMesh& mesh) {
     distance = std::make_unique<MeshDistance>(mesh);
-    pseudo = std::make_unique<PseudoNormals>(mesh);
+    if (stats.sign == SignMethod::PseudoNormal || !exactOnly)
+      pseudo = std::make_unique<PseudoNormals>(mesh);
     if (stats.sign == SignMethod::WindingNumber)
       winding = std::make_unique<WindingNumber>(mesh, options.windingNumberBeta);
   }
@@ -292,7 +298,7 @@ struct FieldData {
         *bound = std::numeric_limits<double>::infinity();
       return std::numeric_limits<double>::quiet_NaN();
     }
-    if (!inBox(domain, p)) {
+    if (exactOnly || !inBox(domain, p)) {
       if (bound)
         *bound = 0.0;
       return signedFrom(p, distance->closest(p), gradient);
@@ -390,6 +396,24 @@ private:
   /// the measured bound; leaves whose bound exceeds boundRefinement targets are
   /// split (kinks, where the L2 estimate is content but the bound is not).
   void refine(const Progress& progress, int phase);
+  /// Build memory of a leaf of degree \p degree, for the memory budget: the
+  /// leaf with its exact lattice, its samples and coefficients (allocator
+  /// overhead included), twice the leaf itself for the list's spare capacity.
+  /// With the continuity post-process on, its share too (it runs while the
+  /// leaves are still held): about four shared faces a leaf, each with its
+  /// packed value and derivative jumps at the maximum degree, and eight
+  /// vectors of coefficients for the conjugate gradient (measured: the
+  /// post-process then needs about as much again as the leaves).
+  double leafBytes(int degree) const {
+    const double n = degree + 1, q = o_.maximumDegree + 1;
+    double bytes = 2.0 * sizeof(Leaf) + sizeof(Sample) * n * n * n + sizeof(double) * coefficientCount(degree) + 64.0;
+    if (o_.continuity)
+      bytes += 4.0 * (2.0 * sizeof(double) * q * (q + 1) / 2 + 64.0) + 8.0 * sizeof(double) * coefficientCount(degree);
+    return bytes;
+  }
+  /// What deciding a leaf of degree \p degree may hold at once: a fit one
+  /// degree higher and eight children (at most its degree).
+  double decisionBytes(int degree) const { return leafBytes(degree + 1) + 8.0 * leafBytes(degree); }
   /// The measured bound of a leaf's current fit (see measureBounds()).
   double measuredBound(const Leaf& leaf, const double* coefficients, int degree) const;
   std::array<double, 8> octantBounds(const Leaf& leaf, const double* coefficients, int degree) const;
@@ -691,10 +715,14 @@ void Builder::refine(const Progress& progress, int phase) {
       queue.emplace(ratio(l), i);
   };
   std::size_t total = 0;
-  for (const Leaf& l : leaves_)
+  double bytes = 0.0; // leafBytes() over the leaves: the build's memory
+  for (const Leaf& l : leaves_) {
     total += coefficientCount(l.fit.degree);
+    bytes += leafBytes(l.fit.degree);
+  }
   for (std::size_t i = 0; i < leaves_.size(); ++i)
     consider(static_cast<std::int32_t>(i));
+  const double budget = static_cast<double>(resolveMemoryLimit(o_.memoryLimit));
 
   const double firstWorst = queue.empty() ? 1.0 : queue.top().first;
   double done = 0.0;
@@ -703,9 +731,19 @@ void Builder::refine(const Progress& progress, int phase) {
     const std::size_t batch = std::min(queue.size(), std::max<std::size_t>(256, queue.size() / 4));
     std::vector<std::int32_t> work;
     work.reserve(batch);
+    // The decisions of a batch are held together: take no more than the memory budget allows.
+    double transient = 0.0;
     for (std::size_t b = 0; b < batch; ++b) {
+      const double more = decisionBytes(leaves_[queue.top().second].fit.degree);
+      if (bytes + transient + more > budget)
+        break;
+      transient += more;
       work.push_back(queue.top().second);
       queue.pop();
+    }
+    if (work.empty()) {
+      st.budgetReached = true;
+      break;
     }
     // Spatial order (deterministic): neighbouring cells share tree paths and
     // triangles in cache (measured: a third less time than queue order).
@@ -713,10 +751,11 @@ void Builder::refine(const Progress& progress, int phase) {
         return mortonKey(leaves_[x].cell) < mortonKey(leaves_[y].cell);
       });
     std::vector<Decision> decisions(work.size());
-    parallelFor(0, work.size(), [&](std::size_t begin, std::size_t end) {
+    // In chunks, so that an abort is answered within about 0.1 s of a large batch.
+    parallelForChunked(work.size(), [&](std::size_t begin, std::size_t end) {
       for (std::size_t i = begin; i < end; ++i)
         decisions[i] = decide(leaves_[work[i]], phase);
-    });
+    }, [&](std::size_t) { progress.report(done); });
     for (std::size_t i = 0; i < work.size(); ++i) {
       Decision& dec = decisions[i];
       st.distanceQueries += dec.counters.distance;
@@ -732,12 +771,19 @@ void Builder::refine(const Progress& progress, int phase) {
       const std::size_t removed = coefficientCount(p);
       const std::size_t added = dec.kind == 1 ? coefficientCount(p + 1) - removed
                                               : (childCoefficients > removed ? childCoefficients - removed : 0);
-      if (total + added > o_.maximumCoefficients) {
+      double addedBytes = -leafBytes(p);
+      if (dec.kind == 1)
+        addedBytes += leafBytes(p + 1);
+      else
+        for (const Leaf& c : dec.children)
+          addedBytes += leafBytes(c.fit.degree);
+      if (total + added > o_.maximumCoefficients || bytes + addedBytes > budget) {
         st.budgetReached = true;
         stop = true;
         continue;
       }
       total = total - removed + (dec.kind == 1 ? coefficientCount(p + 1) : childCoefficients);
+      bytes += addedBytes;
       if (dec.kind == 1) {
         ++st.pRefinements;
         leaf.fit = std::move(dec.raised);
@@ -761,11 +807,14 @@ void Builder::refine(const Progress& progress, int phase) {
         consider(slot);
       }
     }
-    // Progress: how far the worst ratio has come down (log scale), never backwards.
+    // Progress: how far the worst ratio has come down (log scale), or how
+    // close the budgets are when they will stop it first; never backwards.
     const double worst = queue.empty() ? 1.0 : queue.top().first;
-    done = std::max(done, firstWorst > 1.0 ? std::clamp(1.0 - std::log(std::max(worst, 1.0)) / std::log(firstWorst),
-                                                        0.0, 1.0)
-                                           : 1.0);
+    done = std::max({done,
+                     firstWorst > 1.0 ? std::clamp(1.0 - std::log(std::max(worst, 1.0)) / std::log(firstWorst), 0.0, 1.0)
+                                      : 1.0,
+                     std::min(1.0, bytes / budget),
+                     std::min(1.0, static_cast<double>(total) / static_cast<double>(o_.maximumCoefficients))});
     progress.report(done);
   }
 }
@@ -896,9 +945,7 @@ void Builder::run() {
   diagonal_ = d_.bounds.diagonal().norm();
 
   // Root grid of cubes over the padded box, centred on it.
-  const double longest = d_.bounds.sizes().maxCoeff();
-  const Vec3 pad = Vec3::Constant(o_.padding * longest);
-  const Box3 padded(d_.bounds.min() - pad, d_.bounds.max() + pad);
+  const Box3 padded = paddedBox(d_.bounds, o_.padding);
   const Vec3 sizes = padded.sizes();
   const double shortest = std::max(sizes.minCoeff(), sizes.maxCoeff() / kMaxRootsPerAxis);
   const int perLongest = std::clamp(static_cast<int>(std::lround(sizes.maxCoeff() / shortest)), 1, kMaxRootsPerAxis);
@@ -973,7 +1020,7 @@ SignedDistanceField::SignedDistanceField() : impl_(std::make_unique<Impl>()) {}
 SignedDistanceField::SignedDistanceField(const TriangleMesh& mesh, const SdfOptions& options, const Progress& progress)
     : impl_(std::make_unique<Impl>()) {
   const double start = now();
-  validate(options);
+  validateOptions(options);
   if (mesh.triangles.empty())
     throw InvalidInput("the mesh has no triangles");
   Impl& d = *impl_;
@@ -981,8 +1028,6 @@ SignedDistanceField::SignedDistanceField(const TriangleMesh& mesh, const SdfOpti
   d.hash = hashMesh(mesh);
   d.bounds = mesh.bounds();
   const MeshReport report = validateMesh(mesh);
-  const SuspectTriangles suspect = findSuspectTriangles(mesh, report);
-  d.stats.suspectTriangles = suspect.count;
   switch (options.sign) {
   case SignChoice::Automatic:
     d.stats.sign = report.isCleanClosed() ? SignMethod::PseudoNormal : SignMethod::WindingNumber;
@@ -995,13 +1040,24 @@ SignedDistanceField::SignedDistanceField(const TriangleMesh& mesh, const SdfOpti
     break;
   }
   d.orientation = report.signedVolume < 0.0 ? -1.0 : 1.0;
+  d.exactOnly = options.tolerance == 0.0;
   d.prepareOracles(mesh); // throws InvalidInput when no triangle has an area
   gBuildCount.fetch_add(1, std::memory_order_relaxed);
 
-  withThreads(options.threads, [&] {
-    Builder builder(d, suspect, progress);
-    builder.run();
-  });
+  if (d.exactOnly) {
+    d.domain = paddedBox(d.bounds, options.padding);
+    d.tree.origin = d.domain.min();
+    d.tree.rootSize = 0.0;
+    d.tree.rootCount = {0, 0, 0};
+    d.stats.signJumpsOffSurface = d.stats.sign == SignMethod::WindingNumber && report.unbalancedEdges > 0;
+  } else {
+    const SuspectTriangles suspect = findSuspectTriangles(mesh, report); // only the octree's sign shortcuts need them
+    d.stats.suspectTriangles = suspect.count;
+    withThreads(options.threads, [&] {
+      Builder builder(d, suspect, progress);
+      builder.run();
+    });
+  }
 
   SdfStats& st = d.stats;
   const Octree& t = d.tree;
@@ -1022,6 +1078,8 @@ SignedDistanceField::SignedDistanceField(const TriangleMesh& mesh, const SdfOpti
     else
       st.maximumFiniteBound = std::max(st.maximumFiniteBound, b);
   }
+  if (!d.exactOnly)
+    st.signJumpsOffSurface = st.unboundedLeaves > 0;
   st.buildSeconds = now() - start;
   progress.report(1.0);
 }
@@ -1040,7 +1098,7 @@ double SignedDistanceField::errorBound(const Vec3& p) const {
   const Impl& d = *impl_;
   if (!p.allFinite())
     return std::numeric_limits<double>::infinity();
-  if (!inBox(d.domain, p))
+  if (d.exactOnly || !inBox(d.domain, p))
     return 0.0;
   Vec3 xi;
   double size;
@@ -1083,6 +1141,9 @@ const SdfStats& SignedDistanceField::stats() const { return impl_->stats; }
 const SdfOptions& SignedDistanceField::options() const { return impl_->options; }
 const MeshDistance& SignedDistanceField::exact() const { return *impl_->distance; }
 std::uint64_t SignedDistanceField::meshHash() const { return impl_->hash; }
+bool SignedDistanceField::isExact() const { return impl_->exactOnly; }
+double SignedDistanceField::orientation() const { return impl_->orientation; }
+const sdf::PseudoNormals* SignedDistanceField::pseudoNormals() const { return impl_->pseudo.get(); }
 std::size_t SignedDistanceField::buildCount() { return gBuildCount.load(); }
 
 // ---------------------------------------------------------------------------
@@ -1168,6 +1229,8 @@ void SignedDistanceField::save(std::ostream& out) const {
   putBox(out, d.bounds);
   putBox(out, d.domain);
   put(out, d.orientation);
+  put<std::uint8_t>(out, d.exactOnly);
+  put<std::uint8_t>(out, s.signJumpsOffSurface);
   const Octree& t = d.tree;
   for (int a = 0; a < 3; ++a)
     put(out, t.origin[a]);
@@ -1215,7 +1278,7 @@ SignedDistanceField SignedDistanceField::load(std::istream& in, const TriangleMe
   o.continuityGradientWeight = get<double>(in);
   o.boundSafety = get<double>(in);
   o.boundRefinement = get<double>(in);
-  validate(o);
+  validateOptions(o);
   SdfStats& s = d.stats;
   for (std::size_t* v : {&s.leaves, &s.coefficients, &s.bytes, &s.suspectTriangles, &s.distanceQueries,
                          &s.windingQueries, &s.pRefinements, &s.hRefinements, &s.trimmedLeaves, &s.leavesAboveTarget,
@@ -1237,13 +1300,17 @@ SignedDistanceField SignedDistanceField::load(std::istream& in, const TriangleMe
   d.bounds = getBox(in);
   d.domain = getBox(in);
   d.orientation = get<double>(in);
+  d.exactOnly = get<std::uint8_t>(in) != 0;
+  s.signJumpsOffSurface = get<std::uint8_t>(in) != 0;
+  if (d.exactOnly != (o.tolerance == 0.0))
+    throw InvalidInput("SDF file: corrupt exact-field flag");
   Octree& t = d.tree;
   for (int a = 0; a < 3; ++a)
     t.origin[a] = get<double>(in);
   t.rootSize = get<double>(in);
   for (int a = 0; a < 3; ++a) {
     t.rootCount[a] = get<std::int32_t>(in);
-    if (t.rootCount[a] < 1 || t.rootCount[a] > kMaxRootsPerAxis)
+    if (!d.exactOnly && (t.rootCount[a] < 1 || t.rootCount[a] > kMaxRootsPerAxis))
       throw InvalidInput("SDF file: corrupt root grid");
   }
   t.depthReached = get<std::int32_t>(in);
@@ -1257,6 +1324,12 @@ SignedDistanceField SignedDistanceField::load(std::istream& in, const TriangleMe
   if (!in.read(magic, sizeof magic) || std::memcmp(magic, kMagic, sizeof kMagic) != 0)
     throw InvalidInput("SDF file: missing trailer (truncated or corrupt)");
 
+  if (d.exactOnly) { // no octree
+    if (!t.nodes.empty() || !t.degree.empty() || !t.bound.empty() || !t.coefficients.empty())
+      throw InvalidInput("SDF file: corrupt tree");
+    d.prepareOracles(mesh);
+    return field;
+  }
   // Consistency of the tree: every node index and coefficient range in bounds.
   const std::size_t leaves = t.degree.size();
   const std::size_t roots = static_cast<std::size_t>(t.rootCount[0]) * t.rootCount[1] * t.rootCount[2];

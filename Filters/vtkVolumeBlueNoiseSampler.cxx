@@ -1,6 +1,7 @@
 #include "vtkVolumeBlueNoiseSampler.h"
 
 #include "ParticleVolume.h"
+#include "Validation.h"
 #include "VolumeBlueNoiseSampler.h"
 #include "vtkLeavenFieldCache.h"
 #include "vtkLeavenMeshConversion.h"
@@ -33,12 +34,16 @@ vtkVolumeBlueNoiseSampler::vtkVolumeBlueNoiseSampler()
 vtkVolumeBlueNoiseSampler::~vtkVolumeBlueNoiseSampler() = default;
 
 //------------------------------------------------------------------------------
-leaven::VolumeBlueNoiseOptions vtkVolumeBlueNoiseSampler::MakeOptions(const leaven::filters::VolumeFields& fields)
+leaven::VolumeBlueNoiseOptions vtkVolumeBlueNoiseSampler::MakeOptions(const leaven::filters::VolumeFields* fields)
 {
+  leaven::requireAtLeast("Seed", this->Seed, 0);
   leaven::VolumeBlueNoiseOptions options;
   this->CopyDomainOptions(options, fields);
-  options.toPrepared = fields.mesh->toPrepared;
-  options.obstacles = fields.obstacles;
+  if (fields)
+  {
+    options.toPrepared = fields->mesh->toPrepared;
+    options.obstacles = fields->obstacles;
+  }
   options.density = this->Density;
   options.trials = this->Trials;
   options.seed = static_cast<std::uint64_t>(this->Seed);
@@ -49,7 +54,19 @@ leaven::VolumeBlueNoiseOptions vtkVolumeBlueNoiseSampler::MakeOptions(const leav
   options.maximumParticles = static_cast<std::uint64_t>(this->MaximumParticles);
   options.threads = this->NumberOfThreads;
   options.outputFrame = leaven::filters::MakeOutputFrame(this);
+  options.memoryLimit = leaven::filters::MakeMemoryLimit(this);
+  // The output's points and vertex cells, and Radius.
+  // The output's points and vertex cells, Radius and Spacing (float), Volume
+  // (double) and Mass (double) when asked for.
+  options.extraBytesPerParticle = leaven::filters::kPointAndVertexBytes + 2 * sizeof(float) +
+    sizeof(double) + (this->RestDensity > 0.0 ? sizeof(double) : 0);
   return options;
+}
+
+//------------------------------------------------------------------------------
+std::vector<std::string> vtkVolumeBlueNoiseSampler::ValidateOptions()
+{
+  return leaven::validateOptions(this->MakeOptions(nullptr));
 }
 
 //------------------------------------------------------------------------------
@@ -59,7 +76,7 @@ int vtkVolumeBlueNoiseSampler::Sample(const leaven::filters::VolumeFields& field
   namespace lf = leaven::filters;
   const lf::CachedField& mesh = *fields.mesh;
 
-  const leaven::VolumeBlueNoiseOptions options = this->MakeOptions(fields);
+  const leaven::VolumeBlueNoiseOptions options = this->MakeOptions(&fields);
   const leaven::VolumeBlueNoiseSamples samples =
     leaven::sampleVolumeBlueNoise(*mesh.field, options, progress);
   const leaven::VolumeBlueNoiseSamples::Stats& stats = samples.stats;

@@ -70,27 +70,27 @@ public:
   ///@{
   /**
    * rho_V: candidates per cell (of side 2r / sqrt(3)), drawn lazily. The
-   * paper recommends rho_V = Trials. Default 10.
+   * paper recommends rho_V = Trials. Finite and > 0, else an error. Default 10.
    */
-  vtkSetClampMacro(Density, double, 1e-6, VTK_DOUBLE_MAX);
+  vtkSetMacro(Density, double);
   vtkGetMacro(Density, double);
   ///@}
 
   ///@{
   /**
-   * Dart-throwing rounds: each cell tries up to this many of its candidates.
-   * Default 10.
+   * Dart-throwing rounds: each cell tries up to this many of its candidates
+   * (at least 1, else an error). Default 10.
    */
-  vtkSetClampMacro(Trials, int, 1, VTK_INT_MAX);
+  vtkSetMacro(Trials, int);
   vtkGetMacro(Trials, int);
   ///@}
 
   ///@{
   /**
-   * Random seed. The same seed gives the same output, whatever the number of
-   * threads. Default 0.
+   * Random seed (>= 0, else an error). The same seed gives the same output,
+   * whatever the number of threads. Default 0.
    */
-  vtkSetClampMacro(Seed, int, 0, VTK_INT_MAX);
+  vtkSetMacro(Seed, int);
   vtkGetMacro(Seed, int);
   ///@}
 
@@ -117,9 +117,9 @@ public:
 
   ///@{
   /**
-   * Relax: number of iterations. Default 30.
+   * Relax: number of iterations (>= 0, else an error). Default 30.
    */
-  vtkSetClampMacro(RelaxIterations, int, 0, VTK_INT_MAX);
+  vtkSetMacro(RelaxIterations, int);
   vtkGetMacro(RelaxIterations, int);
   ///@}
 
@@ -132,11 +132,14 @@ protected:
 
 #ifndef __VTK_WRAP__
   /// The core sampling options these properties stand for, on \p fields
-  /// (the resolved radius, the obstacles and the frame map).
-  leaven::VolumeBlueNoiseOptions MakeOptions(const leaven::filters::VolumeFields& fields);
+  /// (the resolved radius, the obstacles and the frame map); without them
+  /// (null: checking options before any input is read) an automatic radius
+  /// stands as 1.
+  leaven::VolumeBlueNoiseOptions MakeOptions(const leaven::filters::VolumeFields* fields);
   /// Samples the mesh's field (see vtkLeavenVolumeAlgorithm::Sample()).
   int Sample(const leaven::filters::VolumeFields& fields, vtkPolyData* output,
     const leaven::Progress& progress) override;
+  std::vector<std::string> ValidateOptions() override;
 #endif
 
   double Density;

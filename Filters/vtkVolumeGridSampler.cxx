@@ -34,6 +34,8 @@ vtkVolumeGridSampler::vtkVolumeGridSampler()
   this->MaximumParticles = static_cast<vtkIdType>(defaults.maximumParticles);
   this->NumberOfThreads = defaults.threads;
   this->OutputFrame = static_cast<int>(defaults.outputFrame);
+  this->ComputeSignedDistance = defaults.signedDistance;
+  this->SdfTolerance = leaven::kGridFieldTolerance;
 }
 
 //------------------------------------------------------------------------------
@@ -52,18 +54,34 @@ const char* vtkVolumeGridSampler::GetLatticeOriginAsString() const
 }
 
 //------------------------------------------------------------------------------
-leaven::VolumeGridOptions vtkVolumeGridSampler::MakeOptions(const leaven::filters::VolumeFields& fields)
+leaven::VolumeGridOptions vtkVolumeGridSampler::MakeOptions(const leaven::filters::VolumeFields* fields)
 {
   leaven::VolumeGridOptions options;
   this->CopyDomainOptions(options, fields);
-  options.toPrepared = fields.mesh->toPrepared;
-  options.obstacles = fields.obstacles;
+  if (fields)
+  {
+    options.toPrepared = fields->mesh->toPrepared;
+    options.obstacles = fields->obstacles;
+  }
   options.lattice = static_cast<leaven::Lattice>(this->Lattice);
   options.origin = static_cast<leaven::LatticeOrigin>(this->LatticeOrigin);
   options.maximumParticles = static_cast<std::uint64_t>(this->MaximumParticles);
   options.threads = this->NumberOfThreads;
   options.outputFrame = leaven::filters::MakeOutputFrame(this);
+  options.signedDistance = this->ComputeSignedDistance != 0;
+  options.memoryLimit = leaven::filters::MakeMemoryLimit(this);
+  // The output's points and vertex cells, Radius and Spacing (float), Volume
+  // (double), and SignedDistance (float) and Mass (double) when asked for.
+  options.extraBytesPerParticle = leaven::filters::kPointAndVertexBytes + 2 * sizeof(float) +
+    sizeof(double) + (this->ComputeSignedDistance ? sizeof(float) : 0) +
+    (this->RestDensity > 0.0 ? sizeof(double) : 0);
   return options;
+}
+
+//------------------------------------------------------------------------------
+std::vector<std::string> vtkVolumeGridSampler::ValidateOptions()
+{
+  return leaven::validateOptions(this->MakeOptions(nullptr));
 }
 
 //------------------------------------------------------------------------------
@@ -73,7 +91,7 @@ int vtkVolumeGridSampler::Sample(const leaven::filters::VolumeFields& fields, vt
   namespace lf = leaven::filters;
   const lf::CachedField& mesh = *fields.mesh;
 
-  const leaven::VolumeGridOptions options = this->MakeOptions(fields);
+  const leaven::VolumeGridOptions options = this->MakeOptions(&fields);
   const leaven::VolumeGridSamples samples =
     leaven::sampleVolumeGrid(*mesh.field, options, progress);
   const leaven::VolumeGridSamples::Stats& stats = samples.stats;
@@ -84,17 +102,19 @@ int vtkVolumeGridSampler::Sample(const leaven::filters::VolumeFields& fields, vt
     leaven::latticeVolumes(samples.positions.size(), samples.lattice.volumePerPoint(),
       options.toPrepared, options.outputFrame),
     this->RestDensity, options.toPrepared, options.outputFrame);
+  if (options.signedDistance)
   {
-    // The field's value, in the output frame's length unit when that is one.
+    // The exact signed distance, in the output frame's length unit when that is one.
     const bool rescale = options.outputFrame == leaven::OutputFrame::InputUnits &&
       options.toPrepared.isUniform();
     const double unit = rescale ? 1.0 / options.toPrepared.scale.x() : 1.0;
     vtkNew<vtkFloatArray> sd;
     sd->SetName("SignedDistance");
-    sd->SetNumberOfTuples(static_cast<vtkIdType>(samples.signedDistance.size()));
+    float* values = lf::AllocateArray(
+      sd.Get(), static_cast<vtkIdType>(samples.signedDistance.size()), 1, "SignedDistance");
     for (std::size_t i = 0; i < samples.signedDistance.size(); ++i)
     {
-      sd->SetValue(static_cast<vtkIdType>(i), static_cast<float>(samples.signedDistance[i] * unit));
+      values[i] = static_cast<float>(samples.signedDistance[i] * unit);
     }
     output->GetPointData()->AddArray(sd);
   }
@@ -106,6 +126,7 @@ int vtkVolumeGridSampler::Sample(const leaven::filters::VolumeFields& fields, vt
   lf::AddField(fd, "OutputRadius", samples.radius);
   lf::AddField(fd, "Lattice", std::string(this->GetLatticeAsString()));
   lf::AddField(fd, "LatticeOrigin", std::string(this->GetLatticeOriginAsString()));
+  lf::AddField(fd, "ComputeSignedDistance", static_cast<long long>(options.signedDistance ? 1 : 0));
   this->AddFieldOptionFields(fd, fields);
   lf::AddField(fd, "Particles", static_cast<long long>(stats.count));
   lf::AddField(fd, "Volume", stats.volume);
@@ -121,6 +142,7 @@ int vtkVolumeGridSampler::Sample(const leaven::filters::VolumeFields& fields, vt
   lf::AddField(fd, "ExactDistances", static_cast<long long>(stats.exactDistances));
   lf::AddField(fd, "FieldSigns", static_cast<long long>(stats.fieldSigns));
   lf::AddField(fd, "ExactSigns", static_cast<long long>(stats.exactSigns));
+  lf::AddField(fd, "FarDistances", static_cast<long long>(stats.farDistances));
   lf::AddField(fd, "PointByPoint", static_cast<long long>(stats.pointByPoint ? 1 : 0));
   this->AddFieldResultFields(fd, fields);
   lf::AddField(fd, "SecondsBins", stats.secondsBins);
@@ -144,4 +166,5 @@ void vtkVolumeGridSampler::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Lattice: " << this->GetLatticeAsString() << "\n";
   os << indent << "LatticeOrigin: " << this->GetLatticeOriginAsString() << "\n";
+  os << indent << "ComputeSignedDistance: " << (this->ComputeSignedDistance ? "On" : "Off") << "\n";
 }
