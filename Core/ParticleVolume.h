@@ -24,7 +24,8 @@
 ///    clearance plus 2r to the surface, to an obstacle or (Invert) to the
 ///    box's walls, decided by the fields where their error bounds allow and
 ///    by a bounded exact search otherwise. Its factor is reported (measured
-///    1.2-1.3 on the shared meshes). Cost O(n k) (k neighbours in 27 bins,
+///    1.16 on the bunny x2 to 1.30 on the dragon x12 at r = 0.02, the
+///    first layer holding 27 % to 13 % of the particles). Cost O(n k) (k neighbours in 27 bins,
 ///    SphDensity.h) plus one field value per particle and surface, and an
 ///    exact search where the field's bound does not decide.
 ///  - Surface (boundary particles): the volume of Akinci et al. 2012,

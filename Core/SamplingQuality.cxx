@@ -57,7 +57,7 @@ std::vector<double> spacingRatios(const std::vector<Vec3>& x, const NeighbourBin
 class SignedDistanceWalk {
 public:
   explicit SignedDistanceWalk(const SignedDistanceField& field)
-      : field_(field), closed_(field.stats().unboundedLeaves == 0),
+      : field_(field), closed_(!field.stats().signJumpsOffSurface),
         onSurface_(1e-12 * field.meshBounds().diagonal().norm()) {}
 
   double operator()(const Vec3& p) {

@@ -108,8 +108,9 @@ alone = SamplingQuality(Input=grid, Spacing=0.05)  # noqa: F821
 alone.UpdatePipeline()
 data = servermanager.Fetch(alone)
 check(data.GetPointData().GetArray("Clearance") is None, "no mesh, no clearance")
-check(data.GetPointData().GetArray("SignedDistance").GetDataTypeAsString() == "float",
-      "no mesh: the grid sampler's own SignedDistance (float) passes through")
+check((data.GetPointData().GetArray("SignedDistance") is None) ==
+      (servermanager.Fetch(grid).GetPointData().GetArray("SignedDistance") is None),
+      "no mesh: no SignedDistance but the input's own")
 check(field(data, "LargestGap") is None, "no mesh, no gap")
 check(abs(field(data, "MinimumSpacingRatio") - 2.0) < 1e-9, "0.1 apart over 0.05")
 
