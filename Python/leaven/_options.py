@@ -28,6 +28,8 @@ ALIASES = {
     "max_depth": "maximum_depth",
     "max_degree": "maximum_degree",
     "threads": "number_of_threads",
+    "probes": "number_of_probes",
+    "set": "particle_set",
 }
 
 
@@ -70,11 +72,12 @@ class Property:
         self.doc = _documentation(getattr(cls, "Set" + name))
         raw = getattr(fresh, "Get" + name)()
         self.minimum, self.maximum = self._range(fresh)
+        values = self._enumeration_values(cls) if hasattr(cls, "Get%sAsString" % name) else []
         if hasattr(cls, name + "On"):
             self.kind, self.default = "bool", bool(raw)
-        elif hasattr(cls, "Get%sAsString" % name):
+        elif values:
             self.kind = "enum"
-            self.choices = self._choices(cls)
+            self.choices = self._choices(cls, values)
             self.default = self.choices_by_value[raw]
         elif isinstance(raw, tuple):
             self.kind, self.default = "vector", raw
@@ -88,11 +91,20 @@ class Property:
         high = getattr(fresh, "Get%sMaxValue" % self.name, None)
         return (low() if low else None, high() if high else None)
 
-    def _choices(self, cls):
-        """Accepted spellings -> value, from GetXAsString() over the clamp range."""
+    def _enumeration_values(self, cls):
+        """The values of property X's enumeration: the class's constants of the enum type "Xs" (as
+        vtkSurfaceSampler.DistanceNorms holds EUCLIDEAN and GEODESIC), else the clamp's range."""
+        values = sorted({int(v) for klass in cls.__mro__ for v in vars(klass).values()
+                         if type(v).__name__ == self.name + "s"})
+        if not values and self.minimum is not None and self.maximum is not None:
+            values = list(range(int(self.minimum), int(self.maximum) + 1))
+        return values
+
+    def _choices(self, cls, values):
+        """Accepted spellings -> value, from GetXAsString() of each value."""
         scratch = cls()
         labels = {}
-        for value in range(int(self.minimum), int(self.maximum) + 1):
+        for value in values:
             getattr(scratch, "Set" + self.name)(value)
             labels[value] = getattr(scratch, "Get%sAsString" % self.name)()
         self.choices_by_value = {v: snake_case(label.replace(" ", "")) for v, label in labels.items()}
@@ -202,7 +214,10 @@ class Options:
             prop = self.properties[full]
             converted = prop.convert(value)
             setter = getattr(algorithm, "Set" + prop.name)
-            setter(*converted) if prop.kind == "vector" else setter(converted)
+            try:
+                setter(*converted) if prop.kind == "vector" else setter(converted)
+            except (OverflowError, TypeError) as error:  # a number the property's C++ type cannot hold
+                raise ValueError("%s = %r: %s" % (keyword, value, error)) from None
 
     def parameter_names(self):
         """The filter's property names (CamelCase), to tell parameters from statistics in field data."""

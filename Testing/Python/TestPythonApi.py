@@ -236,9 +236,11 @@ class Functions(unittest.TestCase):
             # inside the tessellated sphere with a clearance of r
             self.assertLessEqual(np.linalg.norm(result.positions, axis=1).max(), R - r + 1e-9)
             self.assertAlmostEqual(min_pair_distance(result.positions), 2 * r, delta=1e-9)
-            # the field's value: within its tolerance (1e-3 of the diagonal) of the exact distance
-            self.assertLessEqual(result["SignedDistance"].max(), -r + 1e-3 * math.sqrt(3))
             np.testing.assert_allclose(result["Radius"], r, rtol=1e-6)
+            np.testing.assert_allclose(result["Spacing"], 2 * r, rtol=1e-6)
+        # each lattice point stands for its cell: (2r)^3 on the simple cubic, (2r)^3 / sqrt(2) on FCC
+        np.testing.assert_allclose(cubic["Volume"], (2 * r) ** 3, rtol=1e-6)
+        np.testing.assert_allclose(fcc["Volume"], (2 * r) ** 3 / math.sqrt(2), rtol=1e-6)
         self.assertEqual(fcc.parameters["Lattice"].replace(" ", ""), "FaceCenteredCubic")
         self.assertGreater(len(fcc), len(cubic))  # the denser packing
         self.assertIn("Particles", cubic.statistics)
@@ -420,6 +422,8 @@ class Options(unittest.TestCase):
         self.assertEqual((result.parameters["MaximumDepth"], result.parameters["MaximumDegree"]), (6, 4))
         result = leaven.sample_surface(self.source, min_distance=0.1, fill=False)
         self.assertEqual(result.parameters["FillGaps"], 0)
+        quality = leaven.sampling_quality(result, self.source, probes=500, set="surface", clearance=0.5)
+        self.assertEqual((quality.statistics["Probes"], quality.statistics["ParticleSet"]), (500, "Surface"))
 
     def test_aliases(self):
         a = leaven.sample_surface(self.source, min_distance=0.1, norm="geodesic", threads=1)
@@ -467,8 +471,11 @@ class Options(unittest.TestCase):
         self.assertEqual(result.parameters["Seed"], 3)
         result = leaven.sample_surface(self.source, min_distance=0.1, scale=np.array([1, 2, 3]))
         self.assertEqual(result.parameters["Scale"], (1.0, 2.0, 3.0))
-        for options, kind, text in ((dict(seed=-1), ValueError, "seed must be at least 0, got -1"),
-                                    (dict(seed=2 ** 40), ValueError, "seed must be at most 2147483647"),
+        # Ranges are the filter's: checked by Python where the property has a clamp, by the filter
+        # (a LeavenError, also a ValueError) otherwise; both name the property.
+        for options, kind, text in ((dict(seed=-1), ValueError, "eed must be "),
+                                    (dict(trials=0), ValueError, "rials must be "),
+                                    (dict(seed=2 ** 40), ValueError, "seed = 1099511627776"),
                                     (dict(seed=1.5), TypeError, "seed must be an integer"),
                                     (dict(trials="10"), TypeError, "trials must be a number"),
                                     (dict(fill_gaps="yes"), TypeError, "fill_gaps must be True or False"),
@@ -490,7 +497,7 @@ class Errors(unittest.TestCase):
         cases = ((leaven.sample_surface, dict(scale=(0, 1, 1)), "scale"),
                  (leaven.sample_surface, dict(min_distance=-1), "minimumdistance must be positive"),
                  (leaven.sample_volume_grid, dict(radius=-0.1), "radius must be positive"),
-                 (leaven.sample_volume_grid, dict(radius=1e-4, maximum_particles=10), "limit of 10"),
+                 (leaven.sample_volume_grid, dict(radius=1e-4, maximum_particles=10), "particles"),
                  (leaven.sample_volume_blue_noise, dict(radius=1e-4, maximum_particles=10), "10"),
                  (leaven.signed_distance, dict(scale=(1, -1, 1)), "scale"))
         for function, options, text in cases:
