@@ -89,10 +89,21 @@ class Property:
         return (low() if low else None, high() if high else None)
 
     def _choices(self, cls):
-        """Accepted spellings -> value, from GetXAsString() over the clamp range."""
+        """Accepted spellings -> value, from GetXAsString() over the clamp range (or the SetXToY() values)."""
         scratch = cls()
         labels = {}
-        for value in range(int(self.minimum), int(self.maximum) + 1):
+        if self.minimum is not None and self.maximum is not None:
+            values = range(int(self.minimum), int(self.maximum) + 1)
+        else:
+            # A plain setter (invalid values are the core's error): the values
+            # are those of the SetXToY() methods.
+            prefix = "Set%sTo" % self.name
+            values = []
+            for method in sorted(m for m in dir(cls) if m.startswith(prefix)):
+                getattr(scratch, method)()
+                values.append(getattr(scratch, "Get" + self.name)())
+            values = sorted(set(values))
+        for value in values:
             getattr(scratch, "Set" + self.name)(value)
             labels[value] = getattr(scratch, "Get%sAsString" % self.name)()
         self.choices_by_value = {v: snake_case(label.replace(" ", "")) for v, label in labels.items()}
