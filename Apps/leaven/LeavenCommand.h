@@ -337,6 +337,9 @@ void Command::BindPreparation(Options<F>& options)
     { { "input", A::INPUT_UNITS }, { "prepared", A::PREPARED } },
     "write the result in the input's coordinates (input) or in the prepared frame "
     "(normalised and scaled)");
+  options.Number("--memory-limit", &A::GetMemoryLimit, &A::SetMemoryLimit, "MB",
+    "memory the filter may use, in megabytes; above its estimate it stops with an error. 0: "
+    "half of the memory this process may use");
 }
 
 } // namespace cli

@@ -194,6 +194,9 @@ protected:
       { { "box", Filter::BOUNDING_BOX }, { "world", Filter::WORLD } },
       "anchor the lattice at the sampling box's corner, or at the prepared frame's origin so "
       "that separately sampled objects share one lattice");
+    o.Flag("--signed-distance", &Filter::GetComputeSignedDistance,
+      &Filter::SetComputeSignedDistance,
+      "also write each particle's exact signed distance to the surface (SignedDistance)");
     o.Number("--rest-density", &Filter::GetRestDensity, &Filter::SetRestDensity, "DENSITY",
       "rest density rho_0, in mass per volume of the output's length unit; 0: none. With it, "
       "each particle gets a Mass array, rho_0 times its Volume");

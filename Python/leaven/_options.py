@@ -213,7 +213,10 @@ class Options:
             prop = self.properties[full]
             converted = prop.convert(value)
             setter = getattr(algorithm, "Set" + prop.name)
-            setter(*converted) if prop.kind == "vector" else setter(converted)
+            try:
+                setter(*converted) if prop.kind == "vector" else setter(converted)
+            except OverflowError:
+                raise ValueError("%s = %r is out of range for the filter's integer type" % (keyword, value)) from None
 
     def parameter_names(self):
         """The filter's property names (CamelCase), to tell parameters from statistics in field data."""

@@ -204,7 +204,8 @@ SUMMARY = re.compile(r"^leaven (\w+): ([\d,]+) (samples|particles), spacing ([^ 
 
 # Every property of each filter and its option: name, kind, and for choices the names.
 PREPARATION = {"NormalizeMesh": ("--normalize", "flag"), "Scale": ("--scale", "vector"),
-               "OutputFrame": ("--output-frame", {"prepared": 0, "input": 1})}
+               "OutputFrame": ("--output-frame", {"prepared": 0, "input": 1}),
+               "MemoryLimit": ("--memory-limit", "number")}
 VOLUME = {"Radius": ("--radius", "number"), "SurfaceClearance": ("--clearance", "number"),
           "Invert": ("--invert", "flag"), "BoxPadding": ("--box-padding", "number"),
           "SdfTolerance": ("--sdf-tolerance", "number"), "SdfMaximumDepth": ("--sdf-max-depth", "number"),
@@ -219,6 +220,7 @@ OPTIONS = {
     "grid": (leaven.vtkVolumeGridSampler, dict(PREPARATION, **VOLUME, **{
         "Lattice": ("--lattice", {"sc": 0, "bcc": 1, "fcc": 2, "hcp": 3}),
         "LatticeOrigin": ("--lattice-origin", {"box": 0, "world": 1}),
+        "ComputeSignedDistance": ("--signed-distance", "flag"),
         "RestDensity": ("--rest-density", "number")})),
     "bluenoise": (leaven.vtkVolumeBlueNoiseSampler, dict(PREPARATION, **VOLUME, **{
         "Density": ("--density", "number"), "Trials": ("--trials", "number"),
@@ -487,7 +489,7 @@ def case_errors():
     expect_failure(("grid", mesh, "-o", out, "--radius", -1), (1, 2), ["radius"], out)
     expect_failure(("grid", mesh, "-o", out, "--radius", "nan"), (1, 2), ["radius"], out)
     expect_failure(("surface", mesh, "-o", out, "--min-distance", -0.5), (1, 2), ["distance"], out)
-    expect_failure(("bluenoise", mesh, "-o", out, "--trials", 0), (2,), ["--trials"], out)
+    expect_failure(("bluenoise", mesh, "-o", out, "--trials", 0), (1, 2), ["trials", ">= 1"], out)
     expect_failure(("grid", mesh, "-o", out, "--lattice", "cubic"), (2,), ["--lattice", "sc|bcc|fcc|hcp"], out)
     expect_failure(("grid", mesh, "-o", out, "--scale", 1, 2), (2,), ["--scale"], out)
     expect_failure(("grid", mesh, "-o", out, "--scale", -1), (1, 2), ["scale"], out)

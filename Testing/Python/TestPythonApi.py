@@ -229,15 +229,16 @@ class Functions(unittest.TestCase):
 
     def test_volume_grid(self):
         r = 0.05
-        cubic = leaven.sample_volume_grid(self.source, radius=r, **INPUT_UNITS)
-        fcc = leaven.sample_volume_grid(self.source, radius=r, lattice="fcc", **INPUT_UNITS)
+        cubic = leaven.sample_volume_grid(self.source, radius=r, compute_signed_distance=True, **INPUT_UNITS)
+        fcc = leaven.sample_volume_grid(self.source, radius=r, lattice="fcc", compute_signed_distance=True,
+                                        **INPUT_UNITS)
         for result in (cubic, fcc):
             self.assertGreater(len(result), 100)
             # inside the tessellated sphere with a clearance of r
             self.assertLessEqual(np.linalg.norm(result.positions, axis=1).max(), R - r + 1e-9)
             self.assertAlmostEqual(min_pair_distance(result.positions), 2 * r, delta=1e-9)
-            # the field's value: within its tolerance (1e-3 of the diagonal) of the exact distance
-            self.assertLessEqual(result["SignedDistance"].max(), -r + 1e-3 * math.sqrt(3))
+            # the exact signed distance (on request): every centre at least r inside
+            self.assertLessEqual(result["SignedDistance"].max(), -r + 1e-6)
             np.testing.assert_allclose(result["Radius"], r, rtol=1e-6)
         self.assertEqual(fcc.parameters["Lattice"].replace(" ", ""), "FaceCenteredCubic")
         self.assertGreater(len(fcc), len(cubic))  # the denser packing
@@ -467,8 +468,8 @@ class Options(unittest.TestCase):
         self.assertEqual(result.parameters["Seed"], 3)
         result = leaven.sample_surface(self.source, min_distance=0.1, scale=np.array([1, 2, 3]))
         self.assertEqual(result.parameters["Scale"], (1.0, 2.0, 3.0))
-        for options, kind, text in ((dict(seed=-1), ValueError, "seed must be at least 0, got -1"),
-                                    (dict(seed=2 ** 40), ValueError, "seed must be at most 2147483647"),
+        for options, kind, text in ((dict(seed=-1), ValueError, "Seed must be >= 0, got -1"),
+                                    (dict(seed=2 ** 40), ValueError, "seed = 1099511627776 is out of range"),
                                     (dict(seed=1.5), TypeError, "seed must be an integer"),
                                     (dict(trials="10"), TypeError, "trials must be a number"),
                                     (dict(fill_gaps="yes"), TypeError, "fill_gaps must be True or False"),
@@ -490,7 +491,7 @@ class Errors(unittest.TestCase):
         cases = ((leaven.sample_surface, dict(scale=(0, 1, 1)), "scale"),
                  (leaven.sample_surface, dict(min_distance=-1), "minimumdistance must be positive"),
                  (leaven.sample_volume_grid, dict(radius=-0.1), "radius must be positive"),
-                 (leaven.sample_volume_grid, dict(radius=1e-4, maximum_particles=10), "limit of 10"),
+                 (leaven.sample_volume_grid, dict(radius=1e-4, maximum_particles=10), "above maximumparticles 10"),
                  (leaven.sample_volume_blue_noise, dict(radius=1e-4, maximum_particles=10), "10"),
                  (leaven.signed_distance, dict(scale=(1, -1, 1)), "scale"))
         for function, options, text in cases:

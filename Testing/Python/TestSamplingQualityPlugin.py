@@ -49,6 +49,7 @@ grid = VolumeGridSampler(Input=cube)  # noqa: F821 (defined by LoadPlugin)
 grid.Radius = 0.05
 grid.NormalizeMesh = 1
 grid.OutputFrame = "Input Units"
+grid.ComputeSignedDistance = 1
 quality = SamplingQuality(Input=grid, Mesh=cube)  # noqa: F821
 quality.Spacing = 0.1
 quality.RestDensity = 1000.0
