@@ -119,6 +119,8 @@ else:
     shown = []
     for name, length, colour in samplers:
         sampler = getattr(simple, name)(Input=mesh)
+        if name == "VolumeGridSampler":
+            sampler.ComputeSignedDistance = 1  # the array it is coloured by, computed on request
         value = getattr(sampler, length)
         check(abs(value - 0.02 * longest) < 1e-9, "%s %s default %s, expected 0.02 * %s" % (name, length, value, longest))
         look_away(view)
@@ -175,7 +177,7 @@ else:
 
     # The map is shared by name: particles coloured by SignedDistance shown
     # afterwards use it as it is, centred.
-    later = simple.VolumeGridSampler(Input=mesh, Lattice="Face Centered Cubic")
+    later = simple.VolumeGridSampler(Input=mesh, Lattice="Face Centered Cubic", ComputeSignedDistance=1)
     later_display = simple.Show(later, view)
     simple.Render(view)
     check(list(later_display.ColorArrayName) == ["POINTS", "SignedDistance"], "a later grid sampling's colour")
