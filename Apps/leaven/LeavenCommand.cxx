@@ -155,10 +155,11 @@ void Command::ConnectInputs(vtkAlgorithmOutput* mesh)
   this->GetFilter()->SetInputConnection(0, mesh);
 }
 
-vtkSmartPointer<vtkAlgorithm> Command::ReadMesh(const std::string& path)
+vtkSmartPointer<vtkAlgorithm> Command::ReadMesh(const std::string& path, bool requireSurface)
 {
   auto reader = vtkSmartPointer<vtkLeavenMeshReader>::New();
   reader->SetFileName(path.c_str());
+  reader->SetRequireSurface(requireSurface);
   Diagnostics::Get().Clear();
   reader->Update();
   ThrowIfFailed("");
@@ -251,7 +252,7 @@ int Command::Execute()
   ProgressBar bar(!this->Quiet);
   Diagnostics::Get().SetProgressBar(&bar);
 
-  vtkSmartPointer<vtkAlgorithm> mesh = ReadMesh(this->Input);
+  vtkSmartPointer<vtkAlgorithm> mesh = ReadMesh(this->Input, this->InputIsSurface());
   const double secondsRead = SecondsSince(start);
 
   const Clock::time_point startFilter = Clock::now();

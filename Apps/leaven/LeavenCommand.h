@@ -258,7 +258,9 @@ protected:
   virtual std::string Describe(vtkDataObject* output) = 0;
 
   /// Reads \p path with vtkLeavenMeshReader. \throw std::runtime_error with the reader's message.
-  static vtkSmartPointer<vtkAlgorithm> ReadMesh(const std::string& path);
+  static vtkSmartPointer<vtkAlgorithm> ReadMesh(const std::string& path, bool requireSurface = true);
+  /// Whether INPUT must be a surface (a particle file for `quality`).
+  virtual bool InputIsSurface() const { return true; }
 
   /// The options shared by every Leaven filter: --normalize, --scale, --output-frame.
   template <class F>
@@ -295,7 +297,10 @@ protected:
   {
     this->Binder = std::make_unique<Options<F>>(app, this->TheFilter.GetPointer());
     this->BindOptions(*this->Binder);
-    BindPreparation(*this->Binder);
+    if constexpr (std::is_base_of_v<vtkLeavenAlgorithm, F>)
+    {
+      BindPreparation(*this->Binder); // a mesh filter's preparation (not Sampling Quality)
+    }
   }
   void ApplyOptions() override { this->Binder->Apply(); }
 

@@ -13,6 +13,7 @@
 #include "vtkLeavenVolumeAlgorithm.h"
 #include "vtkPointData.h"
 #include "vtkPolyData.h"
+#include "vtkSamplingQuality.h"
 #include "vtkSignedDistanceField.h"
 #include "vtkSurfaceSampler.h"
 #include "vtkVolumeBlueNoiseSampler.h"
@@ -287,6 +288,80 @@ protected:
   }
 };
 
+//------------------------------------------------------------------------------
+class QualityCommand : public FilterCommand<vtkSamplingQuality>
+{
+public:
+  QualityCommand()
+    : FilterCommand("quality",
+        "measures a particle set (INPUT: a particle file), optionally against its mesh: spacing "
+        "ratio, SPH density, signed distance and clearance per particle, and the largest gap",
+        OutputKind::Particles)
+  {
+  }
+
+protected:
+  bool InputIsSurface() const override { return false; }
+
+  void BindOptions(Options<Filter>& o) override
+  {
+    auto mesh = std::make_shared<std::string>();
+    o.GetApp()
+      .add_option("--mesh", *mesh,
+        "the mesh the particles sample or fill, in the same coordinates: adds SignedDistance "
+        "and Clearance, the fraction inside and gap probes on or in it")
+      ->type_name("MESH");
+    this->Mesh = mesh;
+    o.Number("--spacing", &Filter::GetSpacing, &Filter::SetSpacing, "LENGTH",
+      "the intended minimum distance; 0: the input's Spacing array");
+    o.Number("--rest-density", &Filter::GetRestDensity, &Filter::SetRestDensity, "DENSITY",
+      "rest density rho_0 of the SPH density; 0: relative densities");
+    o.Number("--probes", &Filter::GetNumberOfProbes, &Filter::SetNumberOfProbes, "N",
+      "random probes looking for the largest gap");
+    o.Number("--seed", &Filter::GetSeed, &Filter::SetSeed, "N", "random seed of the probes");
+    o.Choice("--particle-set", &Filter::GetParticleSet, &Filter::SetParticleSet,
+      { { "auto", Filter::AUTOMATIC }, { "surface", Filter::SURFACE }, { "volume", Filter::VOLUME },
+        { "inverted", Filter::INVERTED_VOLUME } },
+      "what the particles sample, where the probes go: found from the mesh, the surface, its "
+      "inside, or its outside");
+    o.Number("--clearance", &Filter::GetSurfaceClearance, &Filter::SetSurfaceClearance, "FACTOR",
+      "the clearance of a volume set from the surface, in units of its radius");
+    o.Number("-j,--threads", &Filter::GetNumberOfThreads, &Filter::SetNumberOfThreads, "N",
+      "threads to use; 0: all available");
+  }
+
+  void ConnectInputs(vtkAlgorithmOutput* particles) override
+  {
+    FilterCommand<Filter>::ConnectInputs(particles);
+    if (!this->Mesh->empty())
+    {
+      this->MeshReader = Command::ReadMesh(*this->Mesh);
+      this->GetTypedFilter()->SetMeshConnection(this->MeshReader->GetOutputPort());
+    }
+  }
+
+  std::string Describe(vtkDataObject* output) override
+  {
+    std::string text = DescribeParticles(output, "particles measured", 1.0);
+    auto* fd = output ? output->GetFieldData() : nullptr;
+    for (const char* name : { "MinimumSpacingRatio", "LargestGapRatio", "FractionInside", "DensitySpread" })
+    {
+      vtkDataArray* array = fd ? fd->GetArray(name) : nullptr;
+      if (array && array->GetNumberOfTuples() > 0)
+      {
+        char number[64];
+        std::snprintf(number, sizeof(number), ", %s %.4g", name, array->GetComponent(0, 0));
+        text += number;
+      }
+    }
+    return text;
+  }
+
+private:
+  std::shared_ptr<std::string> Mesh;
+  vtkSmartPointer<vtkAlgorithm> MeshReader;
+};
+
 } // namespace
 
 //------------------------------------------------------------------------------
@@ -297,6 +372,7 @@ std::vector<std::unique_ptr<Command>> MakeCommands()
   commands.push_back(std::make_unique<GridCommand>());
   commands.push_back(std::make_unique<BlueNoiseCommand>());
   commands.push_back(std::make_unique<SdfCommand>());
+  commands.push_back(std::make_unique<QualityCommand>());
   return commands;
 }
 

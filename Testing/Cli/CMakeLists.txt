@@ -17,7 +17,7 @@ add_test(NAME Cli.FileIO
 # used to make the meshes and read the outputs back, and the built `leaven` package,
 # whose filters give the defaults and the reference results).
 set(leaven_cli "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}/leaven")
-set(cli_cases Help Surface Grid BlueNoise Sdf Readers Formats Obstacles Errors)
+set(cli_cases Help Surface Grid BlueNoise Sdf Readers Formats Obstacles Errors Quality)
 foreach (case IN LISTS cli_cases)
   add_test(NAME Cli.${case}
     COMMAND "${LEAVEN_SYSTEM_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestLeavenCli.py"

@@ -513,7 +513,33 @@ def case_errors():
           "too large a radius: no empty output")
 
 
-CASES = {"Help": case_help, "Surface": case_surface, "Grid": case_grid, "BlueNoise": case_bluenoise,
+def case_quality():
+    make_meshes()
+    run_ok("bluenoise", path("sphere.obj"), "-o", path("fluid.vtp"), "-r", 0.03, "--normalize", "-q")
+    out, _ = run_ok("quality", path("fluid.vtp"), "--mesh", path("sphere.obj"), "-o", path("q.vtp"))
+    check("MinimumSpacingRatio 1" in out and "FractionInside 1" in out, "quality summary: %r" % out)
+    data = read_vtk_data("q.vtp")
+    for name in ("SpacingRatio", "Density", "SignedDistance", "Clearance"):
+        check(data.GetPointData().GetArray(name) is not None, "quality: no %s array" % name)
+    ratio = data.GetPointData().GetArray("SpacingRatio").GetRange()
+    check(ratio[0] >= 1 - 1e-6, "quality: a pair closer than the spacing: %s" % (ratio,))
+    ref = leaven.vtkSamplingQuality()
+    reader = leaven.vtkLeavenMeshReader()
+    reader.SetFileName(path("fluid.vtp"))
+    reader.RequireSurfaceOff()
+    mesh = leaven.vtkLeavenMeshReader()
+    mesh.SetFileName(path("sphere.obj"))
+    ref.SetInputConnection(reader.GetOutputPort())
+    ref.SetMeshConnection(mesh.GetOutputPort())
+    ref.Update()
+    same_points(positions(data), positions(ref.GetOutput()), "quality output")
+    expected = vtk_to_numpy(ref.GetOutput().GetPointData().GetArray("SpacingRatio"))
+    check(np.array_equal(vtk_to_numpy(data.GetPointData().GetArray("SpacingRatio")), expected),
+          "quality: SpacingRatio differs from the filter run directly")
+    expect_failure(("quality", path("missing.vtp"), "-o", path("q2.vtp")), (1,), ["missing.vtp"], path("q2.vtp"))
+
+
+CASES = {"Quality": case_quality, "Help": case_help, "Surface": case_surface, "Grid": case_grid, "BlueNoise": case_bluenoise,
          "Sdf": case_sdf, "Readers": case_readers, "Formats": case_formats, "Obstacles": case_obstacles,
          "Errors": case_errors}
 
