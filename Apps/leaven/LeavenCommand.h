@@ -18,10 +18,7 @@
  *
  * A new subcommand is a FilterCommand<F> subclass with BindOptions() (one
  * line per property) and Describe() (the summary), plus one line in
- * MakeCommands() (LeavenCommands.cxx). A filter that is not a
- * vtkLeavenAlgorithm (vtkSamplingQuality: it takes particles, not a mesh to
- * prepare) gets no preparation options, and its subcommand may read its
- * INPUT otherwise (InputHelp(), ReadInput()).
+ * MakeCommands() (LeavenCommands.cxx).
  */
 
 #ifndef LeavenCommand_h
@@ -257,18 +254,13 @@ protected:
   virtual void ApplyOptions() = 0;
   /// Feeds the filter: the mesh on port 0 (more, e.g. obstacles, in subclasses).
   virtual void ConnectInputs(vtkAlgorithmOutput* mesh);
-  /// What INPUT is, for --help (its type name and help text): a mesh by default.
-  virtual std::string InputType() const { return "MESH"; }
-  virtual std::string InputHelp() const;
-  /// Reads INPUT: ReadMesh() by default.
-  virtual vtkSmartPointer<vtkAlgorithm> ReadInput(const std::string& path);
   /// The result in a few words: "N particles, spacing S (unit)".
   virtual std::string Describe(vtkDataObject* output) = 0;
 
   /// Reads \p path with vtkLeavenMeshReader. \throw std::runtime_error with the reader's message.
-  static vtkSmartPointer<vtkAlgorithm> ReadMesh(const std::string& path);
-  /// Same, for a file that may hold points only (particles): RequireSurface off.
-  static vtkSmartPointer<vtkAlgorithm> ReadPoints(const std::string& path);
+  static vtkSmartPointer<vtkAlgorithm> ReadMesh(const std::string& path, bool requireSurface = true);
+  /// Whether INPUT must be a surface (a particle file for `quality`).
+  virtual bool InputIsSurface() const { return true; }
 
   /// The options shared by every Leaven filter: --normalize, --scale, --output-frame.
   template <class F>
@@ -307,7 +299,7 @@ protected:
     this->BindOptions(*this->Binder);
     if constexpr (std::is_base_of_v<vtkLeavenAlgorithm, F>)
     {
-      BindPreparation(*this->Binder);
+      BindPreparation(*this->Binder); // a mesh filter's preparation (not Sampling Quality)
     }
   }
   void ApplyOptions() override { this->Binder->Apply(); }
@@ -350,6 +342,9 @@ void Command::BindPreparation(Options<F>& options)
     { { "input", A::INPUT_UNITS }, { "prepared", A::PREPARED } },
     "write the result in the input's coordinates (input) or in the prepared frame "
     "(normalised and scaled)");
+  options.Number("--memory-limit", &A::GetMemoryLimit, &A::SetMemoryLimit, "MB",
+    "memory the filter may use, in megabytes; above its estimate it stops with an error. 0: "
+    "half of the memory this process may use");
 }
 
 } // namespace cli

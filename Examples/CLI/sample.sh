@@ -71,10 +71,11 @@ blue=$(count bluenoise)
 head -n 1 "$out/fluid-bluenoise.csv" | grep -q "^x,y,z,Radius" || fail "fluid-bluenoise.csv header"
 [ "$(($(wc -l < "$out/fluid-bluenoise.csv") - 1))" = "$blue" ] || fail "fluid-bluenoise.csv rows"
 
-read -r ratio inside <<< "$(sed -n 's/^leaven quality: .*minimum spacing ratio \([^,]*\),.* \([0-9.]*\) % inside.*/\1 \2/p' "$summary")"
+ratio=$(sed -n 's/^leaven quality: .*MinimumSpacingRatio \([^,]*\),.*/\1/p' "$summary")
+inside=$(sed -n 's/^leaven quality: .*FractionInside \([^,]*\),.*/\1/p' "$summary")
 [ "$(count quality)" = "$fcc" ] || fail "quality: not the $fcc particles of the lattice"
 [ "$ratio" = 1 ] || fail "quality: the lattice's minimum spacing ratio is $ratio, not 1"
-[ "$inside" = 100 ] || fail "quality: $inside % of the lattice inside the mesh, not 100 %"
+[ "$inside" = 1 ] || fail "quality: a fraction $inside of the lattice inside the mesh, not 1"
 
 dims=$(sed -n 's/^leaven sdf: \([0-9]*\) x \([0-9]*\) x \([0-9]*\) image.*/\1 \2 \3/p' "$summary")
 read -r nx ny nz <<< "$dims"

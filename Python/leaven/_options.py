@@ -92,13 +92,16 @@ class Property:
         return (low() if low else None, high() if high else None)
 
     def _enumeration_values(self, cls):
-        """The values of property X's enumeration: the class's constants of the enum type "Xs" (as
-        vtkSurfaceSampler.DistanceNorms holds EUCLIDEAN and GEODESIC), else the clamp's range."""
-        values = sorted({int(v) for klass in cls.__mro__ for v in vars(klass).values()
-                         if type(v).__name__ == self.name + "s"})
-        if not values and self.minimum is not None and self.maximum is not None:
-            values = list(range(int(self.minimum), int(self.maximum) + 1))
-        return values
+        """The values of property X's enumeration: the clamp's range, or (a plain setter: invalid values
+        are the core's error) the values its SetXToY() methods set."""
+        if self.minimum is not None and self.maximum is not None:
+            return list(range(int(self.minimum), int(self.maximum) + 1))
+        scratch = cls()
+        values = set()
+        for method in sorted(m for m in dir(cls) if m.startswith("Set%sTo" % self.name)):
+            getattr(scratch, method)()
+            values.add(getattr(scratch, "Get" + self.name)())
+        return sorted(values)
 
     def _choices(self, cls, values):
         """Accepted spellings -> value, from GetXAsString() of each value."""
@@ -216,8 +219,8 @@ class Options:
             setter = getattr(algorithm, "Set" + prop.name)
             try:
                 setter(*converted) if prop.kind == "vector" else setter(converted)
-            except (OverflowError, TypeError) as error:  # a number the property's C++ type cannot hold
-                raise ValueError("%s = %r: %s" % (keyword, value, error)) from None
+            except OverflowError:
+                raise ValueError("%s = %r is out of range for the filter's integer type" % (keyword, value)) from None
 
     def parameter_names(self):
         """The filter's property names (CamelCase), to tell parameters from statistics in field data."""

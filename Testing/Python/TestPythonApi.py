@@ -229,13 +229,16 @@ class Functions(unittest.TestCase):
 
     def test_volume_grid(self):
         r = 0.05
-        cubic = leaven.sample_volume_grid(self.source, radius=r, **INPUT_UNITS)
-        fcc = leaven.sample_volume_grid(self.source, radius=r, lattice="fcc", **INPUT_UNITS)
+        cubic = leaven.sample_volume_grid(self.source, radius=r, compute_signed_distance=True, **INPUT_UNITS)
+        fcc = leaven.sample_volume_grid(self.source, radius=r, lattice="fcc", compute_signed_distance=True,
+                                        **INPUT_UNITS)
         for result in (cubic, fcc):
             self.assertGreater(len(result), 100)
             # inside the tessellated sphere with a clearance of r
             self.assertLessEqual(np.linalg.norm(result.positions, axis=1).max(), R - r + 1e-9)
             self.assertAlmostEqual(min_pair_distance(result.positions), 2 * r, delta=1e-9)
+            # the exact signed distance (on request): every centre at least r inside
+            self.assertLessEqual(result["SignedDistance"].max(), -r + 1e-6)
             np.testing.assert_allclose(result["Radius"], r, rtol=1e-6)
             np.testing.assert_allclose(result["Spacing"], 2 * r, rtol=1e-6)
         # each lattice point stands for its cell: (2r)^3 on the simple cubic, (2r)^3 / sqrt(2) on FCC
@@ -473,9 +476,9 @@ class Options(unittest.TestCase):
         self.assertEqual(result.parameters["Scale"], (1.0, 2.0, 3.0))
         # Ranges are the filter's: checked by Python where the property has a clamp, by the filter
         # (a LeavenError, also a ValueError) otherwise; both name the property.
-        for options, kind, text in ((dict(seed=-1), ValueError, "eed must be "),
-                                    (dict(trials=0), ValueError, "rials must be "),
-                                    (dict(seed=2 ** 40), ValueError, "seed = 1099511627776"),
+        for options, kind, text in ((dict(seed=-1), ValueError, "Seed must be >= 0, got -1"),
+                                    (dict(trials=0), ValueError, "Trials must be >= 1, got 0"),
+                                    (dict(seed=2 ** 40), ValueError, "seed = 1099511627776 is out of range"),
                                     (dict(seed=1.5), TypeError, "seed must be an integer"),
                                     (dict(trials="10"), TypeError, "trials must be a number"),
                                     (dict(fill_gaps="yes"), TypeError, "fill_gaps must be True or False"),
@@ -497,7 +500,7 @@ class Errors(unittest.TestCase):
         cases = ((leaven.sample_surface, dict(scale=(0, 1, 1)), "scale"),
                  (leaven.sample_surface, dict(min_distance=-1), "minimumdistance must be positive"),
                  (leaven.sample_volume_grid, dict(radius=-0.1), "radius must be positive"),
-                 (leaven.sample_volume_grid, dict(radius=1e-4, maximum_particles=10), "particles"),
+                 (leaven.sample_volume_grid, dict(radius=1e-4, maximum_particles=10), "above maximumparticles 10"),
                  (leaven.sample_volume_blue_noise, dict(radius=1e-4, maximum_particles=10), "10"),
                  (leaven.signed_distance, dict(scale=(1, -1, 1)), "scale"))
         for function, options, text in cases:
