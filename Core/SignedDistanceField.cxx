@@ -1135,6 +1135,32 @@ bool SignedDistanceField::exactInside(const Vec3& p, const MeshDistance::Closest
   return p.allFinite() && impl_->inside(p, c);
 }
 
+bool SignedDistanceField::exactInside(const Vec3& p, double surfaceFree, double& holdsWithin) const {
+  const Impl& d = *impl_;
+  holdsWithin = 0.0;
+  if (!p.allFinite())
+    return false;
+  if (d.stats.sign == SignMethod::PseudoNormal) {
+    holdsWithin = surfaceFree;
+    return d.pseudoInside(p, d.distance->closest(p));
+  }
+  const bool inside = d.windingInside(p);
+  if (d.winding->unbalancedEdges() == 0) {
+    holdsWithin = surfaceFree;
+    return inside;
+  }
+  // |w(q) - w(p)| <= |q - p| * gradientBound over a surface-free ball; keep w
+  // on p's side of 1/2 with kWindingSlack to spare for the approximation.
+  constexpr double kWindingSlack = 0.05;
+  const double w = d.orientation * (*d.winding)(p);
+  const double margin = std::abs(w - 0.5) - kWindingSlack;
+  if (!(surfaceFree > 0.0) || !(margin > 0.0) || (w >= 0.5) != inside)
+    return inside;
+  const double gradient = d.winding->gradientBound(p, surfaceFree);
+  holdsWithin = gradient * surfaceFree <= margin ? surfaceFree : margin / gradient;
+  return inside;
+}
+
 const Box3& SignedDistanceField::domain() const { return impl_->domain; }
 const Box3& SignedDistanceField::meshBounds() const { return impl_->bounds; }
 const SdfStats& SignedDistanceField::stats() const { return impl_->stats; }

@@ -157,6 +157,14 @@ public:
   bool exactInside(const Vec3& p) const;
   /// exactInside() when p's closest point \p c (exact().closest(p)) is known.
   bool exactInside(const Vec3& p, const MeshDistance::Closest& c) const;
+  /// exactInside(p), and in \p holdsWithin the radius of a ball around p
+  /// over which that side holds, for a ball of radius \p surfaceFree around p
+  /// that the surface does not enter: surfaceFree itself when the sign cannot
+  /// change off the surface (pseudonormals, or a winding number without
+  /// unbalanced edges), else as far as the winding number's gradient bound
+  /// keeps it from reaching 1/2 (WindingNumber::gradientBound(), with a margin
+  /// for its far-field approximation), possibly 0.
+  bool exactInside(const Vec3& p, double surfaceFree, double& holdsWithin) const;
 
   const Box3& domain() const;       ///< padded box the octree covers
   const Box3& meshBounds() const;   ///< the mesh's own bounding box

@@ -101,25 +101,37 @@ struct VolumeDomain::Impl {
 
   /// The memo's entry whose surface-free ball holds p, if any.
   const SideMemo::Entry* memoSide(const SurfaceConstraint& s, const Vec3& p, const SideMemo* memo) const {
-    if (memo && s.lipschitz)
+    if (memo)
       for (const SideMemo::Entry& e : memo->entries_)
         if (e.field == s.field && (p - e.centre).squaredNorm() < e.radius2)
           return &e;
     return nullptr;
   }
 
-  /// The robust side of p, through \p memo when the surface is closed (its
-  /// side is then constant in surface-free balls): \p clear is the radius of
-  /// a ball around p the surface does not enter, \p c p's closest point if known.
+  /// The robust side of p, through \p memo: \p clear is the radius of a
+  /// ball around p the surface does not enter, \p c p's closest point if
+  /// known. A closed surface's side holds in all of that ball; an open one's
+  /// as far as the winding number's gradient bound shows
+  /// (SignedDistanceField::exactInside()). \p holds, if given, receives the
+  /// radius of a ball around p over which the side is known to hold, found
+  /// afresh (not from the memo, so that it does not depend on the memo).
   bool sideOf(const SurfaceConstraint& s, const Vec3& p, double clear, const MeshDistance::Closest* c,
-              SideMemo* memo) const {
+              SideMemo* memo, double* holds = nullptr) const {
     using Entry = SideMemo::Entry;
-    const bool useMemo = memo && s.lipschitz;
-    if (const Entry* e = memoSide(s, p, memo))
+    if (const Entry* e = holds ? nullptr : memoSide(s, p, memo))
       return e->inside;
-    const bool inside = c ? s.field->exactInside(p, *c) : s.field->exactInside(p);
-    if (useMemo && clear > 0.0) {
-      const double r = clear * (1.0 - kTouchSlack); // a hair inside: rounding of the distance
+    double within = clear;
+    bool inside = false;
+    if (s.lipschitz)
+      inside = c ? s.field->exactInside(p, *c) : s.field->exactInside(p);
+    else if (memo || holds)
+      inside = s.field->exactInside(p, clear, within);
+    else
+      inside = s.field->exactInside(p);
+    if (holds)
+      *holds = within;
+    if (memo && within > 0.0) {
+      const double r = within * (1.0 - kTouchSlack); // a hair inside: rounding of the distance
       memo->entries_[memo->next_] = Entry{s.field, p, r * r, inside};
       memo->next_ = (memo->next_ + 1) % static_cast<int>(memo->entries_.size());
     }
@@ -148,11 +160,15 @@ struct VolumeDomain::Impl {
   /// Decision from the SDF at the box centre, its error bound and the box's
   /// half diagonal (the signed distance of a closed mesh is 1-Lipschitz).
   Verdict fieldVerdict(const SurfaceConstraint& s, const Vec3& centre, double halfDiagonal, SideMemo* memo) const {
+    // An open surface's signed distance may jump inside a box (across a
+    // hole): there the field's value decides points only.
+    if (!s.lipschitz && halfDiagonal > 0.0)
+      return openVerdict(s, centre, halfDiagonal, memo);
     double e = 0.0;
     const double v = s.field->valueAndBound(centre, e); // e may be +infinity: undecided
     const double slack = e + halfDiagonal;
     const Verdict byField = verdict(s.wantInside, v - slack, v + slack);
-    if (byField != Verdict::Undecided || !(halfDiagonal > 0.0) || !s.lipschitz)
+    if (byField != Verdict::Undecided || !(halfDiagonal > 0.0))
       return byField;
     // The exact signed distance at the centre decides the box unless the
     // threshold lies within the half diagonal of it; skip the query when the
@@ -166,6 +182,26 @@ struct VolumeDomain::Impl {
     if (!signOnly && u + halfDiagonal < t)
       return Verdict::Fail; // all of the box is closer than the clearance, on either side
     const double d = sideOf(s, centre, u, &c, memo) ? -u : u;
+    return verdict(s.wantInside, d - halfDiagonal, d + halfDiagonal);
+  }
+
+  /// fieldVerdict() for a surface whose sign may change off it (an open
+  /// mesh): the exact distance at the centre bounds the distance over the
+  /// box (1-Lipschitz), and the side is the centre's wherever it is shown to
+  /// hold over the whole box, a box the surface does not enter.
+  Verdict openVerdict(const SurfaceConstraint& s, const Vec3& centre, double halfDiagonal, SideMemo* memo) const {
+    exactQueries.fetch_add(1, std::memory_order_relaxed);
+    const MeshDistance::Closest c = closest(s, centre, memo);
+    const double u = std::sqrt(c.squaredDistance);
+    if (!signOnly && u + halfDiagonal < t)
+      return Verdict::Fail; // all of the box is closer than the clearance, on either side
+    if (!(u > halfDiagonal))
+      return Verdict::Undecided; // the surface may cross the box
+    double holds = 0.0;
+    const bool inside = sideOf(s, centre, u, &c, memo, &holds);
+    if (holds < halfDiagonal)
+      return Verdict::Undecided;
+    const double d = inside ? -u : u;
     return verdict(s.wantInside, d - halfDiagonal, d + halfDiagonal);
   }
 

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <numeric>
 #include <string>
 #include <vector>
@@ -48,12 +50,68 @@ struct TriangleData {
   std::array<double, 6> S{};  // (1/12) sum_v (v - c)(v - c)^T, symmetric
 };
 
+/// An unbalanced edge: a segment carrying a net current of |count| (the
+/// difference of the numbers of triangles that use it in its two directions).
+struct Current {
+  Vec3 a, b;
+  double weight = 0.0; ///< |count| * length / (4 pi)
+};
+
+/// A node of the hierarchy over the currents: a sphere holding its segments.
+struct CurrentNode {
+  Vec3 centre = Vec3::Zero();
+  double radius = 0.0;
+  double weight = 0.0; ///< sum of its currents' weights
+  std::int32_t left = -1, right = -1;
+  std::int32_t begin = 0, end = 0;
+};
+
+double segmentDistance(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double length2 = ab.squaredNorm();
+  const double t = length2 > 0.0 ? std::clamp((p - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
+}
+
+/// The unbalanced edges of \p mesh, O(T log T).
+std::vector<Current> unbalancedCurrents(const TriangleMesh& mesh) {
+  std::vector<std::pair<std::uint64_t, int>> directed;
+  directed.reserve(3 * mesh.triangles.size());
+  for (const auto& tri : mesh.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const auto u = static_cast<std::uint32_t>(tri[k]), v = static_cast<std::uint32_t>(tri[(k + 1) % 3]);
+      if (u != v)
+        directed.emplace_back(std::uint64_t(std::min(u, v)) << 32 | std::max(u, v), u < v ? 1 : -1);
+    }
+  std::sort(directed.begin(), directed.end());
+  std::vector<Current> currents;
+  for (std::size_t i = 0; i < directed.size();) {
+    std::size_t j = i;
+    int count = 0;
+    for (; j < directed.size() && directed[j].first == directed[i].first; ++j)
+      count += directed[j].second;
+    if (count != 0) {
+      const Vec3& a = mesh.vertices[directed[i].first >> 32];
+      const Vec3& b = mesh.vertices[directed[i].first & 0xffffffffu];
+      currents.push_back({a, b, std::abs(count) * (b - a).norm() / kFourPi});
+    }
+    i = j;
+  }
+  return currents;
+}
+
+constexpr int kCurrentLeafSize = 4;
+
 } // namespace
 
 struct WindingNumber::Impl {
   double beta = 2.0;
   std::vector<TriangleData> triangles; // in tree order
   std::vector<Node> nodes;
+  std::vector<Current> currents;        // in tree order
+  std::vector<CurrentNode> currentNodes;
+
+  void buildCurrents(std::int32_t node, std::int32_t begin, std::int32_t end);
 
   void build(std::vector<std::int32_t>& order, std::int32_t node, std::int32_t begin, std::int32_t end);
   double farField(const Node& n, const Vec3& r) const;
@@ -118,6 +176,39 @@ void WindingNumber::Impl::build(std::vector<std::int32_t>& order, std::int32_t i
   build(order, left + 1, mid, end);
 }
 
+void WindingNumber::Impl::buildCurrents(std::int32_t index, std::int32_t begin, std::int32_t end) {
+  Box3 box;
+  double weight = 0.0;
+  for (std::int32_t i = begin; i < end; ++i) {
+    box.extend(currents[i].a);
+    box.extend(currents[i].b);
+    weight += currents[i].weight;
+  }
+  {
+    CurrentNode& n = currentNodes[index];
+    n.begin = begin;
+    n.end = end;
+    n.weight = weight;
+    n.centre = box.center();
+    for (std::int32_t i = begin; i < end; ++i)
+      n.radius = std::max({n.radius, (currents[i].a - n.centre).norm(), (currents[i].b - n.centre).norm()});
+  }
+  if (end - begin <= kCurrentLeafSize)
+    return;
+  int axis = 0;
+  box.sizes().maxCoeff(&axis);
+  const std::int32_t mid = begin + (end - begin) / 2;
+  std::nth_element(currents.begin() + begin, currents.begin() + mid, currents.begin() + end,
+                   [axis](const Current& x, const Current& y) { return x.a[axis] + x.b[axis] < y.a[axis] + y.b[axis]; });
+  const auto left = static_cast<std::int32_t>(currentNodes.size());
+  currentNodes.emplace_back();
+  currentNodes.emplace_back();
+  currentNodes[index].left = left;
+  currentNodes[index].right = left + 1;
+  buildCurrents(left, begin, mid);
+  buildCurrents(left + 1, mid, end);
+}
+
 double WindingNumber::Impl::farField(const Node& n, const Vec3& r) const {
   // Taylor expansion of F(x) = (x - q) / |x - q|^3 about x0, integrated against
   // the area-weighted normal: orders 0, 1 and 2. r = x0 - q.
@@ -180,6 +271,13 @@ WindingNumber::WindingNumber(const TriangleMesh& mesh, double beta) : impl_(std:
   for (std::size_t i = 0; i < count; ++i)
     sorted[i] = impl_->triangles[order[i]];
   impl_->triangles = std::move(sorted);
+
+  impl_->currents = unbalancedCurrents(mesh);
+  if (!impl_->currents.empty()) {
+    impl_->currentNodes.reserve(2 * (impl_->currents.size() / kCurrentLeafSize + 1) + 1);
+    impl_->currentNodes.emplace_back();
+    impl_->buildCurrents(0, 0, static_cast<std::int32_t>(impl_->currents.size()));
+  }
 }
 
 WindingNumber::~WindingNumber() = default;
@@ -224,6 +322,41 @@ double WindingNumber::Impl::evaluate(const Vec3& q, double beta) const {
   }
   return sum / kFourPi;
 }
+
+double WindingNumber::gradientBound(const Vec3& q, double radius) const {
+  const Impl& d = *impl_;
+  if (d.currentNodes.empty())
+    return 0.0;
+  // A node whose sphere lies three times its and the ball's radii away is
+  // bounded as a whole (its distance taken as the nearest possible one).
+  constexpr double kFar = 3.0;
+  std::int32_t stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  double bound = 0.0;
+  while (top > 0) {
+    const CurrentNode& n = d.currentNodes[stack[--top]];
+    const double toCentre = (n.centre - q).norm();
+    if (toCentre >= kFar * (n.radius + radius)) {
+      const double gap = toCentre - n.radius - radius;
+      bound += n.weight / (gap * gap);
+    } else if (n.left < 0) {
+      for (std::int32_t i = n.begin; i < n.end; ++i) {
+        const Current& c = d.currents[i];
+        const double gap = segmentDistance(q, c.a, c.b) - radius;
+        if (!(gap > 0.0))
+          return std::numeric_limits<double>::infinity();
+        bound += c.weight / (gap * gap);
+      }
+    } else {
+      stack[top++] = n.left;
+      stack[top++] = n.right;
+    }
+  }
+  return bound;
+}
+
+std::size_t WindingNumber::unbalancedEdges() const { return impl_->currents.size(); }
 
 double WindingNumber::exact(const Vec3& q) const {
   double sum = 0.0;

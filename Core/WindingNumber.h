@@ -47,6 +47,19 @@ public:
   /// Exact sum over every triangle, O(T): the reference the fast one is tested against.
   double exact(const Vec3& q) const;
 
+  /// Upper bound on |grad w| over the ball B(q, radius), a ball the surface
+  /// does not enter. Off the surface the gradient of a triangle's solid angle
+  /// is the Biot-Savart field of a unit current around its edges, so the
+  /// interior edges of a consistently wound mesh cancel and grad w is the
+  /// field of the unbalanced edges alone (boundary, non-manifold or
+  /// inconsistently wound: net count n_e of their two directions):
+  /// |grad w(x)| <= sum_e |n_e| length_e / (4 pi dist(x, e)^2). 0 for a closed
+  /// mesh (w is then constant off the surface); +infinity when an unbalanced
+  /// edge may come within the ball. O(log E) for E unbalanced edges.
+  double gradientBound(const Vec3& q, double radius) const;
+  /// Number of unbalanced edges (the currents gradientBound() sums).
+  std::size_t unbalancedEdges() const;
+
   double beta() const;
 
 private:

@@ -113,6 +113,46 @@ TEST(WindingNumber, FastMatchesExactOnAnOpenMesh) {
   EXPECT_THROW(WindingNumber(TriangleMesh{}), InvalidInput);
 }
 
+TEST(WindingNumber, GradientBoundHoldsOffTheSurface) {
+  // Closed: w is constant off the surface, the bound is 0.
+  const TriangleMesh sphere = shapes::sphere(1.0, 3);
+  EXPECT_EQ(WindingNumber(sphere).unbalancedEdges(), 0u);
+  EXPECT_EQ(WindingNumber(sphere).gradientBound(Vec3(0.2, 0.1, 0.0), 0.5), 0.0);
+  // A sphere with a cap removed: the bound holds between any two points of a
+  // ball the surface does not enter, and is infinite at the hole's rim.
+  TriangleMesh open = shapes::sphere(1.0, 4);
+  decltype(open.triangles) kept;
+  for (std::size_t t = 0; t < open.triangles.size(); ++t)
+    if ((open.corner(t, 0) + open.corner(t, 1) + open.corner(t, 2)).z() / 3.0 < 0.7)
+      kept.push_back(open.triangles[t]);
+  open.triangles = kept;
+  const WindingNumber w(open);
+  ASSERT_GT(w.unbalancedEdges(), 10u);
+  const MeshDistance distance(open);
+  std::size_t checked = 0, tight = 0;
+  for (const Vec3& p : randomPoints(Box3(Vec3::Constant(-1.5), Vec3::Constant(1.5)), 3000, 3)) {
+    const double free = std::sqrt(distance.closest(p).squaredDistance);
+    if (free < 1e-3)
+      continue;
+    const Vec3 step = randomPoints(Box3(Vec3::Constant(-1), Vec3::Constant(1)), 1, checked + 5)[0];
+    const Vec3 q = p + 0.99 * free * step.normalized();
+    const double radius = (q - p).norm();
+    const double bound = w.gradientBound(p, radius);
+    ASSERT_GE(bound, 0.0);
+    EXPECT_LE(std::abs(w.exact(q) - w.exact(p)), radius * bound + 1e-12) << p.transpose();
+    ++checked;
+    tight += radius * bound < 0.5;
+  }
+  EXPECT_GT(checked, 2000u);
+  EXPECT_GT(tight, checked / 4); // often tight enough to fix a side
+  Vec3 onRim = open.vertices[open.triangles[0][0]]; // the highest vertex left lies on the hole's rim
+  for (const auto& t : open.triangles)
+    for (std::int32_t v : t)
+      if (open.vertices[v].z() > onRim.z())
+        onRim = open.vertices[v];
+  EXPECT_TRUE(std::isinf(w.gradientBound(onRim + Vec3(0, 0, 1e-3), 0.01)));
+}
+
 TEST(SignedDistanceField, SphereWithinToleranceOfExactAndAnalytic) {
   const TriangleMesh sphere = shapes::sphere(1.0, 5);
   const double tolerance = 1e-3;

@@ -160,6 +160,51 @@ TEST(VolumeDomain, SideMemoChangesNoAnswer) {
   }
 }
 
+TEST(VolumeDomain, OpenMeshBoxesAreDecidedWhereTheSideIsShownToHold) {
+  // A sphere with a cap removed: its winding number passes 1/2 across the
+  // hole, so the side is not constant in surface-free balls there. Boxes
+  // away from the hole are still decided (the winding number's gradient
+  // bound), and every decision, with a memo or without, matches the rule.
+  leaven::TriangleMesh open = leaven::shapes::sphere(0.5, 4);
+  decltype(open.triangles) kept;
+  for (std::size_t t = 0; t < open.triangles.size(); ++t)
+    if ((open.corner(t, 0) + open.corner(t, 1) + open.corner(t, 2)).z() / 3.0 < 0.3)
+      kept.push_back(open.triangles[t]);
+  open.triangles = kept;
+  for (double tolerance : {0.0, 2e-2}) {
+    const auto field = makeField(open, tolerance);
+    ASSERT_TRUE(field->stats().signJumpsOffSurface);
+    VolumeDomainOptions o;
+    o.radius = 0.02;
+    const VolumeDomain domain(*field, o);
+    VolumeDomain::SideMemo memo;
+    leaven::RandomStream rng(17, 0);
+    std::size_t decided[3] = {0, 0, 0};
+    for (int n = 0; n < 1500; ++n) {
+      const Vec3 c = randomIn(rng, domain.samplingBox());
+      const Vec3 half = Vec3::Constant(rng.uniform(0.005, 0.05));
+      const Box3 box(c - half, c + half);
+      const auto region = domain.classify(box);
+      ASSERT_EQ(domain.classify(box, memo), region) << c.transpose();
+      ++decided[static_cast<int>(region)];
+      for (int k = 0; k < 10; ++k) {
+        const Vec3 p = randomIn(rng, box);
+        const bool expected = exactRule(*field, o, p);
+        if (region == VolumeDomain::Region::Inside)
+          ASSERT_TRUE(expected) << "Inside box holds a failing point " << p.transpose() << " tolerance " << tolerance
+                                << " box " << c.transpose() << " half " << half.x() << " w " << field->exactSignedDistance(p);
+        else if (region == VolumeDomain::Region::Outside)
+          ASSERT_FALSE(expected) << "Outside box holds a passing point " << p.transpose();
+        ASSERT_EQ(domain.contains(p, memo), expected) << p.transpose();
+      }
+    }
+    SCOPED_TRACE("tolerance " + std::to_string(tolerance));
+    EXPECT_GT(decided[static_cast<int>(VolumeDomain::Region::Inside)], 100u);
+    EXPECT_GT(decided[static_cast<int>(VolumeDomain::Region::Outside)], 100u);
+    EXPECT_GT(decided[static_cast<int>(VolumeDomain::Region::Mixed)], 10u);
+  }
+}
+
 TEST(VolumeDomain, SamplingBoxClearanceVolumeAndCounters) {
   const Vec3 lo(-0.5, -0.25, 0.0), hi(0.5, 0.25, 2.0);
   const auto field = makeField(leaven::shapes::box(lo, hi));
