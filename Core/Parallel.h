@@ -92,9 +92,11 @@ void parallelForChunked(std::size_t n, const Body& body, const Between& between,
     const double took = std::chrono::duration<double>(Clock::now() - t0).count();
     b = e;
     between(b);
-    // Aim the next chunk at the target time, growing at most fourfold.
+    // Aim the next chunk at the target time, growing at most fourfold, and
+    // at most 1/64 of the loop: the items' cost may change along it.
     const double scale = took > 0.0 ? std::min(4.0, seconds / took) : 4.0;
-    step = std::max<std::size_t>(std::max<std::size_t>(grain, 1), static_cast<std::size_t>(static_cast<double>(step) * scale));
+    step = std::min(static_cast<std::size_t>(static_cast<double>(step) * scale), n / 64);
+    step = std::max<std::size_t>(step, std::max<std::size_t>(grain, 1));
   }
 }
 

@@ -1028,6 +1028,8 @@ SignedDistanceField::SignedDistanceField(const TriangleMesh& mesh, const SdfOpti
   d.hash = hashMesh(mesh);
   d.bounds = mesh.bounds();
   const MeshReport report = validateMesh(mesh);
+  const bool exactOnly = options.tolerance == 0.0; // an exact field's build is these checks and the oracles
+  progress.report(exactOnly ? 0.5 : 0.02);
   switch (options.sign) {
   case SignChoice::Automatic:
     d.stats.sign = report.isCleanClosed() ? SignMethod::PseudoNormal : SignMethod::WindingNumber;
@@ -1040,9 +1042,10 @@ SignedDistanceField::SignedDistanceField(const TriangleMesh& mesh, const SdfOpti
     break;
   }
   d.orientation = report.signedVolume < 0.0 ? -1.0 : 1.0;
-  d.exactOnly = options.tolerance == 0.0;
+  d.exactOnly = exactOnly;
   d.prepareOracles(mesh); // throws InvalidInput when no triangle has an area
   gBuildCount.fetch_add(1, std::memory_order_relaxed);
+  progress.report(exactOnly ? 0.95 : 0.04);
 
   if (d.exactOnly) {
     d.domain = paddedBox(d.bounds, options.padding);

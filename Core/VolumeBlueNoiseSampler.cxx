@@ -50,7 +50,7 @@ constexpr std::uint32_t kAllCells = (1u << PoissonGrid::kPhases) - 1;
 /// Bricks of the grid the domain may reach, classified hierarchically: blocks
 /// of 4^3 bricks, then bricks, then the cells of bricks that are Mixed.
 /// O(bricks near the boundary * 27 + interior / 64) classifications.
-std::vector<BrickState> classifyBricks(const PoissonGrid& grid, const VolumeDomain& domain) {
+std::vector<BrickState> classifyBricks(const PoissonGrid& grid, const VolumeDomain& domain, const Progress& progress) {
   const Box3& box = domain.samplingBox();
   const auto lo = grid.cellCoordinates(box.min()), hi = grid.cellCoordinates(box.max());
   std::array<std::int64_t, 3> blo{}, bcount{};
@@ -68,7 +68,7 @@ std::vector<BrickState> classifyBricks(const PoissonGrid& grid, const VolumeDoma
     return Box3(first.min(), first.min() + Vec3::Constant(3.0 * h * static_cast<double>(n)));
   };
   std::vector<std::vector<BrickState>> perBlock(blocks);
-  parallelFor(0, blocks, [&](std::size_t b0, std::size_t b1) {
+  parallelForWithProgress(blocks, [&](std::size_t b0, std::size_t b1) {
     for (std::size_t b = b0; b < b1; ++b) {
       const std::int64_t I = static_cast<std::int64_t>(b) % nb[0], J = (static_cast<std::int64_t>(b) / nb[0]) % nb[1],
                          K = static_cast<std::int64_t>(b) / (nb[0] * nb[1]);
@@ -100,7 +100,7 @@ std::vector<BrickState> classifyBricks(const PoissonGrid& grid, const VolumeDoma
               perBlock[b].push_back(state);
           }
     }
-  }, 1);
+  }, progress, 1);
   std::vector<BrickState> all;
   for (auto& v : perBlock)
     all.insert(all.end(), v.begin(), v.end());
@@ -407,7 +407,7 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
   withThreads(options.threads, [&] {
     const auto t0 = Clock::now();
     PoissonGrid grid(domain.samplingBox(), d);
-    std::vector<BrickState> states = classifyBricks(grid, domain);
+    std::vector<BrickState> states = classifyBricks(grid, domain, progress.sub(0.0, 0.05));
     std::vector<std::uint64_t> keys(states.size());
     for (std::size_t b = 0; b < states.size(); ++b) {
       keys[b] = states[b].key;
@@ -478,7 +478,11 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
         ++result.stats.fillRounds;
         std::vector<Vec3> gaps(pending.size());
         std::vector<char> hasGap(pending.size(), 0);
-        parallelFor(0, pending.size(), [&](std::size_t i0, std::size_t i1) {
+        // The search is most of a round: report (and answer an abort) within it.
+        const auto fillFraction = [](int rounds) { return 0.5 + 0.4 * std::min(1.0, rounds / 4.0); };
+        const Progress searchProgress =
+            progress.sub(fillFraction(result.stats.fillRounds - 1), fillFraction(result.stats.fillRounds));
+        parallelForWithProgress(pending.size(), [&](std::size_t i0, std::size_t i1) {
           std::array<NearSample, kMaximumNear> near;
           VolumeDomain::SideMemo memo;
           for (std::size_t i = i0; i < i1; ++i) {
@@ -495,7 +499,7 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
             hasGap[i] = findGap(grid.cellBox(c), kDepth, near.data(), n, d, domain, memo,
                                 inside ? Known::Inside : Known::Mixed, gaps[i]);
           }
-        }, 256);
+        }, searchProgress, 256);
         std::array<std::vector<std::size_t>, PoissonGrid::kPhases> byPhase;
         std::size_t found = 0;
         for (std::size_t i = 0; i < pending.size(); ++i)
@@ -522,7 +526,7 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
           if (hasGap[i])
             next.push_back(pending[i]);
         pending.swap(next);
-        progress.report(0.5 + 0.4 * std::min(1.0, result.stats.fillRounds / 4.0));
+        progress.report(fillFraction(result.stats.fillRounds));
       }
       result.stats.secondsFill = secondsSince(t2);
     }
