@@ -22,6 +22,7 @@ add_library(LeavenCore STATIC
   Validation.cxx
   VolumeBlueNoiseSampler.cxx
   VolumeDomain.cxx
+  LatticeSlabs.cxx
   VolumeGridSampler.cxx
   WindingNumber.cxx
 )

@@ -1,6 +1,7 @@
 #include "VolumeGridSampler.h"
 
 #include "Errors.h"
+#include "LatticeSlabs.h"
 #include "Memory.h"
 #include "Parallel.h"
 #include "SdfSign.h"
@@ -1327,6 +1328,8 @@ std::vector<std::string> validateOptions(const VolumeGridOptions& o) {
       !o.toPrepared.translation.allFinite())
     throw InvalidInput("the preparation map must have finite, positive scale factors");
   requireInRange("OutputFrame", static_cast<long long>(o.outputFrame), 0, 1);
+  requireAtLeast("number of pieces", o.pieces, 1);
+  requireInRange("piece", o.piece, 0, o.pieces - 1);
   return warnings;
 }
 
@@ -1364,7 +1367,30 @@ VolumeGridSamples sampleVolumeGrid(const SignedDistanceField& field, const Volum
   VolumeGridSamples out;
   auto& st = out.stats;
   st.volume = domain.volume();
-  const double estimate = std::max(0.0, st.volume) / L.geometry.volumePerPoint();
+  double estimate = std::max(0.0, st.volume) / L.geometry.volumePerPoint();
+  if (options.pieces > 1) {
+    // This piece's slab of whole planes: the rest of the lattice is another piece's.
+    PlaneWorkOptions w;
+    w.z0 = L.coordinate(2, 0, 0.5);
+    w.dz = L.geometry.cell.z();
+    w.planes = L.count[2];
+    w.pointArea = L.geometry.cell.x() * L.geometry.cell.y() / L.sites;
+    w.bandWidth = 2.0 * 1.01 * std::max(domain.clearance(), L.geometry.nearestNeighbour);
+    w.invert = options.invert;
+    w.boxArea = box.sizes().x() * box.sizes().y();
+    const std::vector<double> work = planeWork(field.exact().mesh(), w);
+    const std::vector<std::int64_t> bounds = splitByWork(work, options.pieces);
+    const std::int64_t k0 = bounds[options.piece], k1 = bounds[options.piece + 1];
+    double total = 0.0, mine = 0.0;
+    for (std::int64_t k = 0; k < L.count[2]; ++k) {
+      total += work[k];
+      mine += k >= k0 && k < k1 ? work[k] : 0.0;
+    }
+    estimate *= total > 0.0 ? mine / total : 0.0;
+    points *= static_cast<double>(k1 - k0) / static_cast<double>(L.count[2]);
+    L.first[2] += k0;
+    L.count[2] = k1 - k0;
+  }
   const double limit = static_cast<double>(options.maximumParticles);
   const std::string what = describeLength("Radius", options.radius, options.toPrepared) + " gives about " +
                            formatNumber(estimate) + " particles (" + latticeName(options.lattice) +
@@ -1394,6 +1420,8 @@ VolumeGridSamples sampleVolumeGrid(const SignedDistanceField& field, const Volum
   const bool inputUnits = options.outputFrame == OutputFrame::InputUnits;
   out.radius = inputUnits && options.toPrepared.isUniform() ? options.radius / options.toPrepared.scale.x()
                                                             : options.radius;
+  if (L.count[2] == 0)
+    return out; // a piece with no plane (more pieces than planes)
 
   // Points closer than rho to a surface get their exact distance from a
   // complete candidate list; rho exceeds the clearance and the nearest-

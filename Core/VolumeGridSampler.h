@@ -128,6 +128,12 @@ struct VolumeGridOptions {
   std::size_t extraBytesPerParticle = 0;
   AxisAlignedMap toPrepared;        ///< the field's preparation (input -> prepared frame), for outputFrame
   OutputFrame outputFrame = OutputFrame::InputUnits;
+  /// Distributed sampling: sample piece \c piece of \c pieces only, a slab
+  /// of whole lattice planes along z (LatticeSlabs.h, balanced by estimated
+  /// work). Concatenated in piece order, the pieces' outputs are the
+  /// one-piece output bit for bit, for any number of pieces and threads.
+  int piece = 0;
+  int pieces = 1;
 };
 
 struct VolumeGridSamples {
@@ -136,8 +142,8 @@ struct VolumeGridSamples {
   double radius = 0.0;               ///< r in the output frame (uniform map; else the prepared r)
   LatticeGeometry lattice;           ///< in the prepared frame
   Vec3 anchor = Vec3::Zero();        ///< lattice anchor (prepared frame)
-  std::int64_t firstIndex[3] = {0, 0, 0}; ///< lowest cell index (i, j, k) of the sampled range
-  std::int64_t cellCount[3] = {0, 0, 0};  ///< cells per axis of the sampled range
+  std::int64_t firstIndex[3] = {0, 0, 0}; ///< lowest cell index (i, j, k) of the sampled range (this piece's slab)
+  std::int64_t cellCount[3] = {0, 0, 0};  ///< cells per axis of the sampled range (this piece's slab)
 
   struct Stats {
     std::uint64_t count = 0;          ///< particles

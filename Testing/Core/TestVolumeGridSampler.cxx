@@ -3,6 +3,7 @@
 // obstacles, SDF reuse, determinism across thread counts and input errors.
 
 #include "Errors.h"
+#include "LatticeSlabs.h"
 #include "MeshDistance.h"
 #include "MeshIO.h"
 #include "MeshPreparation.h"
@@ -531,6 +532,106 @@ TEST(VolumeGridSampler, OneAndTwoThreadsGiveIdenticalOutput) {
     EXPECT_EQ(a.stats.exactDistances, b.stats.exactDistances);
     EXPECT_EQ(a.stats.exactSigns, b.stats.exactSigns);
   }
+}
+
+TEST(VolumeGridSampler, PiecesConcatenatedAreTheOnePieceOutput) {
+  // Slabs of planes along z: piece by piece, in piece order, the serial
+  // output, positions and signed distances, for every lattice, inverted, with
+  // an obstacle, an open mesh (point by point), and more pieces than planes.
+  const auto torus = makeField(leaven::shapes::torus(0.6, 0.22, 48, 24), 0.0);
+  const auto obstacle = makeField(leaven::shapes::sphere(0.15, 2, Vec3(0.6, 0.0, 0.0)), 0.0);
+  TriangleMesh open = leaven::shapes::sphere(0.5, 3);
+  open.triangles.resize(open.triangles.size() - 6);
+  const auto openField = makeField(open, 0.0);
+  struct Case {
+    const SignedDistanceField* field;
+    Lattice lattice;
+    bool invert, withObstacle;
+    double radius;
+  };
+  const Case cases[] = {{torus.get(), Lattice::SimpleCubic, false, true, 0.02},
+                        {torus.get(), Lattice::BodyCenteredCubic, true, false, 0.03},
+                        {torus.get(), Lattice::FaceCenteredCubic, false, false, 0.02},
+                        {torus.get(), Lattice::HexagonalClosePacked, false, true, 0.025},
+                        {openField.get(), Lattice::SimpleCubic, false, false, 0.04},
+                        {torus.get(), Lattice::SimpleCubic, false, false, 0.1}}; // 19 planes
+  for (const Case& c : cases) {
+    auto o = options(c.radius, c.lattice);
+    o.invert = c.invert;
+    if (c.withObstacle)
+      o.obstacles = {obstacle};
+    o.signedDistance = true;
+    const auto whole = leaven::sampleVolumeGrid(*c.field, o);
+    ASSERT_GT(whole.positions.size(), 0u);
+    for (int pieces : {2, 3, 7, 40}) {
+      if (pieces == 40 && c.radius < 0.1)
+        continue; // more pieces than planes: on the coarse case only
+      std::vector<Vec3> positions;
+      std::vector<double> distances;
+      std::int64_t planes = 0;
+      for (int piece = 0; piece < pieces; ++piece) {
+        o.piece = piece;
+        o.pieces = pieces;
+        o.threads = 1 + piece % 2;
+        const auto part = leaven::sampleVolumeGrid(*c.field, o);
+        EXPECT_EQ(part.firstIndex[2], whole.firstIndex[2] + planes) << "slabs are contiguous";
+        planes += part.cellCount[2];
+        positions.insert(positions.end(), part.positions.begin(), part.positions.end());
+        distances.insert(distances.end(), part.signedDistance.begin(), part.signedDistance.end());
+      }
+      o.piece = 0;
+      o.pieces = 1;
+      SCOPED_TRACE(std::string(leaven::latticeName(c.lattice)) + " in " + std::to_string(pieces) + " pieces");
+      EXPECT_EQ(planes, whole.cellCount[2]);
+      ASSERT_EQ(positions.size(), whole.positions.size());
+      EXPECT_TRUE(positions == whole.positions);
+      EXPECT_TRUE(distances == whole.signedDistance);
+    }
+  }
+  auto o = options(0.02, Lattice::SimpleCubic);
+  o.pieces = 2;
+  o.piece = 2;
+  EXPECT_THROW(leaven::sampleVolumeGrid(*torus, o), leaven::InvalidInput);
+}
+
+TEST(LatticeSlabs, SplitBalancesTheWorkOfASphereCrossSection) {
+  // The cross-section of a sphere of radius R at height z: pi (R^2 - z^2).
+  const double R = 0.5;
+  const TriangleMesh sphere = leaven::shapes::sphere(R, 5);
+  leaven::PlaneWorkOptions w;
+  w.z0 = -0.6;
+  w.dz = 0.012;
+  w.planes = 100;
+  w.pointArea = 1e-4;
+  const std::vector<double> work = leaven::planeWork(sphere, w);
+  for (int k : {30, 50, 60, 75}) {
+    const double z = w.z0 + k * w.dz;
+    const double disc = M_PI * (R * R - z * z);
+    EXPECT_NEAR((work[k] - 1.0) * w.pointArea, disc, 0.01 * disc) << "plane " << k;
+  }
+  EXPECT_EQ(work[0], 1.0); // below the sphere: an empty plane
+  // Inverted within a box of cross-section 1: the box minus the disc.
+  w.invert = true;
+  w.boxArea = 1.0;
+  EXPECT_NEAR((leaven::planeWork(sphere, w)[50] - 1.0) * w.pointArea, 1.0 - M_PI * R * R, 0.01);
+  w.invert = false;
+  const auto bounds = leaven::splitByWork(work, 4);
+  ASSERT_EQ(bounds.size(), 5u);
+  EXPECT_EQ(bounds.front(), 0);
+  EXPECT_EQ(bounds.back(), 100);
+  double total = 0.0;
+  for (double x : work)
+    total += x;
+  for (int p = 0; p < 4; ++p) {
+    double part = 0.0;
+    for (std::int64_t k = bounds[p]; k < bounds[p + 1]; ++k)
+      part += work[k];
+    EXPECT_NEAR(part / total, 0.25, 0.03) << "piece " << p;
+  }
+  // Symmetric about z = 0, so the middle boundary is the middle plane.
+  EXPECT_NEAR(static_cast<double>(bounds[2]), 50.0, 1.0);
+  EXPECT_EQ(leaven::splitByWork(std::vector<double>(3, 1.0), 5), (std::vector<std::int64_t>{0, 1, 1, 2, 2, 3}));
+  EXPECT_EQ(leaven::splitByWork(work, 1), (std::vector<std::int64_t>{0, 100}));
 }
 
 // ----------------------------------------------------- frames and progress
