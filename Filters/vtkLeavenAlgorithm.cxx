@@ -1,5 +1,7 @@
 #include "vtkLeavenAlgorithm.h"
 
+#include <algorithm>
+
 #include "MeshPreparation.h"
 
 #include "vtkDataObject.h"
@@ -131,6 +133,20 @@ bool vtkLeavenAlgorithm::IsWorkingPiece(vtkInformationVector* outputVector)
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
   return !outInfo || !outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER()) ||
     outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER()) == 0;
+}
+
+//------------------------------------------------------------------------------
+void vtkLeavenAlgorithm::RequestedPiece(vtkInformationVector* outputVector, int& piece, int& pieces)
+{
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  piece = 0;
+  pieces = 1;
+  if (outInfo && outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER()) &&
+    outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES()))
+  {
+    pieces = std::max(1, outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES()));
+    piece = std::min(std::max(0, outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())), pieces - 1);
+  }
 }
 
 //------------------------------------------------------------------------------

@@ -151,6 +151,9 @@ protected:
 
   /// True when this process computes the output (piece 0); the other pieces are empty.
   static bool IsWorkingPiece(vtkInformationVector* outputVector);
+  /// The piece requested downstream (UPDATE_PIECE_NUMBER of
+  /// UPDATE_NUMBER_OF_PIECES; 0 of 1 when the request has none).
+  static void RequestedPiece(vtkInformationVector* outputVector, int& piece, int& pieces);
 
   vtkTypeBool NormalizeMesh;
   double Scale[3];

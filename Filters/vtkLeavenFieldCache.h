@@ -74,6 +74,8 @@ struct VolumeFields
   std::vector<std::shared_ptr<const SignedDistanceField>> obstacles;
   bool rebuilt = false;    ///< some field was built in this run
   double secondsSdf = 0.0; ///< field builds only, not cache hits
+  int piece = 0;           ///< the piece requested downstream (a sampler that samples in pieces)
+  int pieces = 1;
 };
 
 /// True when fields built with \p a and \p b are the same: every option but the thread count agrees.

@@ -122,7 +122,9 @@ int vtkLeavenVolumeAlgorithm::RequestData(vtkInformation* vtkNotUsed(request),
     vtkErrorMacro(<< "no input dataset");
     return 0;
   }
-  if (!IsWorkingPiece(outputVector))
+  int piece = 0, pieces = 1;
+  RequestedPiece(outputVector, piece, pieces);
+  if (piece != 0 && !this->SamplesInPieces())
   {
     return 1; // piece 0 samples the whole mesh; this one stays empty
   }
@@ -160,6 +162,11 @@ int vtkLeavenVolumeAlgorithm::RequestData(vtkInformation* vtkNotUsed(request),
     }
     lf::VolumeFields fields;
     fields.mesh = &mesh;
+    if (this->SamplesInPieces())
+    {
+      fields.piece = piece;
+      fields.pieces = pieces;
+    }
     fields.rebuilt = mesh.rebuilt;
     if (mesh.rebuilt)
     {

@@ -206,6 +206,11 @@ protected:
   virtual int Sample(const leaven::filters::VolumeFields& fields, vtkPolyData* output,
     const leaven::Progress& progress) = 0;
 
+  /// True for a sampler that samples its piece of space when the pipeline
+  /// asks for pieces (VolumeFields::piece of pieces); false (the default):
+  /// piece 0 samples everything, the other pieces stay empty.
+  virtual bool SamplesInPieces() const { return false; }
+
   /// The subclass's core validateOptions() on its options: \throw
   /// leaven::InvalidInput for one out of range; returns the warnings.
   /// RequestData() calls it before reading any input.

@@ -62,6 +62,8 @@ leaven::VolumeGridOptions vtkVolumeGridSampler::MakeOptions(const leaven::filter
   {
     options.toPrepared = fields->mesh->toPrepared;
     options.obstacles = fields->obstacles;
+    options.piece = fields->piece;
+    options.pieces = fields->pieces;
   }
   options.lattice = static_cast<leaven::Lattice>(this->Lattice);
   options.origin = static_cast<leaven::LatticeOrigin>(this->LatticeOrigin);
@@ -127,6 +129,10 @@ int vtkVolumeGridSampler::Sample(const leaven::filters::VolumeFields& fields, vt
   lf::AddField(fd, "Lattice", std::string(this->GetLatticeAsString()));
   lf::AddField(fd, "LatticeOrigin", std::string(this->GetLatticeOriginAsString()));
   lf::AddField(fd, "ComputeSignedDistance", static_cast<long long>(options.signedDistance ? 1 : 0));
+  lf::AddField(fd, "Piece", static_cast<long long>(options.piece));
+  lf::AddField(fd, "NumberOfPieces", static_cast<long long>(options.pieces));
+  lf::AddField(fd, "SlabFirstPlane", static_cast<long long>(samples.firstIndex[2]));
+  lf::AddField(fd, "SlabPlanes", static_cast<long long>(samples.cellCount[2]));
   this->AddFieldOptionFields(fd, fields);
   lf::AddField(fd, "Particles", static_cast<long long>(stats.count));
   lf::AddField(fd, "Volume", stats.volume);
@@ -149,7 +155,7 @@ int vtkVolumeGridSampler::Sample(const leaven::filters::VolumeFields& fields, vt
   lf::AddField(fd, "SecondsClassify", stats.secondsClassify);
   lf::AddField(fd, "SecondsEmit", stats.secondsEmit);
 
-  if (stats.count == 0)
+  if (stats.count == 0 && options.pieces == 1) // a piece may hold no particle; the whole output should
   {
     vtkWarningMacro(<< "no particle fits: the object is thinner than the lattice needs (nearest-"
                        "neighbour distance 2r = "

@@ -139,6 +139,9 @@ protected:
     const leaven::Progress& progress) override;
   std::vector<std::string> ValidateOptions() override;
 #endif
+  /// In pieces (distributed under MPI): each samples a slab of lattice
+  /// planes along z; in piece order they are the one-piece output.
+  bool SamplesInPieces() const override { return true; }
 
   int Lattice;
   int LatticeOrigin;

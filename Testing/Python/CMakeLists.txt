@@ -74,7 +74,17 @@ if (LEAVEN_PVBATCH AND LEAVEN_MPIEXEC)
   add_test(NAME Python.SignedDistanceFieldMpi3
     COMMAND "${LEAVEN_MPIEXEC}" --oversubscribe -np 3 "${LEAVEN_PVBATCH}"
             "${CMAKE_CURRENT_SOURCE_DIR}/TestSignedDistanceFieldMpi.py" "${leaven_plugin}")
-  set_tests_properties(Python.SurfaceSamplerMpi Python.SignedDistanceFieldMpi Python.SignedDistanceFieldMpi3 PROPERTIES
+  foreach (ranks IN ITEMS 2 3)
+    add_test(NAME Python.VolumeGridSamplerMpi${ranks}
+      COMMAND "${LEAVEN_MPIEXEC}" --oversubscribe -np ${ranks} "${LEAVEN_PVBATCH}"
+              "${CMAKE_CURRENT_SOURCE_DIR}/TestVolumeGridSamplerMpi.py" "${leaven_plugin}")
+  endforeach ()
+  find_program(LEAVEN_PVSERVER NAMES pvserver DOC "ParaView's pvserver")
+  add_test(NAME Python.VolumeGridSamplerPvserver
+    COMMAND "${LEAVEN_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestVolumeGridSamplerPvserver.py"
+            "${leaven_plugin}" "${LEAVEN_MPIEXEC}" "${LEAVEN_PVSERVER}")
+  set_tests_properties(Python.SurfaceSamplerMpi Python.SignedDistanceFieldMpi Python.SignedDistanceFieldMpi3
+                       Python.VolumeGridSamplerMpi2 Python.VolumeGridSamplerMpi3 Python.VolumeGridSamplerPvserver PROPERTIES
     ENVIRONMENT "${leaven_env};DISPLAY=;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
     PROCESSORS 2
     LABELS "python;mpi"
