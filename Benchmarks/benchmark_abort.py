@@ -11,7 +11,8 @@ of the run and prints how long the filter took to return after it (the
 unwinding: freeing what it built), checking that the output is empty.
 
 Setting: the paper's Table 1 (NormalizeMesh, Scale bunny x2, squirrel x3,
-armadillo x6, dragon x12, d = r = 0.02), each filter's other defaults; the
+armadillo x6, dragon x12, d = r = 0.02; the open and the non-manifold scans
+at x1), each filter's other defaults; the
 Signed Distance Field at its defaults on the normalised mesh.
 
 Usage:
@@ -35,6 +36,7 @@ CASES = [  # name, file, scale (the paper's Table 1); the open scan at x1
     ("armadillo", "armadillo.obj", 6.0),
     ("dragon", "dragon.obj", 12.0),
     ("open-bunny", "stanford-bunny.obj", 1.0),
+    ("non-manifold-dragon", "Dragon_50k.obj", 1.0),
 ]
 
 
