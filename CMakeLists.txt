@@ -11,6 +11,10 @@ endif ()
 include(GNUInstallDirs)
 option(LEAVEN_BUILD_PARAVIEW "Build the VTK module and the ParaView plugin" ON)
 option(LEAVEN_BUILD_TESTING "Build the tests" ON)
+option(LEAVEN_BUILD_FUZZ "Build the fuzz target LeavenFuzz (libFuzzer with Clang, else a seeded random driver) and its test" OFF)
+# Warnings and sanitizers (LEAVEN_WARNINGS, LEAVEN_SANITIZE).
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(LeavenChecks)
 
 # Where the CMake package (find_package(Leaven)) is installed.
 set(LEAVEN_CMAKE_DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/leaven")
@@ -190,3 +194,9 @@ if (LEAVEN_BUILD_TESTING)
     add_subdirectory(Testing/Install)
   endif ()
 endif ()
+if (LEAVEN_BUILD_FUZZ)
+  enable_testing()
+  add_subdirectory(Testing/Fuzz)
+endif ()
+
+leaven_apply_warnings()

@@ -52,6 +52,9 @@ if (LEAVEN_BUILD_GUI)
     ${leaven_auto_start_sources}
     Gui/pqLeavenDisplayDefaults.cxx
     Gui/pqLeavenDisplayDefaults.h)
+  # The plugin target is mostly generated code: only its own source gets the
+  # warnings (cmake/LeavenChecks.cmake).
+  set_source_files_properties(Gui/pqLeavenDisplayDefaults.cxx PROPERTIES COMPILE_OPTIONS "${LEAVEN_WARNING_FLAGS}")
   set(leaven_xml_documentation ON)
 else ()
   set(leaven_xml_documentation OFF)
