@@ -39,7 +39,7 @@ struct BrickState {
   /// The particle that rejected cell l's last candidate (brick index * 32 +
   /// local cell, or ~0): tested first for the next one, it is most often in
   /// the way again (a saved neighbourhood scan).
-  std::array<std::uint32_t, 27> rejectedBy;
+  std::array<std::uint32_t, 27> rejectedBy{};
   // The other cells are Mixed: a candidate there needs a point query. (Their
   // octants are not classified ahead: measured, that costs more exact queries
   // than it saves, now that only candidates clear of every particle are tested.)

@@ -1202,8 +1202,8 @@ struct Emission {
   const std::vector<std::vector<double>>* brickDistances = nullptr;
   const SignedDistanceField* mesh = nullptr;
   bool inside = true;
-  std::vector<Vec3> positions;
-  std::vector<double> signedDistance;
+  std::vector<Vec3> positions{};
+  std::vector<double> signedDistance{};
 
   void run(const Progress& progress) {
     parallelForWithProgress(G.size(), [&](std::size_t begin, std::size_t end) {

@@ -406,8 +406,9 @@ TEST(BallCover, PairCoversBoxesExactlyAsDenseSamplingSees) {
     const Vec3 b(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
     const bool verdict = covers(box, a, b);
     const int holes = uncoveredPoints(box, a, b);
-    if (verdict)
+    if (verdict) {
       EXPECT_EQ(holes, 0) << "trial " << trial;
+    }
     (verdict ? covered : open) += 1;
   }
   EXPECT_GT(covered, 20); // both verdicts occur

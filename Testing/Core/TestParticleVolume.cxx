@@ -127,10 +127,12 @@ TEST(ParticleVolume, AkinciVolumeOfRegularPlaneLatticesIsTheAnalyticSum) {
   EXPECT_EQ(sq.kernel, "CubicSplineM4");
   EXPECT_DOUBLE_EQ(sq.support, 2 * d);
   for (std::size_t n = 0; n < squareLattice.size(); ++n) {
-    if (squareLattice[n].cwiseAbs().maxCoeff() <= 8 * d + 1e-12)
+    if (squareLattice[n].cwiseAbs().maxCoeff() <= 8 * d + 1e-12) {
       ASSERT_NEAR(sq.volume[n], vSquare, 1e-12 * vSquare);
-    if (std::abs(hexLattice[n].x()) <= 8 * d && std::abs(hexLattice[n].y()) <= 7 * d)
+    }
+    if (std::abs(hexLattice[n].x()) <= 8 * d && std::abs(hexLattice[n].y()) <= 7 * d) {
       ASSERT_NEAR(hx.volume[n], vHex, 1e-12 * vHex);
+    }
   }
   // The continuum value V = a d / 0.7 (a = area per particle; 0.7 = 2 pi int_0^2 W q dq
   // in units of 1 / (pi h^2), for h = d) matches both within 0.5 % (0.1 % and 0.4 %).

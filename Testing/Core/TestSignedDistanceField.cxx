@@ -150,8 +150,9 @@ TEST(SignedDistanceField, BoxAndTorusWithinToleranceAndBoundsHold) {
     const double root = f.stats().rootCellSize;
     for (int a = 0; a < 3; ++a)
       EXPECT_NEAR(sizes[a], f.stats().rootCells[a] * root, 1e-12 * root);
-    if (shape == 0)
+    if (shape == 0) {
       EXPECT_GT(f.stats().rootCells[0], f.stats().rootCells[2]);
+    }
     const double pad = 0.1 * f.meshBounds().sizes().maxCoeff();
     EXPECT_TRUE(f.domain().contains(Box3(f.meshBounds().min().array() - pad, f.meshBounds().max().array() + pad)));
 
@@ -224,8 +225,9 @@ TEST(SignedDistanceField, SignCorrectOnADenseGrid) {
         const double exact = f.exactSignedDistance(p);
         ASSERT_EQ(inside, exact < 0.0) << p.transpose();
         // The robust sign against the analytic torus, away from the polygonal approximation.
-        if (std::abs(torusDistance(p)) > 5e-3)
+        if (std::abs(torusDistance(p)) > 5e-3) {
           ASSERT_EQ(inside, torusDistance(p) < 0.0) << p.transpose();
+        }
         double bound = 0.0;
         const double v = f.valueAndBound(p, bound);
         if (std::abs(exact) > bound)
@@ -311,8 +313,9 @@ TEST(SignedDistanceField, ExactFieldAnswersExactlyWithoutAnOctree) {
     EXPECT_EQ(f.errorBound(p), 0.0);
     EXPECT_EQ(f.value(p, g), e);
     EXPECT_NEAR(f.value(p), torusDistance(p), 2e-2); // the mesh approximates the analytic torus
-    if (std::abs(e) > 1e-6)
+    if (std::abs(e) > 1e-6) {
       EXPECT_NEAR(g.norm(), 1.0, 1e-9);
+    }
   }
   // Save and load keep it exact.
   std::stringstream file;
@@ -370,8 +373,9 @@ TEST(SignedDistanceField, OpenMeshGetsTheWindingNumberSign) {
     ++count;
     // Deep inside and outside are unambiguous, including just under the hole.
     const bool inside = f.exactInside(p);
-    if (r < 0.9 || r > 1.1)
+    if (r < 0.9 || r > 1.1) {
       EXPECT_EQ(inside, r < 1.0) << p.transpose();
+    }
     wrong += inside != (reference.exact(p) >= 0.5);
     double bound = 0.0;
     const double v = f.valueAndBound(p, bound);

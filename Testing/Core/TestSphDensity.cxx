@@ -106,8 +106,9 @@ TEST(SphDensity, SimpleCubicLatticeHasTheAnalyticDensity) {
   for (std::size_t n = 0; n < x.size(); ++n) {
     const Vec3 c = x[n] / s;
     interior[n] = c.minCoeff() >= 2 && c.maxCoeff() <= 9;
-    if (interior[n])
+    if (interior[n]) {
       ASSERT_NEAR(rho[n], expected, 1e-12);
+    }
   }
   const DensityStatistics st = densityStatistics(rho, interior);
   EXPECT_EQ(st.interior, 8u * 8u * 8u);

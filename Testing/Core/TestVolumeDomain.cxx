@@ -115,8 +115,9 @@ TEST(VolumeDomain, ClassifyIsConservative) {
       VolumeDomain::ConstraintMask pending = domain.allConstraints();
       const auto region = domain.classify(box, pending);
       ASSERT_EQ(region, domain.classify(box));
-      if (region != VolumeDomain::Region::Outside)
+      if (region != VolumeDomain::Region::Outside) {
         ASSERT_EQ(region == VolumeDomain::Region::Mixed, pending != 0);
+      }
       ++decided[static_cast<int>(region)];
       for (int k = 0; k < 20; ++k) {
         const Vec3 p = randomIn(rng, box);
@@ -132,8 +133,9 @@ TEST(VolumeDomain, ClassifyIsConservative) {
                  (o.obstacles.empty() ? "" : " obstacle"));
     EXPECT_GT(decided[static_cast<int>(VolumeDomain::Region::Outside)], 10u);
     EXPECT_GT(decided[static_cast<int>(VolumeDomain::Region::Mixed)], 10u);
-    if (o.surfaceClearance <= 1.0 || o.invert)
+    if (o.surfaceClearance <= 1.0 || o.invert) {
       EXPECT_GT(decided[static_cast<int>(VolumeDomain::Region::Inside)], 10u);
+    }
   }
 }
 

@@ -170,8 +170,9 @@ TEST(VolumeGridSampler, BoxWithSidesMultipleOfTwoRadiiIsFilledExactly) {
     const auto res = leaven::sampleVolumeGrid(*field, options(r, Lattice::SimpleCubic, clearance));
     EXPECT_EQ(res.positions.size(), 12u * 8u * 5u) << "clearance " << clearance;
     EXPECT_EQ(res.stats.count, res.positions.size());
-    if (clearance == 1.0)
+    if (clearance == 1.0) {
       EXPECT_NEAR(res.stats.densityRatio, 1.0, 1e-9);
+    }
   }
   // Clearance 1.5 removes the outer layer: (12 - 2) x (8 - 2) x (5 - 2).
   EXPECT_EQ(leaven::sampleVolumeGrid(*field, options(r, Lattice::SimpleCubic, 1.5)).positions.size(), 10u * 6u * 3u);
@@ -256,8 +257,9 @@ TEST(VolumeGridSampler, OutputIsSortedByLatticeIndex) {
       ASSERT_GE(m, 0);
       const std::array<std::int64_t, 4> key{static_cast<std::int64_t>(cell.z()), static_cast<std::int64_t>(cell.y()),
                                             static_cast<std::int64_t>(cell.x()), m};
-      if (n > 0)
+      if (n > 0) {
         ASSERT_LT(previous, key) << leaven::latticeName(lattice) << " at " << n;
+      }
       previous = key;
     }
   }

@@ -94,7 +94,7 @@ std::string FieldString(vtkDataObject* data, const char* name)
 
 
 /// Smallest distance between two points, with a hash grid of cell \p cell (pairs farther than \p cell may be missed).
-double MinimumSpacing(vtkPoints* points, double cell)
+inline double MinimumSpacing(vtkPoints* points, double cell)
 {
   std::unordered_map<long long, std::vector<vtkIdType>> grid;
   auto key = [](long long i, long long j, long long k) { return (i * 73856093) ^ (j * 19349663) ^ (k * 83492791); };
