@@ -627,6 +627,7 @@ int main()
   Timed("cache", TestCache);
   Timed("input units", TestInputUnits);
   Timed("extent correction", TestExtentCorrection);
+  Timed("extent on a fresh pipeline", TestExtentOnAFreshPipeline);
   Timed("open mesh", TestOpenMesh);
   Timed("progress and abort", TestProgressAndAbort);
   Timed("errors", TestErrors);
