@@ -32,7 +32,13 @@ target_include_directories(LeavenCore PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/leaven>)
 target_link_libraries(LeavenCore PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL)
-if (TBB_FOUND)
+if (LEAVEN_SANITIZE MATCHES "thread")
+  # ThreadSanitizer cannot see into TBB's library (not instrumented) and
+  # reports its task hand-offs as races: Parallel.h's std::thread backend.
+  find_package(Threads REQUIRED)
+  target_link_libraries(LeavenCore PUBLIC Threads::Threads)
+  target_compile_definitions(LeavenCore PUBLIC LEAVEN_PARALLEL_STD_THREADS)
+elseif (TBB_FOUND)
   target_link_libraries(LeavenCore PUBLIC TBB::tbb)
   target_compile_definitions(LeavenCore PUBLIC LEAVEN_HAVE_TBB)
 endif ()

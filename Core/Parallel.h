@@ -18,6 +18,16 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 #include <tbb/task_arena.h>
+#elif defined(LEAVEN_PARALLEL_STD_THREADS)
+// The ThreadSanitizer build's backend (LEAVEN_SANITIZE=thread): the same
+// contract on plain std::threads, started and joined per loop, so the
+// sanitizer sees every fork and join. With TBB, whose library it cannot
+// instrument, it reports TBB's own task hand-offs as races.
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
 #endif
 
 namespace leaven {
@@ -29,11 +39,24 @@ namespace leaven {
 inline int effectiveThreadCount(int requested) {
 #ifdef LEAVEN_HAVE_TBB
   const int available = tbb::info::default_concurrency();
+#elif defined(LEAVEN_PARALLEL_STD_THREADS)
+  const int available = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 #else
   const int available = 1;
 #endif
   return requested <= 0 ? available : std::min(requested, available);
 }
+
+#if !defined(LEAVEN_HAVE_TBB) && defined(LEAVEN_PARALLEL_STD_THREADS)
+namespace detail {
+/// Threads of the innermost withThreads() (0: all); -1 inside a loop's body,
+/// where nested loops run serially.
+inline int& stdThreadsOfThisThread() {
+  thread_local int threads = 0;
+  return threads;
+}
+} // namespace detail
+#endif
 
 /// Runs \p f with at most \p threads worker threads (0 = all) for every
 /// parallelFor() it calls.
@@ -41,6 +64,14 @@ template <class F> decltype(auto) withThreads(int threads, F&& f) {
 #ifdef LEAVEN_HAVE_TBB
   tbb::task_arena arena(effectiveThreadCount(threads));
   return arena.execute(std::forward<F>(f));
+#elif defined(LEAVEN_PARALLEL_STD_THREADS)
+  struct Restore {
+    int saved = detail::stdThreadsOfThisThread();
+    ~Restore() { detail::stdThreadsOfThisThread() = saved; }
+  } restore;
+  if (restore.saved >= 0)
+    detail::stdThreadsOfThisThread() = effectiveThreadCount(threads);
+  return f();
 #else
   (void)threads;
   return f();
@@ -56,6 +87,53 @@ void parallelFor(std::size_t begin, std::size_t end, const Body& body, std::size
 #ifdef LEAVEN_HAVE_TBB
   tbb::parallel_for(tbb::blocked_range<std::size_t>(begin, end, std::max<std::size_t>(grain, 1)),
                     [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
+#elif defined(LEAVEN_PARALLEL_STD_THREADS)
+  // Chunks of at least grain items, about four per thread, dealt out in turn
+  // (chunk c to thread c mod threads: every thread works, however short the
+  // loop, so that the sanitizer sees their accesses side by side); the first
+  // exception stops the loop and is rethrown here.
+  int& mode = detail::stdThreadsOfThisThread();
+  const std::size_t g = std::max<std::size_t>(grain, 1), n = end - begin;
+  const int threads = mode < 0 ? 1 : static_cast<int>(std::min<std::size_t>(effectiveThreadCount(mode), (n + g - 1) / g));
+  if (threads <= 1) {
+    const int saved = mode;
+    mode = -1;
+    try {
+      body(begin, end);
+    } catch (...) {
+      mode = saved;
+      throw;
+    }
+    mode = saved;
+    return;
+  }
+  const std::size_t chunk = std::max(g, n / (4 * static_cast<std::size_t>(threads)));
+  std::atomic<bool> stop{false};
+  std::exception_ptr error;
+  std::mutex errorMutex;
+  auto work = [&](int t) {
+    detail::stdThreadsOfThisThread() = -1;
+    try {
+      const std::size_t stride = chunk * static_cast<std::size_t>(threads);
+      for (std::size_t b = begin + chunk * static_cast<std::size_t>(t); b < end && !stop.load(); b += std::min(stride, end - b))
+        body(b, std::min(end, b + chunk));
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(errorMutex);
+      if (!error)
+        error = std::current_exception();
+      stop = true;
+    }
+  };
+  std::vector<std::thread> workers;
+  for (int t = 1; t < threads; ++t)
+    workers.emplace_back(work, t);
+  const int saved = mode;
+  work(0);
+  mode = saved;
+  for (std::thread& w : workers)
+    w.join();
+  if (error)
+    std::rethrow_exception(error);
 #else
   (void)grain;
   body(begin, end);
