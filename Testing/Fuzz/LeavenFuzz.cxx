@@ -180,10 +180,12 @@ PreparationOptions decodePreparation(Reader& in) {
 }
 
 constexpr std::uint64_t kMemoryLimit = 512ull << 20;
+/// What a fuzz function returns when the mesh did not qualify (not closed).
+constexpr std::size_t kNotRun = ~std::size_t(0);
 
 // --- samplers -----------------------------------------------------------------
 
-void fuzzSurface(Reader& in, const TriangleMesh& mesh) {
+std::size_t fuzzSurface(Reader& in, const TriangleMesh& mesh) {
   SurfaceOptions o;
   o.preparation = decodePreparation(in);
   o.density = in.number(1, 40);
@@ -221,6 +223,7 @@ void fuzzSurface(Reader& in, const TriangleMesh& mesh) {
   });
   if (!(closest >= d * (1 - 1e-9)))
     fail("surface: samples at least MinimumDistance apart", closest, d);
+  return s.positions.size();
 }
 
 struct Field {
@@ -263,10 +266,10 @@ void checkVolume(const char* sampler, const Field& f, const std::vector<Vec3>& p
   }
 }
 
-void fuzzGrid(Reader& in, const TriangleMesh& mesh) {
+std::size_t fuzzGrid(Reader& in, const TriangleMesh& mesh) {
   std::unique_ptr<Field> f = closedField(in, mesh, in.flag() ? 0.0 : in.number(1e-2, 0.2));
   if (!f)
-    return;
+    return kNotRun;
   VolumeGridOptions o;
   const double side = f->field.meshBounds().sizes().maxCoeff();
   o.radius = in.number(0.02, 0.25) * side;
@@ -297,12 +300,13 @@ void fuzzGrid(Reader& in, const TriangleMesh& mesh) {
   });
   if (!(closest >= 2 * o.radius * (1 - 1e-9)))
     fail("grid: particles at least 2r apart", closest, 2 * o.radius);
+  return s.positions.size();
 }
 
-void fuzzBlueNoise(Reader& in, const TriangleMesh& mesh) {
+std::size_t fuzzBlueNoise(Reader& in, const TriangleMesh& mesh) {
   std::unique_ptr<Field> f = closedField(in, mesh, in.number(1e-2, 0.2));
   if (!f)
-    return;
+    return kNotRun;
   VolumeBlueNoiseOptions o;
   const double side = f->field.meshBounds().sizes().maxCoeff();
   o.radius = in.number(0.03, 0.25) * side;
@@ -329,9 +333,10 @@ void fuzzBlueNoise(Reader& in, const TriangleMesh& mesh) {
     if (!(closest >= 2 * o.radius * (1 - 1e-9)))
       fail("blue noise: particles at least 2r apart", closest, 2 * o.radius);
   }
+  return s.positions.size();
 }
 
-void fuzzField(Reader& in, const TriangleMesh& mesh) {
+std::size_t fuzzField(Reader& in, const TriangleMesh& mesh) {
   const TriangleMesh cleaned = cleanMesh(mesh);
   const PreparedMesh prepared = prepareMesh(cleaned, decodePreparation(in));
   SdfOptions s;
@@ -361,23 +366,52 @@ void fuzzField(Reader& in, const TriangleMesh& mesh) {
     if (!std::isfinite(value) || !(bound >= 0))
       fail("field: finite value, non-negative bound", value, bound);
   }
+  return 24;
+}
+
+// Per sampler: inputs, outputs checked, particles checked, refusals (for
+// LEAVEN_FUZZ_STATS=1, printed at exit).
+struct Counts {
+  std::size_t inputs = 0, checked = 0, particles = 0, refused = 0;
+};
+Counts counts[4];
+const char* const kSamplerNames[4] = {"surface", "grid", "blue noise", "field"};
+
+void printCounts() {
+  for (int s = 0; s < 4; ++s)
+    std::fprintf(stderr, "LeavenFuzz: %-10s %zu inputs, %zu outputs checked (%zu particles or queries), %zu refused\n",
+                 kSamplerNames[s], counts[s].inputs, counts[s].checked, counts[s].particles, counts[s].refused);
 }
 
 } // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  static const bool stats = [] {
+    const char* env = std::getenv("LEAVEN_FUZZ_STATS");
+    if (env && *env == '1')
+      std::atexit(printCounts);
+    return true;
+  }();
+  (void)stats;
   Reader in(data, size);
   const int sampler = in.integer(0, 3);
+  ++counts[sampler].inputs;
   try {
     const TriangleMesh mesh = decodeMesh(in);
+    std::size_t checked = 0;
     switch (sampler) {
-    case 0: fuzzSurface(in, mesh); break;
-    case 1: fuzzGrid(in, mesh); break;
-    case 2: fuzzBlueNoise(in, mesh); break;
-    default: fuzzField(in, mesh); break;
+    case 0: checked = fuzzSurface(in, mesh); break;
+    case 1: checked = fuzzGrid(in, mesh); break;
+    case 2: checked = fuzzBlueNoise(in, mesh); break;
+    default: checked = fuzzField(in, mesh); break;
+    }
+    if (checked != kNotRun) {
+      ++counts[sampler].checked;
+      counts[sampler].particles += checked;
     }
   } catch (const leaven::Error&) {
     // Refused input or a limit: an answer, not a failure.
+    ++counts[sampler].refused;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "LeavenFuzz: unexpected exception: %s\n", e.what());
     std::abort();
