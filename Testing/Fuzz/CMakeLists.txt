@@ -38,4 +38,4 @@ endif ()
 add_test(NAME Fuzz.Core COMMAND LeavenFuzz ${leaven_fuzz_arguments})
 # A hang fails on the timeout: the run stops taking inputs after LEAVEN_FUZZ_SECONDS.
 math(EXPR leaven_fuzz_timeout "${LEAVEN_FUZZ_SECONDS} * 3 + 300")
-set_tests_properties(Fuzz.Core PROPERTIES LABELS "fuzz" TIMEOUT ${leaven_fuzz_timeout})
+set_tests_properties(Fuzz.Core PROPERTIES LABELS "fuzz" TIMEOUT ${leaven_fuzz_timeout} ENVIRONMENT "LEAVEN_FUZZ_STATS=1")

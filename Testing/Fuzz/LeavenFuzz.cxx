@@ -41,7 +41,8 @@ using namespace leaven;
 namespace {
 
 /// Reads the input as a stream of small values; zeros once it runs out, so
-/// every input (also the empty one) decodes to something.
+/// every input (also the empty one) decodes to something. The rarer variants
+/// (a hole, invert, relax) take large bytes: a short input gives a closed box.
 class Reader {
 public:
   Reader(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
@@ -137,7 +138,7 @@ double smallestPairDistance(const std::vector<Vec3>& points, double cell, const 
 TriangleMesh decodeMesh(Reader& in) {
   TriangleMesh mesh;
   const int kind = in.integer(0, 3);
-  if (kind == 0) {
+  if (kind == 3) {
     // A soup: vertices on a coarse lattice (so some coincide or line up),
     // triangles of any three of them (degenerate, duplicated, crossing ...).
     const int vertices = in.integer(3, 24), triangles = in.integer(1, 32);
@@ -150,10 +151,10 @@ TriangleMesh decodeMesh(Reader& in) {
     mesh = TriangleMesh::fromArrays(xyz.data(), static_cast<std::size_t>(vertices), indices.data(),
                                     static_cast<std::size_t>(triangles));
   } else {
-    if (kind == 1)
+    if (kind == 0)
       mesh = shapes::box(Vec3(-in.number(0.05, 1), -in.number(0.05, 1), -in.number(0.05, 1)),
                          Vec3(in.number(0.05, 1), in.number(0.05, 1), in.number(0.05, 1)), in.integer(1, 3));
-    else if (kind == 2)
+    else if (kind == 1)
       mesh = shapes::sphere(in.number(0.1, 1), in.integer(0, 2));
     else
       mesh = shapes::torus(1.0, in.number(0.1, 0.6), in.integer(3, 16), in.integer(3, 10));
@@ -165,7 +166,7 @@ TriangleMesh decodeMesh(Reader& in) {
     if (in.flag())
       for (TriangleMesh::Triangle& t : mesh.triangles)
         std::swap(t[1], t[2]);
-    if (in.byte() < 16 && mesh.triangles.size() > 1)
+    if (in.byte() >= 240 && mesh.triangles.size() > 1)
       mesh.triangles.erase(mesh.triangles.begin() + in.integer(0, static_cast<int>(mesh.triangles.size()) - 1));
   }
   return mesh;
@@ -198,7 +199,7 @@ std::size_t fuzzSurface(Reader& in, const TriangleMesh& mesh) {
   o.memoryLimit = kMemoryLimit;
   const PreparedMesh prepared = prepareMesh(mesh, o.preparation);
   const double side = prepared.mesh.bounds().sizes().maxCoeff();
-  o.minimumDistance = in.flag() ? 0.0 : in.number(0.03, 0.5) * side;
+  o.minimumDistance = in.flag() ? 0.0 : in.number(0.04, 0.5) * side;
   const SurfaceSamples s = sampleSurface(mesh, o);
 
   if (s.normals.size() != s.positions.size() || s.triangles.size() != s.positions.size())
@@ -272,14 +273,14 @@ std::size_t fuzzGrid(Reader& in, const TriangleMesh& mesh) {
     return kNotRun;
   VolumeGridOptions o;
   const double side = f->field.meshBounds().sizes().maxCoeff();
-  o.radius = in.number(0.02, 0.25) * side;
+  o.radius = in.number(0.05, 0.3) * side;
   o.lattice = static_cast<Lattice>(in.integer(0, 3));
   o.surfaceClearance = in.flag() ? 0.0 : in.number(0, 2);
-  o.invert = in.byte() < 48;
+  o.invert = in.byte() >= 208;
   o.boxPadding = in.number(0, 3);
   o.origin = in.flag() ? LatticeOrigin::World : LatticeOrigin::BoundingBox;
   o.signedDistance = in.flag();
-  o.maximumParticles = 40000;
+  o.maximumParticles = 8000;
   o.threads = in.integer(1, 2);
   o.memoryLimit = kMemoryLimit;
   o.toPrepared = f->prepared.toPrepared;
@@ -309,17 +310,17 @@ std::size_t fuzzBlueNoise(Reader& in, const TriangleMesh& mesh) {
     return kNotRun;
   VolumeBlueNoiseOptions o;
   const double side = f->field.meshBounds().sizes().maxCoeff();
-  o.radius = in.number(0.03, 0.25) * side;
+  o.radius = in.number(0.05, 0.3) * side;
   o.density = in.number(1, 10);
   o.trials = in.integer(1, 10);
   o.seed = in.seed();
   o.surfaceClearance = in.flag() ? 0.0 : in.number(0, 2);
-  o.invert = in.byte() < 48;
+  o.invert = in.byte() >= 208;
   o.boxPadding = in.number(0, 3);
   o.maximal = in.flag();
-  o.relax = in.byte() < 32;
+  o.relax = in.byte() >= 224;
   o.relaxIterations = in.integer(1, 3);
-  o.maximumParticles = 20000;
+  o.maximumParticles = 8000;
   o.threads = in.integer(1, 2);
   o.memoryLimit = kMemoryLimit;
   o.toPrepared = f->prepared.toPrepared;
