@@ -48,3 +48,8 @@ vtk_module_autoinit(TARGETS TestParticleVolumeArraysFilter
   MODULES Leaven::Filters VTK::FiltersSources)
 add_test(NAME Filters.TestParticleVolumeArrays COMMAND TestParticleVolumeArraysFilter)
 set_tests_properties(Filters.TestParticleVolumeArrays PROPERTIES LABELS "filters" TIMEOUT 300)
+
+# All of the above, for a build of only these tests (the sanitizer job).
+get_property(leaven_filter_test_targets DIRECTORY PROPERTY BUILDSYSTEM_TARGETS)
+add_custom_target(LeavenFilterTests)
+add_dependencies(LeavenFilterTests ${leaven_filter_test_targets})
