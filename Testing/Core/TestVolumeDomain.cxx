@@ -192,11 +192,12 @@ TEST(VolumeDomain, OpenMeshBoxesAreDecidedWhereTheSideIsShownToHold) {
       for (int k = 0; k < 10; ++k) {
         const Vec3 p = randomIn(rng, box);
         const bool expected = exactRule(*field, o, p);
-        if (region == VolumeDomain::Region::Inside)
-          ASSERT_TRUE(expected) << "Inside box holds a failing point " << p.transpose() << " tolerance " << tolerance
-                                << " box " << c.transpose() << " half " << half.x() << " w " << field->exactSignedDistance(p);
-        else if (region == VolumeDomain::Region::Outside)
+        if (region == VolumeDomain::Region::Inside) {
+          ASSERT_TRUE(expected) << "Inside box holds a failing point " << p.transpose() << ", tolerance "
+                                << tolerance << ", box centre " << c.transpose();
+        } else if (region == VolumeDomain::Region::Outside) {
           ASSERT_FALSE(expected) << "Outside box holds a passing point " << p.transpose();
+        }
         ASSERT_EQ(domain.contains(p, memo), expected) << p.transpose();
       }
     }
