@@ -17,6 +17,7 @@ add_library(LeavenCore STATIC
   Shapes.cxx
   SignedDistanceField.cxx
   SphDensity.cxx
+  SphRelaxation.cxx
   SurfaceSampler.cxx
   TriangleMesh.cxx
   Validation.cxx

@@ -169,6 +169,12 @@ public:
       }
   }
   std::size_t sampleCount() const { return placed_.load(); }
+  /// Empties every cell; the bricks stay (for placing moved samples anew).
+  void clearSamples() {
+    for (std::size_t b = 0; b < keys_.size(); ++b)
+      occupancy_[b].store(0, std::memory_order_relaxed);
+    placed_.store(0);
+  }
 
 private:
   using BrickNeighbours = std::array<std::int32_t, 27>; // index 13 is the brick itself

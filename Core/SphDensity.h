@@ -13,8 +13,14 @@
 ///    the rest density), rho_i = m sum_j W(x_i - x_j) over every particle j,
 ///    i itself included. Without a rest density (rho_0 = 0) the densities are
 ///    relative: rho_i / rho_0 = s^3 sum_j W.
-/// Which particles count as interior for the statistics is the caller's
-/// choice: those whose support lies in the sampled region.
+///  - interior: the statistics (mean, spread = standard deviation / mean) are
+///    over the particles deeper than 2h (the support) below the surface, so
+///    that no kernel reaches past it; with h = 2r, deeper than 4r. The
+///    blue-noise sampler (also the surface of obstacles and, inverted, the
+///    box's walls) and the Sampling Quality filter count the same particles.
+/// For a simulation to start at rest density with this measure, a particle's
+/// mass is rho_0 / mean sum_j W over the interior (volume 1 / mean sum_j W),
+/// reported by the blue-noise sampler as SuggestedMass and RestVolume.
 
 #include "Geometry.h"
 #include "Uninitialized.h"
@@ -52,6 +58,8 @@ struct SphMeasure {
   CubicSplineKernel kernel() const { return CubicSplineKernel(spacing); }
   /// rho_0 s^3, or s^3 without a rest density (densities relative to rho_0).
   double mass() const { return (restDensity > 0.0 ? restDensity : 1.0) * spacing * spacing * spacing; }
+  /// Interior particles are at least this deep below the surface: 2h, the kernel's support.
+  double interiorDepth() const { return 2.0 * spacing; }
 };
 
 /// Points binned in a dense grid of cubic bins, for neighbour sums and

@@ -9,10 +9,12 @@
 #include "RadixSort.h"
 #include "RandomStream.h"
 #include "SphDensity.h"
+#include "SphRelaxation.h"
 #include "Validation.h"
 
 #include <algorithm>
 #include <chrono>
+#include <stdexcept>
 #include <cmath>
 #include <string>
 
@@ -27,8 +29,11 @@ double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>
 /// 27 cells), key and slots in the grid, the fill's pending list and gap.
 constexpr double kBytesPerCell = 48.0;
 /// Bytes per particle: the grid's copy (32), the result (24), the SPH
-/// statistics' bins and densities (24); relaxation adds its buffers (72).
-constexpr double kBytesPerParticle = 80.0, kRelaxBytesPerParticle = 72.0;
+/// statistics' bins and densities (24); relaxation adds its buffers (120)
+/// and its pair list (4 bytes for each of about 40 neighbours).
+constexpr double kBytesPerParticle = 80.0, kRelaxBytesPerParticle = 280.0;
+/// Relaxation runs in this many rounds, each followed by the fill (with Maximal).
+constexpr int kRelaxCycles = 3;
 
 /// Which cells of a brick the domain may reach, and which it holds entirely.
 struct BrickState {
@@ -219,122 +224,6 @@ bool findGap(const Box3& box, int depth, const NearSample* near, int count, doub
   return false;
 }
 
-/// Interior: the kernel support of a particle lies in the sampled region (its
-/// centre's domain shrunk by the support less the clearance already kept).
-bool isInterior(const Vec3& p, const VolumeDomain& domain, double support, VolumeDomain::SideMemo& memo) {
-  const double reach = std::max(0.0, support - domain.clearance());
-  return domain.classify(Box3(p - Vec3::Constant(reach), p + Vec3::Constant(reach)), memo) ==
-         VolumeDomain::Region::Inside;
-}
-
-/// isInterior() of every particle; particles in cell order make the memos' hints count.
-std::vector<char> interiorFlags(const std::vector<Vec3>& positions, const VolumeDomain& domain, double support) {
-  std::vector<char> interior(positions.size());
-  parallelFor(0, positions.size(), [&](std::size_t i0, std::size_t i1) {
-    VolumeDomain::SideMemo memo;
-    for (std::size_t i = i0; i < i1; ++i)
-      interior[i] = isInterior(positions[i], domain, support, memo);
-  }, 256);
-  return interior;
-}
-
-/// Gradient descent on sum_i (rho_i - target)^2 over the interior particles'
-/// SPH densities, with the particles near the boundary held in place as the
-/// wall (so the packing does not collapse onto the surface). Moves are capped
-/// at 0.1 r per iteration; a move that would leave the domain is halved,
-/// then dropped, so every particle keeps its clearance; a move that would
-/// bring two particles closer than 2r is undone, so the minimum distance holds. Jacobi updates: the
-/// result does not depend on the thread count.
-void relax(std::vector<Vec3>& x, const VolumeDomain& domain, const SphMeasure& measure, int iterations,
-           const std::vector<char>& interior, const Progress& progress) {
-  const double r = domain.options().radius;
-  const double cap = 0.1 * r;
-  const CubicSplineKernel w = measure.kernel();
-  const double mass = measure.mass();
-  std::vector<Vec3> step(x.size());
-  for (int it = 0; it < iterations; ++it) {
-    const NeighbourBins bins(x, w.support());
-    const std::vector<double> rho = sphDensities(x, bins, measure);
-    double target = 0.0;
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < x.size(); ++i)
-      if (interior[i])
-        target += rho[i], ++n;
-    if (n == 0)
-      return;
-    target /= static_cast<double>(n);
-    parallelFor(0, x.size(), [&](std::size_t i0, std::size_t i1) {
-      for (std::size_t i = i0; i < i1; ++i) {
-        step[i] = Vec3::Zero();
-        if (!interior[i])
-          continue;
-        Vec3 g = Vec3::Zero();
-        bins.forNeighbours(x[i], [&](std::uint32_t j) {
-          const Vec3 d = x[i] - x[j];
-          const double len = d.norm();
-          if (j == i || len <= 0.0 || len >= w.support())
-            return;
-          const double ej = interior[j] ? rho[j] - target : 0.0;
-          g += ((rho[i] - target) + ej) * mass * w.derivative(len) / len * d;
-        });
-        step[i] = g;
-      }
-    }, 256);
-    double largest = 0.0;
-    for (const Vec3& s : step)
-      largest = std::max(largest, s.norm());
-    if (largest <= 0.0)
-      return;
-    const double scale = cap / largest;
-    std::vector<Vec3> proposed(x);
-    parallelFor(0, x.size(), [&](std::size_t i0, std::size_t i1) {
-      for (std::size_t i = i0; i < i1; ++i) {
-        if (step[i].isZero())
-          continue;
-        for (double f = 1.0; f >= 0.25; f *= 0.5) {
-          const Vec3 moved = x[i] - f * scale * step[i];
-          if (domain.contains(moved)) {
-            proposed[i] = moved;
-            break;
-          }
-        }
-      }
-    }, 256);
-    // No pair may end closer than 2r (nor closer than it was): moves that
-    // would are undone, until none is left (moves are < 0.1 r, so the bins
-    // of the old positions still hold every pair within 2r).
-    const double minimum2 = 4.0 * r * r;
-    std::vector<char> undo(x.size());
-    bool changed = true;
-    for (int pass = 0; changed; ++pass) {
-      changed = false;
-      parallelFor(0, x.size(), [&](std::size_t i0, std::size_t i1) {
-        for (std::size_t i = i0; i < i1; ++i) {
-          undo[i] = 0;
-          if (proposed[i] == x[i])
-            continue;
-          bins.forNeighbours(x[i], [&](std::uint32_t j) {
-            if (j != i && !undo[i] &&
-                (proposed[i] - proposed[j]).squaredNorm() < std::min(minimum2, (x[i] - x[j]).squaredNorm()))
-              undo[i] = 1;
-          });
-        }
-      }, 256);
-      for (std::size_t i = 0; i < x.size(); ++i)
-        if (undo[i]) {
-          proposed[i] = x[i];
-          changed = true;
-        }
-      if (changed && pass >= 8) { // give up on this iteration's moves rather than loop on
-        proposed = x;
-        break;
-      }
-    }
-    x.swap(proposed);
-    progress.report(static_cast<double>(it + 1) / iterations);
-  }
-}
-
 } // namespace
 
 VolumeDomainOptions makeDomainOptions(const VolumeBlueNoiseOptions& options) {
@@ -351,7 +240,8 @@ DensityStatistics sphDensity(const std::vector<Vec3>& positions, const VolumeDom
   const SphMeasure measure{2.0 * domain.options().radius, restDensity};
   const double support = measure.kernel().support();
   const NeighbourBins bins(positions, support);
-  return densityStatistics(sphDensities(positions, bins, measure), interiorFlags(positions, domain, support));
+  return densityStatistics(sphDensities(positions, bins, measure),
+                           interiorParticles(positions, domain, measure.interiorDepth()));
 }
 
 std::vector<std::string> validateOptions(const VolumeBlueNoiseOptions& o) {
@@ -463,10 +353,10 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
     result.stats.afterTrials = grid.sampleCount();
     result.stats.secondsTrials = secondsSince(t1);
 
-    if (options.maximal) {
-      const auto t2 = Clock::now();
-      // Rounds: find one uncovered domain point in every empty cell, throw it
-      // as a dart (27 phases), again with the cells that had a gap.
+    // Rounds: find one uncovered domain point in every empty cell, throw it
+    // as a dart (27 phases), again with the cells that had a gap. After the
+    // trials, and again after relaxation (its moves may open gaps).
+    const auto fillGaps = [&](int& rounds, const Progress& fillProgress) {
       std::vector<PoissonGrid::Cell> pending;
       for (std::size_t b = 0; b < states.size(); ++b)
         for (int l = 0; l < PoissonGrid::kPhases; ++l)
@@ -474,8 +364,8 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
             pending.push_back({static_cast<std::int32_t>(b), l});
       constexpr int kMaximumRounds = 64;
       constexpr int kDepth = 3; // leaves of an eighth of a cell
-      while (!pending.empty() && result.stats.fillRounds < kMaximumRounds) {
-        ++result.stats.fillRounds;
+      while (!pending.empty() && rounds < kMaximumRounds) {
+        ++rounds;
         std::vector<Vec3> gaps(pending.size());
         std::vector<char> hasGap(pending.size(), 0);
         parallelFor(0, pending.size(), [&](std::size_t i0, std::size_t i1) {
@@ -522,36 +412,81 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
           if (hasGap[i])
             next.push_back(pending[i]);
         pending.swap(next);
-        progress.report(0.5 + 0.4 * std::min(1.0, result.stats.fillRounds / 4.0));
+        fillProgress.report(std::min(1.0, rounds / 4.0));
       }
+    };
+    if (options.maximal) {
+      const auto t2 = Clock::now();
+      fillGaps(result.stats.fillRounds, progress.sub(0.5, 0.9));
       result.stats.secondsFill = secondsSince(t2);
     }
     result.stats.afterFill = grid.sampleCount();
     result.positions.reserve(result.stats.afterFill);
     grid.forEachSample([&](const Vec3& p, std::int32_t) { result.positions.push_back(p); });
-  });
 
-  const auto t3 = Clock::now();
-  const SphMeasure measure{d, options.restDensity};
-  const double support = measure.kernel().support();
-  withThreads(options.threads, [&] {
-    const std::vector<char> interior = interiorFlags(result.positions, domain, support);
-    result.stats.before =
-        densityStatistics(sphDensities(result.positions, NeighbourBins(result.positions, support), measure), interior);
-    result.stats.after = result.stats.before;
-    if (options.relax && options.relaxIterations > 0 && !result.positions.empty()) {
-      relax(result.positions, domain, measure, options.relaxIterations, interior, progress.sub(0.9, 0.99));
-      result.stats.after = densityStatistics(
-          sphDensities(result.positions, NeighbourBins(result.positions, support), measure), interior);
-      result.stats.minimumDistanceAfterRelax =
-          PointGrid(result.positions, d).minimumPairDistance(2 * d) / d;
+    const SphMeasure measure{d, options.restDensity};
+    const bool relaxing = options.relax && options.relaxIterations > 0 && !result.positions.empty();
+    if (relaxing) {
+      // Relaxation and refill alternate: each fill closes the gaps the moves
+      // opened, and the next relaxation takes its particles in; the last fill
+      // leaves the packing maximal.
+      const int cycles = options.maximal ? std::min(kRelaxCycles, options.relaxIterations) : 1;
+      for (int cycle = 0; cycle < cycles; ++cycle) {
+        const auto t3 = Clock::now();
+        SphRelaxationOptions ro;
+        ro.iterations = options.relaxIterations * (cycle + 1) / cycles - options.relaxIterations * cycle / cycles;
+        const SphRelaxationStats rs = relaxSphDensity(
+            result.positions, domain, measure, ro,
+            progress.sub(0.9 + 0.09 * cycle / cycles, 0.9 + 0.09 * (cycle + 0.8) / cycles));
+        if (cycle == 0)
+          result.stats.before = rs.before;
+        result.stats.relaxIterations += rs.iterations;
+        result.stats.secondsRelax += secondsSince(t3);
+        if (options.maximal) {
+          // The moved particles go back into the grid (a cell's diagonal is 2r:
+          // still one per cell), and the fill closes the gaps the moves opened.
+          const auto t4 = Clock::now();
+          grid.clearSamples();
+          for (BrickState& s : states)
+            s.blocked = 0; // their blockers moved
+          for (const Vec3& p : result.positions) {
+            const auto c = grid.cellCoordinates(p);
+            const std::int32_t b = grid.findBrick(PoissonGrid::brickKeyOf(c));
+            const PoissonGrid::Cell cell{b, PoissonGrid::localOf(c)};
+            if (b < 0 || grid.occupied(cell))
+              throw std::logic_error("relaxation: a particle left the sampled cells, or two share a cell");
+            grid.place(cell, p, 0);
+          }
+          fillGaps(result.stats.refillRounds,
+                   progress.sub(0.9 + 0.09 * (cycle + 0.8) / cycles, 0.9 + 0.09 * (cycle + 1) / cycles));
+          result.stats.refilled += grid.sampleCount() - result.positions.size();
+          result.positions.clear();
+          grid.forEachSample([&](const Vec3& p, std::int32_t) { result.positions.push_back(p); });
+          result.stats.secondsRefill += secondsSince(t4);
+        }
+      }
+      result.stats.minimumDistanceAfterRelax = PointGrid(result.positions, d).minimumPairDistance(2 * d) / d;
+    }
+    if (relaxing || options.computeDensityStatistics) {
+      const auto t5 = Clock::now();
+      const NeighbourBins bins(result.positions, measure.kernel().support());
+      result.stats.after = densityStatistics(sphDensities(result.positions, bins, measure),
+                                             interiorParticles(result.positions, domain, measure.interiorDepth()));
+      if (!relaxing)
+        result.stats.before = result.stats.after;
+      // The volume per particle that puts the interior at rest density by this
+      // measure: m / mean rho = 1 / mean sum_j W.
+      if (result.stats.after.mean > 0.0)
+        result.stats.restVolume = measure.mass() / result.stats.after.mean;
+      result.stats.secondsStatistics = secondsSince(t5);
     }
   });
-  result.stats.secondsRelax = secondsSince(t3);
 
   const std::size_t count = result.positions.size();
   result.stats.latticeRatio = result.stats.volume > 0 ? count * d * d * d / result.stats.volume : 0.0;
-  result.stats.suggestedMass = count ? options.restDensity * result.stats.volume / count : 0.0;
+  if (options.outputFrame == OutputFrame::InputUnits) // a prepared volume over scale_x scale_y scale_z
+    result.stats.restVolume /= options.toPrepared.scale.prod();
+  result.stats.suggestedMass = options.restDensity * result.stats.restVolume;
   mapToFrame(result.positions, options.toPrepared, options.outputFrame);
   const bool prepared = options.outputFrame == OutputFrame::Prepared;
   result.radius = prepared ? r : r / options.toPrepared.scale.maxCoeff();

@@ -12,7 +12,8 @@
 ///
 /// Beyond the paper: a fill pass that makes the packing maximal (every domain
 /// point within 2r of a particle), and an optional SPH relaxation toward
-/// uniform density that keeps every particle inside with its clearance.
+/// uniform density (SphRelaxation.h) that keeps every particle inside with its
+/// clearance and the 2r spacing, followed by the fill again (maximal again).
 
 #include "MeshPreparation.h"
 #include "Progress.h"
@@ -42,9 +43,12 @@ struct VolumeBlueNoiseOptions {
   /// Closed meshes' fields (same prepared frame) no particle may enter or come closer to than surfaceClearance * r.
   std::vector<std::shared_ptr<const SignedDistanceField>> obstacles;
   bool maximal = true;           ///< after the trials, fill every gap (maximal Poisson-disk packing)
-  bool relax = false;            ///< move particles toward uniform SPH density
+  bool relax = false;            ///< move particles toward uniform SPH density (SphRelaxation.h), then refill
   int relaxIterations = 30;
-  /// rho_0 of the SPH statistics (SphDensity.h: spacing 2r, mass rho_0 (2r)^3); 0 (none given): they are
+  /// Measure the SPH density statistics (stats.before, after, restVolume, suggestedMass; O(n k) plus a
+  /// depth query per particle). Relax measures them whatever this says; without either they stay 0.
+  bool computeDensityStatistics = false;
+  /// rho_0 of the SPH statistics (SphDensity.h: h = 2r, mass rho_0 (2r)^3); 0 (none given): they are
   /// relative, rho / rho_0, and suggestedMass is 0. Relaxation does not depend on it.
   double restDensity = 0.0;
   std::uint64_t maximumParticles = 250'000'000; ///< refuse above this (estimated from the volume)
@@ -60,7 +64,7 @@ struct VolumeBlueNoiseOptions {
 };
 
 struct VolumeBlueNoiseSamples {
-  std::vector<Vec3> positions; ///< in the output frame, in cell order (relaxed particles keep their order)
+  std::vector<Vec3> positions; ///< in the output frame, in cell order
   double radius = 0.0;         ///< r in the output frame (uniform map; else the prepared r)
 
   struct Stats {
@@ -71,13 +75,21 @@ struct VolumeBlueNoiseSamples {
     int fillRounds = 0;
     double volume = 0.0;            ///< sampled region's volume without obstacles (prepared frame)
     double latticeRatio = 0.0;      ///< count / (volume / (2r)^3): 1 = a simple cubic lattice's count
-    /// SPH density (SphDensity.h, spacing 2r) of the interior particles (the cube of
-    /// half-side 4r - clearance around them is in the domain), before and after relaxation
-    /// (after = before without it); relative to rho_0 without a rest density.
+    /// With density statistics (computeDensityStatistics or relax): the SPH density
+    /// (SphDensity.h: cubic spline, h = 2r, mass rho_0 (2r)^3) of the interior particles
+    /// (deeper than 4r), before and after relaxation and refill (after = before without
+    /// relaxation); relative to rho_0 without a rest density. Else all 0.
     DensityStatistics before, after;
+    int relaxIterations = 0;        ///< relaxation iterations run
+    int refillRounds = 0;           ///< fill rounds after relaxation
+    std::size_t refilled = 0;       ///< particles the fill added after relaxation
     double minimumDistanceAfterRelax = 0.0; ///< smallest pair distance / 2r after relaxation (0 without it)
-    double suggestedMass = 0.0;     ///< rho_0 * volume / count: the mass that puts this packing at rest density
+    /// With density statistics: the volume per particle that starts the interior at rest density
+    /// by that measure, 1 / mean sum_j W (output frame), and rho_0 times it (0 without a rest density).
+    double restVolume = 0.0;
+    double suggestedMass = 0.0;
     double secondsSetup = 0.0, secondsTrials = 0.0, secondsFill = 0.0, secondsRelax = 0.0;
+    double secondsRefill = 0.0, secondsStatistics = 0.0;
   } stats;
 };
 
@@ -98,7 +110,8 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
 VolumeDomainOptions makeDomainOptions(const VolumeBlueNoiseOptions& options);
 
 /// SPH density statistics of \p positions (prepared frame) in \p domain, with
-/// the measure of SphDensity.h for spacing 2r (r of the domain).
+/// the measure of SphDensity.h for spacing 2r (r of the domain) over the
+/// particles deeper than 4r (interiorParticles() of SphRelaxation.h).
 DensityStatistics sphDensity(const std::vector<Vec3>& positions, const VolumeDomain& domain, double restDensity);
 
 } // namespace leaven

@@ -11,6 +11,7 @@ add_executable(LeavenCoreTests
   TestSamplingQuality.cxx
   TestSignedDistanceField.cxx
   TestSphDensity.cxx
+  TestSphRelaxation.cxx
   TestSurfaceSampler.cxx
   TestVolumeBlueNoiseSampler.cxx
   TestVolumeDomain.cxx
