@@ -10,6 +10,7 @@
 #include "vtkObjectFactory.h"
 #include "vtkPolyData.h"
 
+#include <limits>
 #include <string>
 
 vtkStandardNewMacro(vtkVolumeBlueNoiseSampler);
@@ -24,6 +25,7 @@ vtkVolumeBlueNoiseSampler::vtkVolumeBlueNoiseSampler()
   this->Maximal = defaults.maximal;
   this->Relax = defaults.relax;
   this->RelaxIterations = defaults.relaxIterations;
+  this->ComputeDensityStatistics = defaults.computeDensityStatistics;
   this->MaximumParticles = static_cast<vtkIdType>(defaults.maximumParticles);
   this->NumberOfThreads = defaults.threads;
   this->OutputFrame = static_cast<int>(defaults.outputFrame);
@@ -50,6 +52,7 @@ leaven::VolumeBlueNoiseOptions vtkVolumeBlueNoiseSampler::MakeOptions(const leav
   options.maximal = this->Maximal != 0;
   options.relax = this->Relax != 0;
   options.relaxIterations = this->RelaxIterations;
+  options.computeDensityStatistics = this->ComputeDensityStatistics != 0;
   options.restDensity = this->RestDensity;
   options.maximumParticles = static_cast<std::uint64_t>(this->MaximumParticles);
   options.threads = this->NumberOfThreads;
@@ -100,6 +103,7 @@ int vtkVolumeBlueNoiseSampler::Sample(const leaven::filters::VolumeFields& field
   lf::AddField(fd, "Maximal", static_cast<long long>(options.maximal ? 1 : 0));
   lf::AddField(fd, "Relax", static_cast<long long>(options.relax ? 1 : 0));
   lf::AddField(fd, "RelaxIterations", static_cast<long long>(options.relaxIterations));
+  lf::AddField(fd, "ComputeDensityStatistics", static_cast<long long>(options.computeDensityStatistics ? 1 : 0));
   this->AddFieldOptionFields(fd, fields);
   // Results.
   lf::AddField(fd, "Particles", static_cast<long long>(samples.positions.size()));
@@ -110,18 +114,26 @@ int vtkVolumeBlueNoiseSampler::Sample(const leaven::filters::VolumeFields& field
   lf::AddField(fd, "FillRounds", static_cast<long long>(stats.fillRounds));
   lf::AddField(fd, "Volume", stats.volume);
   lf::AddField(fd, "LatticeRatio", stats.latticeRatio);
-  lf::AddField(fd, "InteriorParticles", static_cast<long long>(stats.before.interior));
-  lf::AddField(fd, "DensityMeanBefore", stats.before.mean);
-  lf::AddField(fd, "DensitySpreadBefore", stats.before.relativeSpread);
-  lf::AddField(fd, "DensityMeanAfter", stats.after.mean);
-  lf::AddField(fd, "DensitySpreadAfter", stats.after.relativeSpread);
+  // The density statistics, NaN where they were not measured (neither Relax nor ComputeDensityStatistics).
+  const bool measured = options.relax || options.computeDensityStatistics;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto ifMeasured = [&](double v) { return measured ? v : nan; };
+  lf::AddField(fd, "InteriorParticles", static_cast<long long>(stats.after.interior));
+  lf::AddField(fd, "DensityMeanBefore", ifMeasured(stats.before.mean));
+  lf::AddField(fd, "DensitySpreadBefore", ifMeasured(stats.before.relativeSpread));
+  lf::AddField(fd, "DensityMeanAfter", ifMeasured(stats.after.mean));
+  lf::AddField(fd, "DensitySpreadAfter", ifMeasured(stats.after.relativeSpread));
+  lf::AddField(fd, "RestVolume", ifMeasured(stats.restVolume));
+  lf::AddField(fd, "SuggestedMass", ifMeasured(stats.suggestedMass));
   lf::AddField(fd, "MinimumDistanceAfterRelax", stats.minimumDistanceAfterRelax);
-  lf::AddField(fd, "SuggestedMass", stats.suggestedMass);
+  lf::AddField(fd, "RelaxRefilled", static_cast<long long>(stats.refilled));
   this->AddFieldResultFields(fd, fields);
   lf::AddField(fd, "SecondsSetup", stats.secondsSetup);
   lf::AddField(fd, "SecondsTrials", stats.secondsTrials);
   lf::AddField(fd, "SecondsFill", stats.secondsFill);
   lf::AddField(fd, "SecondsRelax", stats.secondsRelax);
+  lf::AddField(fd, "SecondsRefill", stats.secondsRefill);
+  lf::AddField(fd, "SecondsDensityStatistics", stats.secondsStatistics);
 
   if (samples.positions.empty())
   {
@@ -143,4 +155,5 @@ void vtkVolumeBlueNoiseSampler::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Maximal: " << (this->Maximal ? "On" : "Off") << "\n";
   os << indent << "Relax: " << (this->Relax ? "On" : "Off") << "\n";
   os << indent << "RelaxIterations: " << this->RelaxIterations << "\n";
+  os << indent << "ComputeDensityStatistics: " << (this->ComputeDensityStatistics ? "On" : "Off") << "\n";
 }

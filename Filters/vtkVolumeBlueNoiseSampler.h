@@ -25,11 +25,12 @@
  * in the OutputFrame, in cell order), the point array "Radius" (float, r in
  * the output frame), and field data with every parameter, the preparation and
  * the sampler's statistics: cells, counts after the trials and after the fill,
- * fill rounds, sampled volume, lattice ratio (count / (volume / (2r)^3)), SPH
- * density of the interior particles before and after relaxation (mean and
- * relative spread), the minimum distance after relaxation, the suggested
- * particle mass, timings and the signed distance field builds (see the
- * README).
+ * fill rounds, sampled volume, lattice ratio (count / (volume / (2r)^3)), with
+ * Relax or ComputeDensityStatistics the SPH density of the interior particles
+ * before and after relaxation (mean and relative spread) and the volume and
+ * mass per particle that start them at rest density, the minimum distance
+ * after relaxation and the particles the fill added after it, timings and the
+ * signed distance field builds (see the README).
  *
  * The signed distance fields (mesh and obstacles) are cached
  * (leaven::filters::FieldCache): they are built again only when an input
@@ -37,7 +38,8 @@
  * the preparation or a field option (SdfTolerance, SdfMaximumDepth,
  * SdfMaximumDegree) changes; not when Radius, Density, Trials, Seed,
  * SurfaceClearance, Invert, BoxPadding, Maximal, Relax, RelaxIterations,
- * RestDensity, MaximumParticles, OutputFrame or NumberOfThreads do.
+ * ComputeDensityStatistics, RestDensity, MaximumParticles, OutputFrame or
+ * NumberOfThreads do.
  * GetSdfBuilds() counts the builds.
  *
  * The output depends on Seed but not on NumberOfThreads. An object too thin
@@ -106,9 +108,12 @@ public:
 
   ///@{
   /**
-   * Move the particles toward uniform SPH density (cubic spline, support
-   * 4r), keeping every particle inside with its clearance and no pair closer
-   * than 2r. Default off.
+   * Move the particles toward uniform SPH density (cubic spline, h = 2r,
+   * support 4r; the position-based density constraints of the interior
+   * particles, see SphRelaxation.h), keeping every particle inside with its
+   * clearance and no pair closer than 2r; with Maximal, the fill runs again
+   * after each of three relaxation rounds, so the result is maximal. Reports
+   * the density statistics. Default off.
    */
   vtkSetMacro(Relax, vtkTypeBool);
   vtkGetMacro(Relax, vtkTypeBool);
@@ -121,6 +126,18 @@ public:
    */
   vtkSetMacro(RelaxIterations, int);
   vtkGetMacro(RelaxIterations, int);
+  ///@}
+
+  ///@{
+  /**
+   * Measure the SPH density of the interior particles (deeper than 4r) and
+   * report it as field data (DensityMean*, DensitySpread*, RestVolume,
+   * SuggestedMass). Relax reports them whatever this says; without either
+   * they are not computed (NaN, and InteriorParticles 0). Default off.
+   */
+  vtkSetMacro(ComputeDensityStatistics, vtkTypeBool);
+  vtkGetMacro(ComputeDensityStatistics, vtkTypeBool);
+  vtkBooleanMacro(ComputeDensityStatistics, vtkTypeBool);
   ///@}
 
   // SdfTolerance, SdfMaximumDepth, SdfMaximumDegree, MaximumParticles,
@@ -148,6 +165,7 @@ protected:
   vtkTypeBool Maximal;
   vtkTypeBool Relax;
   int RelaxIterations;
+  vtkTypeBool ComputeDensityStatistics;
 
 private:
   vtkVolumeBlueNoiseSampler(const vtkVolumeBlueNoiseSampler&) = delete;

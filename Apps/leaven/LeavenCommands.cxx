@@ -223,10 +223,12 @@ protected:
     o.Flag("--maximal", &Filter::GetMaximal, &Filter::SetMaximal,
       "after the trials, fill every gap: every point of the domain within 2r of a particle");
     o.Flag("--relax", &Filter::GetRelax, &Filter::SetRelax,
-      "move the particles toward uniform SPH density (cubic spline, support 4r), keeping the "
-      "clearance and the 2r spacing");
+      "move the particles toward uniform SPH density (cubic spline, h = 2r), keeping the "
+      "clearance and the 2r spacing, and fill the gaps again");
     o.Number("--relax-iterations", &Filter::GetRelaxIterations, &Filter::SetRelaxIterations, "N",
       "relaxation iterations");
+    o.Flag("--density-statistics", &Filter::GetComputeDensityStatistics, &Filter::SetComputeDensityStatistics,
+      "measure the interior's SPH density (mean, spread, rest volume and mass; always with --relax)");
     o.Number("--density", &Filter::GetDensity, &Filter::SetDensity, "FACTOR",
       "rho_V: candidates per cell of side 2r / sqrt(3)");
     o.Number("--trials", &Filter::GetTrials, &Filter::SetTrials, "N", "dart-throwing rounds");

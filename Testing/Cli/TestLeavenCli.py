@@ -226,6 +226,7 @@ OPTIONS = {
         "Density": ("--density", "number"), "Trials": ("--trials", "number"),
         "Seed": ("--seed", "number"), "Maximal": ("--maximal", "flag"), "Relax": ("--relax", "flag"),
         "RelaxIterations": ("--relax-iterations", "number"),
+        "ComputeDensityStatistics": ("--density-statistics", "flag"),
         "RestDensity": ("--rest-density", "number")})),
     "sdf": (leaven.vtkSignedDistanceField, dict(PREPARATION, **{
         "Resolution": ("--resolution", "number"), "Tolerance": ("--tolerance", "number"),

@@ -140,6 +140,7 @@ void TestBlueNoiseCube()
   vtkNew<vtkCubeSource> cube;
   cube->SetBounds(0.0, 1.0, 0.0, 1.0, 0.0, 1.0);
   vtkNew<vtkVolumeBlueNoiseSampler> sampler;
+  sampler->SetComputeDensityStatistics(1);
   sampler->SetInputConnection(cube->GetOutputPort());
   sampler->SetRadius(0.04);
   CHECK(Update(sampler) == 1, "a cube of blue noise");

@@ -169,8 +169,16 @@ void TestSphere()
   const double r = 0.03;
   sampler->SetRadius(r);
   sampler->SetNumberOfThreads(2);
+  CHECK(sampler->GetComputeDensityStatistics() == 0, "density statistics on request only");
   CHECK(Update(sampler) == 1, "sampling a sphere must succeed");
+  vtkSmartPointer<vtkPolyData> plain = Copy(sampler);
+  CHECK(std::isnan(FieldValue(plain, "DensitySpreadBefore")) && std::isnan(FieldValue(plain, "RestVolume")) &&
+      FieldValue(plain, "InteriorParticles") == 0 && FieldValue(plain, "ComputeDensityStatistics") == 0,
+    "without ComputeDensityStatistics (nor Relax) no density statistics");
+  sampler->SetComputeDensityStatistics(1);
+  CHECK(Update(sampler) == 1, "sampling a sphere with density statistics must succeed");
   vtkSmartPointer<vtkPolyData> out = Copy(sampler);
+  CHECK(SamePoints(out, plain), "the statistics do not change the particles");
   const vtkIdType n = out->GetNumberOfPoints();
   // Normalised: a ball of radius 0.5, shrunk by r: 0.405 / (0.06)^3 = 1875 simple cubic
   // cells; a maximal random packing at 2r holds roughly 0.7 to 1.1 times that.
@@ -203,11 +211,13 @@ void TestSphere()
 
   // Field data: every parameter and the statistics.
   for (const char* name : { "Radius", "OutputRadius", "Density", "Trials", "Seed", "SurfaceClearance", "Invert",
-         "BoxPadding", "Maximal", "Relax", "RelaxIterations", "RestDensity", "SdfTolerance",
+         "BoxPadding", "Maximal", "Relax", "RelaxIterations", "ComputeDensityStatistics", "RestDensity",
+         "SdfTolerance",
          "SdfMaximumDepth", "SdfMaximumDegree", "MaximumParticles", "NumberOfThreads", "ThreadsUsed",
          "Obstacles", "Particles", "Cells", "InsideCells", "AfterTrials", "AfterFill", "FillRounds",
          "Volume", "LatticeRatio", "InteriorParticles", "DensityMeanBefore", "DensitySpreadBefore",
-         "DensityMeanAfter", "DensitySpreadAfter", "MinimumDistanceAfterRelax", "SuggestedMass",
+         "DensityMeanAfter", "DensitySpreadAfter", "RestVolume", "MinimumDistanceAfterRelax", "SuggestedMass",
+         "RelaxRefilled", "SecondsRefill", "SecondsDensityStatistics",
          "SdfRebuilt", "SdfBuilds", "SdfLeaves", "SdfCoefficients", "SecondsSdf", "SecondsSetup",
          "SecondsTrials", "SecondsFill", "SecondsRelax", "NormalizeMesh", "InputTriangles" })
   {
@@ -359,7 +369,8 @@ void TestFramesInvertRelax()
   sampler->SetRelaxIterations(10);
   CHECK(Update(sampler) == 1, "relaxed");
   vtkSmartPointer<vtkPolyData> relaxed = Copy(sampler);
-  CHECK(relaxed->GetNumberOfPoints() == prepared->GetNumberOfPoints(), "relaxation keeps the count");
+  CHECK(relaxed->GetNumberOfPoints() == FieldValue(relaxed, "AfterFill") + FieldValue(relaxed, "RelaxRefilled"),
+    "relaxation keeps the particles, and the fill adds the ones that fit again");
   CHECK(!SamePoints(relaxed, prepared), "relaxation moves particles");
   CHECK(MinimumSpacing(relaxed->GetPoints(), 2.5 * r) >= 2 * r * (1 - 1e-12), "relaxed: spacing 2r");
   CHECK(FieldValue(relaxed, "MinimumDistanceAfterRelax") >= 1.0 - 1e-12, "relaxed distance field");

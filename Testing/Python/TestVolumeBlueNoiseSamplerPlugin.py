@@ -119,7 +119,8 @@ check(again.shape == points.shape and np.array_equal(again, points), "thread cou
 
 # --- sampling parameters only: the field is reused -----------------------------------
 for name, value in (("Radius", 0.05), ("Seed", 5), ("Density", 4.0), ("Trials", 3), ("SurfaceClearance", 0.5),
-                    ("Maximal", 0), ("Relax", 1), ("RelaxIterations", 2), ("RestDensity", 998.0),
+                    ("Maximal", 0), ("Relax", 1), ("RelaxIterations", 2), ("ComputeDensityStatistics", 1),
+                    ("RestDensity", 998.0),
                     ("Invert", 1), ("BoxPadding", 2.0), ("OutputFrame", "Prepared")):
     setattr(sampler, name, value)
     sampler.UpdatePipeline()
@@ -153,7 +154,8 @@ fresh_proxy = VolumeBlueNoiseSampler(Input=sphere)  # noqa: F821
 fresh_vtk = leaven.vtkVolumeBlueNoiseSampler()
 names = [p for p in fresh_proxy.ListProperties() if p not in ("Input", "Obstacles")]
 expected = {"Radius", "Density", "Trials", "Seed", "SurfaceClearance", "Invert", "BoxPadding", "Maximal",
-            "Relax", "RelaxIterations", "RestDensity", "NormalizeMesh", "Scale", "OutputFrame",
+            "Relax", "RelaxIterations", "ComputeDensityStatistics", "RestDensity", "NormalizeMesh", "Scale",
+            "OutputFrame",
             "SdfTolerance", "SdfMaximumDepth", "SdfMaximumDegree", "MaximumParticles", "NumberOfThreads"}
 check(set(names) == expected, "property set differs: %s" % sorted(set(names) ^ expected))
 advanced_names = {"Density", "Trials", "Seed", "SdfTolerance", "SdfMaximumDepth",
@@ -181,7 +183,8 @@ check(hasattr(fresh_vtk, "RemoveAllObstacles"), "the Obstacles clean command exi
 # Core defaults reach the class (VolumeBlueNoiseOptions{}, SdfOptions{} and kBlueNoiseFieldTolerance;
 # Radius 0 = automatic, OutputFrame 1 = input units).
 core_defaults = {"Radius": 0.0, "Density": 10.0, "Trials": 10, "Seed": 0, "SurfaceClearance": 1.0, "Invert": 0,
-                 "BoxPadding": 1.0, "Maximal": 1, "Relax": 0, "RelaxIterations": 30, "RestDensity": 0.0,
+                 "BoxPadding": 1.0, "Maximal": 1, "Relax": 0, "RelaxIterations": 30,
+                 "ComputeDensityStatistics": 0, "RestDensity": 0.0,
                  "SdfTolerance": 1e-2, "SdfMaximumDepth": 10, "SdfMaximumDegree": 6,
                  "MaximumParticles": 250000000, "NumberOfThreads": 0, "OutputFrame": 1}
 for name, value in core_defaults.items():
