@@ -165,27 +165,22 @@ SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDom
     for (std::size_t i = i0; i < i1; ++i) {
       const double d = depthInDomain(domain, x[i], depth, hints);
       interior[i] = d >= depth;
-      room[i] = std::max(0.0, d - domain.clearance()) * (1.0 - 1e-9);
+      room[i] = std::min(halfSkin, std::max(0.0, d - domain.clearance()) * (1.0 - 1e-9));
     }
   }, 256);
   for (char c : interior)
     stats.interior += c != 0;
 
+  // The pairs within the support plus the skin, listed once: no particle
+  // travels farther than half the skin (its room is capped there).
   PairList pairs;
-  std::vector<Vec3> listed;  // positions when the pairs were listed
-  std::vector<float> factor; // per listed pair: W'(|d|) / |d| / -slopeScale
+  pairs.build(x, w.support() + skin, 2.0 * r + skin);
+  stats.pairListBuilds = 1;
+  std::vector<float> factor(pairs.other.size()); // per pair: W'(|d|) / |d| / -slopeScale
   std::vector<double> rho(n), lambda(n);
   std::vector<Vec3> proposed(n);
   std::vector<char> undo(n), conflict(n); // undo: undone in the last round
-  bool stale = true;
   for (int it = 0; it < options.iterations; ++it) {
-    if (stale) {
-      pairs.build(x, w.support() + skin, 2.0 * r + skin + 2.0 * cap);
-      factor.resize(pairs.other.size());
-      listed = x;
-      ++stats.pairListBuilds;
-      stale = false;
-    }
     // Densities and sum_k |grad_k C_i|^2 (times rho_bar^2 / m^2: rho_bar is not
     // known yet); each pair's W' / |d| is kept for the moves. Pairs are at least
     // h = 2r apart (q >= 1): the spline's outer piece, without branches.
@@ -267,7 +262,7 @@ SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDom
     // would are undone, again (around the undone ones) until none does; each
     // round undoes at least one move, and no move at all is a valid state. The
     // listed pairs hold every pair within 2r: no particle is farther than half
-    // the skin plus a step from its listed position.
+    // the skin from its listed position.
     std::vector<std::uint32_t> moving, undone;
     for (std::size_t i = 0; i < n; ++i)
       if (proposed[i] != x[i])
@@ -308,15 +303,11 @@ SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDom
     }
     for (std::uint32_t i : undone)
       undo[i] = 0;
-    double farthest = 0.0; // from the listed positions
     bool moved = false;
-    for (std::size_t i = 0; i < n; ++i) {
-      moved = moved || proposed[i] != x[i];
-      farthest = std::max(farthest, (proposed[i] - listed[i]).squaredNorm());
-    }
+    for (std::size_t i = 0; i < n && !moved; ++i)
+      moved = proposed[i] != x[i];
     x.swap(proposed);
     ++stats.iterations;
-    stale = farthest > halfSkin * halfSkin;
     progress.report(static_cast<double>(it + 1) / options.iterations);
     if (!moved)
       break;

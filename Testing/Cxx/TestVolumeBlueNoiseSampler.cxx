@@ -244,7 +244,8 @@ void TestSphere()
   CHECK(FieldValue(out, "DensityMeanBefore") > 0 && FieldValue(out, "DensityMeanAfter") == FieldValue(out, "DensityMeanBefore"),
     "density statistics without relaxation");
   CHECK(FieldValue(out, "MinimumDistanceAfterRelax") == 0, "no relaxation, no relaxed distance");
-  CHECK(FieldValue(out, "SdfRebuilt") == 1 && FieldValue(out, "SdfBuilds") == 1, "the first run builds the field");
+  CHECK(FieldValue(plain, "SdfRebuilt") == 1 && FieldValue(out, "SdfRebuilt") == 0 && FieldValue(out, "SdfBuilds") == 1,
+    "the first run builds the field, the statistics' run reuses it");
   CHECK(sampler->GetSdfBuilds() == 1, "one field built, got " << sampler->GetSdfBuilds());
 
   // Threads: the same output.
