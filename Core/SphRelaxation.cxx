@@ -43,6 +43,37 @@ double depthInDomain(const VolumeDomain& domain, const Vec3& p, double enough,
   return depth;
 }
 
+/// Whether \p p lies at least \p depth below \p field's surface on the domain's
+/// side: the field's value where its error bound decides, else the exact distance.
+bool deepBelow(const SignedDistanceField& field, const Vec3& p, double side, double depth,
+               MeshDistance::Closest& hint) {
+  double bound = 0.0;
+  const double v = side * field.valueAndBound(p, bound);
+  if (v - bound >= depth)
+    return true;
+  if (v + bound < depth)
+    return false;
+  hint = hint.triangle >= 0 ? field.exact().closest(p, hint) : field.exact().closest(p);
+  return hint.squaredDistance >= depth * depth;
+}
+
+/// Whether \p p lies at least \p depth inside the sampled region (from the
+/// mesh's surface, the obstacles' and, inverted, the padded box's walls).
+bool deepInDomain(const VolumeDomain& domain, const Vec3& p, double depth, std::vector<MeshDistance::Closest>& hints) {
+  const VolumeDomainOptions& o = domain.options();
+  if (o.invert) {
+    const Box3& walls = domain.samplingBox();
+    if ((p - walls.min()).minCoeff() < depth || (walls.max() - p).minCoeff() < depth)
+      return false;
+  }
+  if (!deepBelow(domain.field(), p, o.invert ? 1.0 : -1.0, depth, hints[0]))
+    return false;
+  for (std::size_t k = 0; k < o.obstacles.size(); ++k)
+    if (!deepBelow(*o.obstacles[k], p, 1.0, depth, hints[k + 1]))
+      return false;
+  return true;
+}
+
 /// Morton code of the cell of side \p cell holding \p p, counted from \p origin.
 std::uint64_t mortonKey(const Vec3& p, const Vec3& origin, double cell) {
   std::uint64_t key = 0;
@@ -115,7 +146,7 @@ std::vector<char> interiorParticles(const std::vector<Vec3>& x, const VolumeDoma
   parallelFor(0, x.size(), [&](std::size_t i0, std::size_t i1) {
     std::vector<MeshDistance::Closest> hints(1 + domain.options().obstacles.size());
     for (std::size_t i = i0; i < i1; ++i)
-      interior[i] = depthInDomain(domain, x[i], depth, hints) >= depth;
+      interior[i] = deepInDomain(domain, x[i], depth, hints);
   }, 256);
   return interior;
 }
@@ -163,8 +194,8 @@ SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDom
   parallelFor(0, n, [&](std::size_t i0, std::size_t i1) {
     std::vector<MeshDistance::Closest> hints(1 + domain.options().obstacles.size());
     for (std::size_t i = i0; i < i1; ++i) {
-      const double d = depthInDomain(domain, x[i], depth, hints);
-      interior[i] = d >= depth;
+      interior[i] = deepInDomain(domain, x[i], depth, hints);
+      const double d = depthInDomain(domain, x[i], domain.clearance() + halfSkin, hints);
       room[i] = std::min(halfSkin, std::max(0.0, d - domain.clearance()) * (1.0 - 1e-9));
     }
   }, 256);
