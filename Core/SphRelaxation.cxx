@@ -12,64 +12,32 @@ namespace leaven {
 
 namespace {
 
-/// Depth of \p p below \p field's surface on the domain's side (known: the
-/// particles are in the domain), as far as it is needed: the field's value
-/// less its error bound when that is at least \p enough, else the exact
-/// (unsigned) distance, its search started from \p hint, the last answer.
-double depthBelow(const SignedDistanceField& field, const Vec3& p, double side, double enough,
-                  MeshDistance::Closest& hint) {
-  double bound = 0.0;
-  const double v = side * field.valueAndBound(p, bound);
-  if (v - bound >= enough)
-    return v - bound;
-  hint = hint.triangle >= 0 ? field.exact().closest(p, hint) : field.exact().closest(p);
-  return std::sqrt(hint.squaredDistance);
-}
-
-/// A lower bound on p's distance to the sampled region's boundary (the mesh's
-/// surface, the obstacles', and inverted the padded box's walls), exact where
-/// it is below \p enough. \p hints: one per surface (mesh, then obstacles).
-double depthInDomain(const VolumeDomain& domain, const Vec3& p, double enough,
-                     std::vector<MeshDistance::Closest>& hints) {
-  const VolumeDomainOptions& o = domain.options();
-  double depth = std::numeric_limits<double>::infinity();
-  if (o.invert) {
-    const Box3& walls = domain.samplingBox();
-    depth = std::min((p - walls.min()).minCoeff(), (walls.max() - p).minCoeff());
-  }
-  depth = std::min(depth, depthBelow(domain.field(), p, o.invert ? 1.0 : -1.0, std::min(enough, depth), hints[0]));
-  for (std::size_t k = 0; k < o.obstacles.size(); ++k)
-    depth = std::min(depth, depthBelow(*o.obstacles[k], p, 1.0, std::min(enough, depth), hints[k + 1]));
-  return depth;
-}
-
 /// Whether \p p lies at least \p depth below \p field's surface on the domain's
-/// side: the field's value where its error bound decides, else the exact distance.
-bool deepBelow(const SignedDistanceField& field, const Vec3& p, double side, double depth,
-               MeshDistance::Closest& hint) {
+/// side (known: the particles are in the domain): the field's value where its
+/// error bound decides, else whether a triangle comes closer (exact).
+bool deepBelow(const SignedDistanceField& field, const Vec3& p, double side, double depth) {
   double bound = 0.0;
   const double v = side * field.valueAndBound(p, bound);
   if (v - bound >= depth)
     return true;
   if (v + bound < depth)
     return false;
-  hint = hint.triangle >= 0 ? field.exact().closest(p, hint) : field.exact().closest(p);
-  return hint.squaredDistance >= depth * depth;
+  return !field.exact().anyWithin(p, depth); // a bounded search, stopped at the first triangle
 }
 
 /// Whether \p p lies at least \p depth inside the sampled region (from the
 /// mesh's surface, the obstacles' and, inverted, the padded box's walls).
-bool deepInDomain(const VolumeDomain& domain, const Vec3& p, double depth, std::vector<MeshDistance::Closest>& hints) {
+bool deepInDomain(const VolumeDomain& domain, const Vec3& p, double depth) {
   const VolumeDomainOptions& o = domain.options();
   if (o.invert) {
     const Box3& walls = domain.samplingBox();
     if ((p - walls.min()).minCoeff() < depth || (walls.max() - p).minCoeff() < depth)
       return false;
   }
-  if (!deepBelow(domain.field(), p, o.invert ? 1.0 : -1.0, depth, hints[0]))
+  if (!deepBelow(domain.field(), p, o.invert ? 1.0 : -1.0, depth))
     return false;
   for (std::size_t k = 0; k < o.obstacles.size(); ++k)
-    if (!deepBelow(*o.obstacles[k], p, 1.0, depth, hints[k + 1]))
+    if (!deepBelow(*o.obstacles[k], p, 1.0, depth))
       return false;
   return true;
 }
@@ -144,9 +112,8 @@ struct PairList {
 std::vector<char> interiorParticles(const std::vector<Vec3>& x, const VolumeDomain& domain, double depth) {
   std::vector<char> interior(x.size());
   parallelFor(0, x.size(), [&](std::size_t i0, std::size_t i1) {
-    std::vector<MeshDistance::Closest> hints(1 + domain.options().obstacles.size());
     for (std::size_t i = i0; i < i1; ++i)
-      interior[i] = deepInDomain(domain, x[i], depth, hints);
+      interior[i] = deepInDomain(domain, x[i], depth);
   }, 256);
   return interior;
 }
@@ -185,18 +152,18 @@ SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDom
   for (std::size_t i = 0; i < n; ++i)
     x[i] = positions[order[i]];
 
-  // Interior flags, and how far each particle may travel from its start and
-  // stay in the domain (1-Lipschitz distance): exact near the boundary, so
-  // the domain needs no query while relaxing. A particle without room stays.
+  // Interior flags, and how far each particle may travel from its start:
+  // half the skin when the ball of the clearance plus half the skin around
+  // it lies in the sampled region (decided exactly), so the domain needs no
+  // query while relaxing; else nothing (the first layer stays, as the wall).
   std::vector<char> interior(n);
   std::vector<double> room(n);
   const std::vector<Vec3> start = x;
+  const double reach = domain.clearance() + halfSkin;
   parallelFor(0, n, [&](std::size_t i0, std::size_t i1) {
-    std::vector<MeshDistance::Closest> hints(1 + domain.options().obstacles.size());
     for (std::size_t i = i0; i < i1; ++i) {
-      interior[i] = deepInDomain(domain, x[i], depth, hints);
-      const double d = depthInDomain(domain, x[i], domain.clearance() + halfSkin, hints);
-      room[i] = std::min(halfSkin, std::max(0.0, d - domain.clearance()) * (1.0 - 1e-9));
+      interior[i] = deepInDomain(domain, x[i], depth);
+      room[i] = interior[i] || deepInDomain(domain, x[i], reach) ? halfSkin * (1.0 - 1e-9) : 0.0;
     }
   }, 256);
   for (char c : interior)
