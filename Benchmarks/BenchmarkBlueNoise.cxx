@@ -2,16 +2,23 @@
 // on the shared meshes. Prints SDF build and sampling times apart, peak memory,
 // count, count relative to a simple cubic lattice, minimum-distance ratio,
 // coverage (largest gap / 2r over random domain points) and the SPH density
-// statistics of the interior particles, before and after relaxation.
+// statistics of the interior particles (SphDensity.h: cubic spline, h = 2r,
+// mass (2r)^3, deeper than 4r), before and after relaxation and refill, with
+// the relaxation's, refill's and statistics' times, and the spread measured
+// again here without the project's SPH code (brute force over cells).
 // Usage: leaven-benchmark-bluenoise [mesh-folder] [probes] [threads...]
 #include "BenchmarkCommon.h"
 #include "MeshIO.h"
 #include "MeshPreparation.h"
+#include "Parallel.h"
 #include "PointGrid.h"
 #include "SignedDistanceField.h"
 #include "VolumeBlueNoiseSampler.h"
 
+#include <cmath>
 #include <cstdio>
+#include <algorithm>
+#include <array>
 
 using namespace leaven;
 
@@ -26,6 +33,52 @@ std::vector<Vec3> domainProbes(const VolumeDomain& domain, std::size_t n) {
       out.push_back(p);
   }
   return out;
+}
+
+/// The measure, computed here without the project's SPH code: Monaghan's
+/// cubic spline with h = 2r (support 4r), mass (2r)^3, over the particles deeper
+/// than 2h below the surface (exact distance). Neighbours from a plain map of
+/// cells of side 4r. Returns the relative spread (standard deviation / mean).
+double independentSpread(const std::vector<Vec3>& x, const SignedDistanceField& field, double r, std::size_t* count) {
+  const double h = 2 * r, support = 2 * h, sigma = 1 / (3.14159265358979323846 * h * h * h), mass = h * h * h;
+  auto key = [&](const Vec3& p) {
+    return std::array<long, 3>{long(std::floor(p.x() / support)), long(std::floor(p.y() / support)),
+                               long(std::floor(p.z() / support))};
+  };
+  std::vector<std::pair<std::array<long, 3>, std::size_t>> cells(x.size()); // (cell, particle), sorted
+  for (std::size_t i = 0; i < x.size(); ++i)
+    cells[i] = {key(x[i]), i};
+  std::sort(cells.begin(), cells.end());
+  std::vector<double> rho(x.size(), 0.0);
+  std::vector<char> interior(x.size());
+  parallelFor(0, x.size(), [&](std::size_t i0, std::size_t i1) {
+    for (std::size_t i = i0; i < i1; ++i) {
+      interior[i] = field.exactSignedDistance(x[i]) < -support;
+      if (!interior[i])
+        continue;
+      const auto c = key(x[i]);
+      double sum = 0;
+      for (long dk = -1; dk <= 1; ++dk)
+        for (long dj = -1; dj <= 1; ++dj)
+          for (long di = -1; di <= 1; ++di) {
+            const std::array<long, 3> cell{c[0] + di, c[1] + dj, c[2] + dk};
+            auto it = std::lower_bound(cells.begin(), cells.end(), std::make_pair(cell, std::size_t{0}));
+            for (; it != cells.end() && it->first == cell; ++it) {
+              const std::size_t j = it->second;
+              const double q = (x[i] - x[j]).norm() / h;
+              sum += q < 1 ? 1 - 1.5 * q * q + 0.75 * q * q * q : q < 2 ? 0.25 * (2 - q) * (2 - q) * (2 - q) : 0.0;
+            }
+          }
+      rho[i] = mass * sigma * sum;
+    }
+  }, 1024);
+  double n = 0, s1 = 0, s2 = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (interior[i])
+      n += 1, s1 += rho[i], s2 += rho[i] * rho[i];
+  *count = static_cast<std::size_t>(n);
+  const double mean = s1 / n;
+  return std::sqrt(std::max(0.0, s2 / n - mean * mean)) / mean;
 }
 } // namespace
 
@@ -58,6 +111,8 @@ int main(int argc, char** argv) {
         VolumeBlueNoiseOptions o;
         o.threads = threads;
         o.relax = relax;
+        o.computeDensityStatistics = true;
+        o.restDensity = 1000.0;
         const double t1 = bench::now();
         const VolumeBlueNoiseSamples s = sampleVolumeBlueNoise(field, o);
         const double total = bench::now() - t1;
@@ -75,9 +130,14 @@ int main(int argc, char** argv) {
                     s.stats.before.interior, s.stats.before.mean, s.stats.before.relativeSpread);
         if (relax)
           std::printf(" -> mean %.1f, spread %.4f", s.stats.after.mean, s.stats.after.relativeSpread);
-        // The mass that puts this packing at rest density, relative to rho_0 (2r)^3.
-        std::printf("; rest-density mass / (rho_0 (2r)^3) = %.3f\n",
-                    s.stats.suggestedMass / (o.restDensity * d * d * d));
+        // The mass that puts the interior at rest density by this measure, relative to rho_0 (2r)^3.
+        std::printf("; rest mass = %.3f rho_0 (2r)^3\n", s.stats.suggestedMass / (o.restDensity * d * d * d));
+        std::printf("%-10s     relax %.3f s + refill %.3f s (%zu particles added), density statistics %.3f s\n", "",
+                    s.stats.secondsRelax, s.stats.secondsRefill, s.stats.refilled, s.stats.secondsStatistics);
+        std::size_t interior = 0;
+        const double spread = independentSpread(s.positions, field, o.radius, &interior);
+        std::printf("%-10s     independent check (M4, h = 2r, deeper than 4r): interior %zu, spread %.4f\n", "",
+                    interior, spread);
         std::fflush(stdout);
       }
     }

@@ -456,6 +456,19 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
             if (b < 0 || grid.occupied(cell))
               throw std::logic_error("relaxation: a particle left the sampled cells, or two share a cell");
             grid.place(cell, p, 0);
+            // The cells next to it that it covers entirely are blocked again: the fill skips them.
+            for (int k = -1; k <= 1; ++k)
+              for (int j = -1; j <= 1; ++j)
+                for (int i = -1; i <= 1; ++i) {
+                  const std::array<std::int64_t, 3> n{c[0] + i, c[1] + j, c[2] + k};
+                  const std::uint64_t key = PoissonGrid::brickKeyOf(n);
+                  const int local = PoissonGrid::localOf(n);
+                  if (farthestCorner2(grid.cellBox(key, local), p) >= d2)
+                    continue;
+                  const std::int32_t nb = grid.findBrick(key);
+                  if (nb >= 0)
+                    states[nb].blocked |= 1u << local;
+                }
           }
           fillGaps(result.stats.refillRounds,
                    progress.sub(0.9 + 0.09 * (cycle + 0.8) / cycles, 0.9 + 0.09 * (cycle + 1) / cycles));
