@@ -173,7 +173,6 @@ SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDom
   // travels farther than half the skin (its room is capped there).
   PairList pairs;
   pairs.build(x, w.support() + skin, 2.0 * r + skin);
-  stats.pairListBuilds = 1;
   std::vector<float> factor(pairs.other.size()); // per pair: W'(|d|) / |d| / -slopeScale
   std::vector<double> rho(n), lambda(n);
   std::vector<Vec3> proposed(n);

@@ -29,9 +29,9 @@ double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>
 /// 27 cells), key and slots in the grid, the fill's pending list and gap.
 constexpr double kBytesPerCell = 48.0;
 /// Bytes per particle: the grid's copy (32), the result (24), the SPH
-/// statistics' bins and densities (24); relaxation adds its buffers (120)
-/// and its pair list (4 bytes for each of about 40 neighbours).
-constexpr double kBytesPerParticle = 80.0, kRelaxBytesPerParticle = 280.0;
+/// statistics' bins and densities (24); relaxation adds its buffers (about
+/// 130) and its pair list (8 bytes for each of about 45 neighbours).
+constexpr double kBytesPerParticle = 80.0, kRelaxBytesPerParticle = 500.0;
 /// Relaxation runs in this many rounds, each followed by the fill (with Maximal).
 constexpr int kRelaxCycles = 3;
 
