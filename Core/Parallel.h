@@ -162,7 +162,9 @@ template <class Body, class Between>
 void parallelForChunked(std::size_t n, const Body& body, const Between& between, std::size_t grain = 1,
                         double seconds = 0.1) {
   using Clock = std::chrono::steady_clock;
-  std::size_t step = std::max<std::size_t>(grain, 1) * static_cast<std::size_t>(effectiveThreadCount(0));
+  // At least a grain per thread, so that every chunk keeps all threads busy.
+  const std::size_t smallest = std::max<std::size_t>(grain, 1) * static_cast<std::size_t>(effectiveThreadCount(0));
+  std::size_t step = smallest;
   for (std::size_t b = 0; b < n;) {
     const std::size_t e = std::min(n, b + step);
     const auto t0 = Clock::now();
@@ -171,10 +173,11 @@ void parallelForChunked(std::size_t n, const Body& body, const Between& between,
     b = e;
     between(b);
     // Aim the next chunk at the target time, growing at most fourfold, and
-    // at most 1/64 of the loop: the items' cost may change along it.
+    // at most 1/64 of the loop (the items' cost may change along it), but
+    // never below a grain per thread.
     const double scale = took > 0.0 ? std::min(4.0, seconds / took) : 4.0;
     step = std::min(static_cast<std::size_t>(static_cast<double>(step) * scale), n / 64);
-    step = std::max<std::size_t>(step, std::max<std::size_t>(grain, 1));
+    step = std::max(step, smallest);
   }
 }
 
