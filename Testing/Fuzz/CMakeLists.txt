@@ -23,11 +23,16 @@ endif ()
 add_executable(LeavenFuzz LeavenFuzz.cxx)
 target_link_libraries(LeavenFuzz PRIVATE Leaven::Core)
 if (leaven_fuzz_libfuzzer)
-  # The core's code gets libFuzzer's coverage instrumentation (without its main).
-  target_compile_options(LeavenCore PRIVATE -fsanitize=fuzzer-no-link)
+  # The core's code gets libFuzzer's coverage instrumentation (without its
+  # main), but not its comparison tracing, which took 40% of the time; the
+  # fuzz target's own decoding keeps it.
+  target_compile_options(LeavenCore PRIVATE -fsanitize=fuzzer-no-link -fno-sanitize-coverage=trace-cmp)
   target_compile_options(LeavenFuzz PRIVATE -fsanitize=fuzzer)
   target_link_options(LeavenFuzz PRIVATE -fsanitize=fuzzer)
-  set(leaven_fuzz_arguments -seed=1 -timeout=120 -rss_limit_mb=4096 "-max_total_time=${LEAVEN_FUZZ_SECONDS}")
+  # Inputs up to 512 bytes from the start (libFuzzer would begin at 4 and
+  # grow the limit slowly, too slowly for a run of a minute).
+  set(leaven_fuzz_arguments -seed=1 -timeout=120 -rss_limit_mb=4096 -max_len=512 -len_control=0
+      "-max_total_time=${LEAVEN_FUZZ_SECONDS}")
   message(STATUS "Leaven: LeavenFuzz with libFuzzer")
 else ()
   target_sources(LeavenFuzz PRIVATE FuzzDriver.cxx)

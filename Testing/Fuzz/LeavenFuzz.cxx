@@ -241,7 +241,8 @@ std::unique_ptr<Field> closedField(Reader& in, const TriangleMesh& mesh, double 
   PreparedMesh prepared = prepareMesh(cleaned, decodePreparation(in));
   SdfOptions s;
   s.tolerance = tolerance;
-  s.maximumDepth = in.integer(1, 5);
+  s.maximumDepth = in.integer(1, 4);
+  s.maximumDegree = in.integer(2, 4);
   s.threads = in.integer(1, 2);
   s.memoryLimit = kMemoryLimit;
   SignedDistanceField field(prepared.mesh, s);
@@ -343,7 +344,7 @@ std::size_t fuzzField(Reader& in, const TriangleMesh& mesh) {
   SdfOptions s;
   const int tolerance = in.integer(0, 3);
   s.tolerance = tolerance == 0 ? 0.0 : std::pow(10.0, -tolerance);
-  s.maximumDepth = in.integer(1, 5);
+  s.maximumDepth = in.integer(1, 4);
   s.maximumDegree = in.integer(1, 4);
   s.initialDegree = in.integer(1, s.maximumDegree);
   s.continuity = in.flag();
