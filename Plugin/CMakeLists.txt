@@ -8,12 +8,21 @@
 # MeshPreparationProperties.xml, and pasted into each filter's XML where it says
 # @LEAVEN_MESH_PREPARATION_PROPERTIES@; the samplers' particle properties of
 # vtkLeavenMeshAlgorithm (RestDensity) likewise, in ParticleProperties.xml at
-# @LEAVEN_PARTICLE_PROPERTIES@.
-file(READ "${CMAKE_CURRENT_SOURCE_DIR}/MeshPreparationProperties.xml" LEAVEN_MESH_PREPARATION_PROPERTIES)
-file(READ "${CMAKE_CURRENT_SOURCE_DIR}/ParticleProperties.xml" LEAVEN_PARTICLE_PROPERTIES)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-  "${CMAKE_CURRENT_SOURCE_DIR}/MeshPreparationProperties.xml"
-  "${CMAKE_CURRENT_SOURCE_DIR}/ParticleProperties.xml")
+# @LEAVEN_PARTICLE_PROPERTIES@; the two volume samplers' inputs and Radius
+# (VolumeInputProperties.xml) and their domain properties of
+# vtkLeavenVolumeAlgorithm (VolumeDomainProperties.xml).
+set(leaven_shared_xmls
+  MeshPreparationProperties:LEAVEN_MESH_PREPARATION_PROPERTIES
+  ParticleProperties:LEAVEN_PARTICLE_PROPERTIES
+  VolumeInputProperties:LEAVEN_VOLUME_INPUT_PROPERTIES
+  VolumeDomainProperties:LEAVEN_VOLUME_DOMAIN_PROPERTIES)
+foreach (shared IN LISTS leaven_shared_xmls)
+  string(REPLACE ":" ";" shared "${shared}")
+  list(GET shared 0 shared_file)
+  list(GET shared 1 shared_variable)
+  file(READ "${CMAKE_CURRENT_SOURCE_DIR}/${shared_file}.xml" "${shared_variable}")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${shared_file}.xml")
+endforeach ()
 
 set(leaven_filter_xmls
   SamplingQuality

@@ -15,13 +15,7 @@ import subprocess
 import sys
 import tempfile
 
-failures = []
-
-
-def check(condition, message):
-    if not condition:
-        failures.append(message)
-        print("FAILED:", message)
+from LeavenTestChecks import check, exit_on_failures  # noqa: E402
 
 
 def import_in_child(pythonpath, code="import leaven"):
@@ -32,8 +26,7 @@ def import_in_child(pythonpath, code="import leaven"):
 
 spec = importlib.util.find_spec("leaven")  # finds the package without importing it
 check(spec is not None and spec.submodule_search_locations, "the built leaven package is on PYTHONPATH")
-if failures:
-    sys.exit(1)
+exit_on_failures()
 built = list(spec.submodule_search_locations)[0]
 check(glob.glob(os.path.join(built, "LeavenFilters*.so")), "the build has LeavenFilters*.so in %s" % built)
 
@@ -74,7 +67,5 @@ check(code != 0 and last.startswith("ImportError: Leaven needs the VTK that Para
 code, stderr = import_in_child(os.environ.get("PYTHONPATH", ""), "import leaven; leaven.sample_surface")
 check(code == 0, "the built package imports: %r" % stderr)
 
-if failures:
-    print("%d failure(s)" % len(failures))
-    sys.exit(1)
+exit_on_failures()
 print("import error test passed")

@@ -14,13 +14,7 @@ from vtkmodules.vtkFiltersSources import vtkSphereSource
 
 import leaven
 
-failures = []
-
-
-def check(condition, message):
-    if not condition:
-        failures.append(message)
-        print("FAILED:", message)
+from LeavenTestChecks import check, exit_on_failures  # noqa: E402
 
 
 expected_prefix = os.environ.get("LEAVEN_EXPECTED_PREFIX")
@@ -55,7 +49,5 @@ check(r.max() <= 0.5 * (1 + 1e-9) and r.min() >= 0.5 * math.cos(math.pi / 16) - 
       "samples on the sphere: r in [%g, %g]" % (r.min(), r.max()))
 check(out.GetFieldData().GetArray("Samples").GetValue(0) == n, "field data Samples")
 
-if failures:
-    print("%d failure(s)" % len(failures))
-    sys.exit(1)
+exit_on_failures()
 print("import test passed: leaven %s from %s, %d samples" % (leaven.__version__, leaven.__file__, n))

@@ -19,13 +19,7 @@ from paraview.simple import LoadPlugin
 import leaven
 from LeavenProxyChecks import check_proxy, leaven_filter_proxies
 
-failures = []
-
-
-def check(condition, message):
-    if not condition:
-        failures.append(message)
-        print("FAILED:", message)
+from LeavenTestChecks import check, exit_on_failures  # noqa: E402
 
 
 LoadPlugin(sys.argv[1], remote=False, ns=globals())
@@ -49,7 +43,5 @@ for name, cls in proxies:
               "%s lacks the shared mesh-preparation properties: %s" % (name, sorted(names)))
     print("%s (%s): %d properties checked" % (name, cls, len(names)))
 
-if failures:
-    print("%d failure(s)" % len(failures))
-    sys.exit(1)
+exit_on_failures()
 print("plugin defaults test passed for %d filters" % len(proxies))

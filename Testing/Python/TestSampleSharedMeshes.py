@@ -27,13 +27,7 @@ if not meshes:
     sys.exit(SKIP)
 
 LoadPlugin(plugin, remote=False, ns=globals())
-failures = []
-
-
-def check(condition, message):
-    if not condition:
-        failures.append(message)
-        print("FAILED:", message)
+from LeavenTestChecks import check, exit_on_failures  # noqa: E402
 
 
 def min_pairwise_distance(points):
@@ -73,6 +67,4 @@ for path in meshes:
     check(dmin >= radius * (1 - 1e-6), "%s: min distance %g < Radius %g" % (name, dmin, radius))
     print("%s: %d samples, min distance %g, Radius %g, worst offset %g" % (name, n, dmin, radius, worst))
 
-if failures:
-    print("%d failure(s)" % len(failures))
-    sys.exit(1)
+exit_on_failures()

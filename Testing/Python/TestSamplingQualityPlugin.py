@@ -25,13 +25,7 @@ from vtkmodules.util.numpy_support import vtk_to_numpy
 import leaven
 from LeavenProxyChecks import advanced_properties, check_proxy, field
 
-failures = []
-
-
-def check(condition, message):
-    if not condition:
-        failures.append(message)
-        print("FAILED:", message)
+from LeavenTestChecks import check, exit_on_failures  # noqa: E402
 
 
 LoadPlugin(sys.argv[1], remote=False, ns=globals())
@@ -130,7 +124,5 @@ entries = {domain.GetEntryText(i): domain.GetEntryValue(i) for i in range(domain
 check(entries == {"Automatic": fresh_vtk.AUTOMATIC, "Surface": fresh_vtk.SURFACE, "Volume": fresh_vtk.VOLUME,
                   "Inverted Volume": fresh_vtk.INVERTED_VOLUME}, "ParticleSet entries %s" % entries)
 
-if failures:
-    print("%d failure(s)" % len(failures))
-    sys.exit(1)
+exit_on_failures()
 print("Sampling Quality plugin test passed")

@@ -17,13 +17,7 @@ from vtkmodules.vtkFiltersSources import vtkSphereSource
 
 import leaven
 
-failures = []
-
-
-def check(condition, message):
-    if not condition:
-        failures.append(message)
-        print("FAILED:", message)
+from LeavenTestChecks import check, exit_on_failures  # noqa: E402
 
 
 LoadPlugin(sys.argv[1], remote=False, ns=globals())
@@ -62,7 +56,5 @@ for rank in range(ranks):
     covered[e[4]:e[5] + 1, e[2]:e[3] + 1, e[0]:e[1] + 1] = True
 check(covered.all(), "the blocks must cover the whole image")
 a = serial_values
-if failures:
-    print("%d failure(s)" % len(failures))
-    sys.exit(1)
+exit_on_failures()
 print("MPI test passed: %d points on %d processes" % (a.size, ranks))

@@ -26,13 +26,7 @@ from vtkmodules.util.numpy_support import vtk_to_numpy
 import leaven
 from LeavenProxyChecks import advanced_properties, check_proxy, field
 
-failures = []
-
-
-def check(condition, message):
-    if not condition:
-        failures.append(message)
-        print("FAILED:", message)
+from LeavenTestChecks import check, exit_on_failures  # noqa: E402
 
 
 def image_points(image):
@@ -147,7 +141,5 @@ check(representation is not None and representation.GetAttribute("type") == "Sli
 visibility = hints.FindNestedElementByName("Visibility") if hints else None
 check(visibility is not None and visibility.GetAttribute("replace_input") == "0", "the mesh stays visible")
 
-if failures:
-    print("%d failure(s)" % len(failures))
-    sys.exit(1)
+exit_on_failures()
 print("signed distance field plugin test passed: %d leaves, max error %.3g" % (field(image, "SdfLeaves"), error.max()))

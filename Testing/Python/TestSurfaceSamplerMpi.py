@@ -18,13 +18,7 @@ from vtkmodules.vtkFiltersSources import vtkSphereSource
 
 import leaven
 
-failures = []
-
-
-def check(condition, message):
-    if not condition:
-        failures.append(message)
-        print("FAILED:", message)
+from LeavenTestChecks import check, exit_on_failures  # noqa: E402
 
 
 LoadPlugin(sys.argv[1], remote=False, ns=globals())
@@ -50,7 +44,5 @@ if len(parallel) == len(serial):
 best = min(float(np.sum((parallel[i + 1:] - parallel[i]) ** 2, axis=1).min()) for i in range(len(parallel) - 1))
 check(math.sqrt(best) >= d * (1 - 1e-12), "min distance %g < %g across pieces" % (math.sqrt(best), d))
 
-if failures:
-    print("%d failure(s)" % len(failures))
-    sys.exit(1)
+exit_on_failures()
 print("MPI test passed: %d samples on %d processes" % (len(parallel), ranks))

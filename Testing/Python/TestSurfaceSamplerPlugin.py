@@ -23,13 +23,7 @@ from vtkmodules.util.numpy_support import vtk_to_numpy
 import leaven
 from LeavenProxyChecks import advanced_properties, check_proxy
 
-failures = []
-
-
-def check(condition, message):
-    if not condition:
-        failures.append(message)
-        print("FAILED:", message)
+from LeavenTestChecks import check, exit_on_failures  # noqa: E402
 
 
 def min_pairwise_distance(points):
@@ -122,7 +116,5 @@ check(enumeration("OutputFrame") == {"Prepared": leaven.vtkSurfaceSampler.PREPAR
       "OutputFrame entries: %s" % enumeration("OutputFrame"))
 
 
-if failures:
-    print("%d failure(s)" % len(failures))
-    sys.exit(1)
+exit_on_failures()
 print("plugin test passed: %d samples" % n)

@@ -17,13 +17,7 @@ from vtkmodules.vtkFiltersSources import vtkSphereSource
 
 import leaven
 
-failures = []
-
-
-def check(condition, message):
-    if not condition:
-        failures.append(message)
-        print("FAILED:", message)
+from LeavenTestChecks import check, exit_on_failures  # noqa: E402
 
 
 sphere = vtkSphereSource()
@@ -80,7 +74,5 @@ again = sampler.GetOutput().GetNumberOfPoints()
 check(again > 500, "the run after an abort must give a full sampling, got %d" % again)
 check(not errors, "no error after the abort either")
 
-if failures:
-    print("%d failure(s)" % len(failures))
-    sys.exit(1)
+exit_on_failures()
 print("progress test passed: %d progress events, %d samples" % (len(progress), full))

@@ -22,13 +22,7 @@ from vtkmodules.vtkFiltersSources import vtkSphereSource
 
 import leaven
 
-failures = []
-
-
-def check(condition, message):
-    if not condition:
-        failures.append(message)
-        print("FAILED:", message)
+from LeavenTestChecks import check, exit_on_failures  # noqa: E402
 
 
 RADIUS = 0.012
@@ -97,7 +91,5 @@ for lattice in ("Simple Cubic", "Face Centered Cubic"):
     print("%s: %d particles in %d slabs; spacing ratio %.6f, in domain %g, largest gap ratio %.3f" % (
         lattice, total, ranks, value("MinimumSpacingRatio"), value("FractionInDomain"), value("LargestGapRatio")))
 
-if failures:
-    print("%d failure(s)" % len(failures))
-    sys.exit(1)
+exit_on_failures()
 print("MPI test passed on %d processes" % ranks)

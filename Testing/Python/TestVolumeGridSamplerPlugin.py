@@ -27,13 +27,7 @@ from vtkmodules.vtkFiltersSources import vtkSphereSource
 import leaven
 from LeavenProxyChecks import field, nearest_neighbour
 
-failures = []
-
-
-def check(condition, message):
-    if not condition:
-        failures.append(message)
-        print("FAILED:", message)
+from LeavenTestChecks import check, exit_on_failures  # noqa: E402
 
 
 plugin = sys.argv[1]
@@ -188,7 +182,5 @@ grid.Update()
 check(grid.GetOutput().GetNumberOfPoints() == full, "a run after the abort gives the full sampling again")
 check(grid.GetSdfBuilds() == 1, "one field for all three runs")
 
-if failures:
-    print("%d failure(s)" % len(failures))
-    sys.exit(1)
+exit_on_failures()
 print("volume grid sampler plugin test passed")

@@ -20,13 +20,7 @@ import numpy as np
 RADIUS = 0.015
 plugin, mpiexec, pvserver = sys.argv[1:4]
 
-failures = []
-
-
-def check(condition, message):
-    if not condition:
-        failures.append(message)
-        print("FAILED:", message)
+from LeavenTestChecks import check, exit_on_failures  # noqa: E402
 
 
 def free_port():
@@ -101,7 +95,5 @@ finally:
     except subprocess.TimeoutExpired:
         server.kill()
 
-if failures:
-    print("%d failure(s)" % len(failures))
-    sys.exit(1)
+exit_on_failures()
 print("pvserver test passed")
