@@ -109,12 +109,13 @@ struct PairList {
 
 } // namespace
 
-std::vector<char> interiorParticles(const std::vector<Vec3>& x, const VolumeDomain& domain, double depth) {
+std::vector<char> interiorParticles(const std::vector<Vec3>& x, const VolumeDomain& domain, double depth,
+                                    const Progress& progress) {
   std::vector<char> interior(x.size());
-  parallelFor(0, x.size(), [&](std::size_t i0, std::size_t i1) {
+  parallelForWithProgress(x.size(), [&](std::size_t i0, std::size_t i1) {
     for (std::size_t i = i0; i < i1; ++i)
       interior[i] = deepInDomain(domain, x[i], depth);
-  }, 256);
+  }, progress, 256);
   return interior;
 }
 
@@ -160,12 +161,14 @@ SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDom
   std::vector<double> room(n);
   const std::vector<Vec3> start = x;
   const double reach = domain.clearance() + halfSkin;
-  parallelFor(0, n, [&](std::size_t i0, std::size_t i1) {
+  constexpr double kDepthsShare = 0.2; // of the progress: the depths below, then the iterations
+  // Seconds on a million particles (a bounded triangle search each): report between chunks.
+  parallelForWithProgress(n, [&](std::size_t i0, std::size_t i1) {
     for (std::size_t i = i0; i < i1; ++i) {
       interior[i] = deepInDomain(domain, x[i], depth);
       room[i] = interior[i] || deepInDomain(domain, x[i], reach) ? halfSkin * (1.0 - 1e-9) : 0.0;
     }
-  }, 256);
+  }, progress.sub(0.0, kDepthsShare), 256);
   for (char c : interior)
     stats.interior += c != 0;
 
@@ -305,7 +308,7 @@ SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDom
       moved = proposed[i] != x[i];
     x.swap(proposed);
     ++stats.iterations;
-    progress.report(static_cast<double>(it + 1) / options.iterations);
+    progress.report(kDepthsShare + (1.0 - kDepthsShare) * (it + 1) / options.iterations);
     if (!moved)
       break;
   }

@@ -64,7 +64,8 @@ struct SphRelaxationStats {
 /// far from the mesh's surface (on the domain's side), from every obstacle and,
 /// inverted, from the padded box's walls. From the field's value where its
 /// error bound decides, else the exact distance. Parallel, deterministic.
-std::vector<char> interiorParticles(const std::vector<Vec3>& positions, const VolumeDomain& domain, double depth);
+std::vector<char> interiorParticles(const std::vector<Vec3>& positions, const VolumeDomain& domain, double depth,
+                                    const Progress& progress = {});
 
 /// Relaxes \p positions (prepared frame, in \p domain, no pair closer than
 /// 2r of the domain) with the constraints of the interior particles

@@ -316,7 +316,9 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
     // to all of the cell: when it rejects a candidate, the cell is blocked and
     // skips its later trials (it would reject them all), and the fill skips it.
     for (int t = 0; t < options.trials; ++t) {
-      for (int local = 0; local < PoissonGrid::kPhases; ++local)
+      for (int local = 0; local < PoissonGrid::kPhases; ++local) {
+        // A trial takes about a second on a million particles: report (and answer an abort) per phase.
+        trialProgress.report((t + static_cast<double>(local) / PoissonGrid::kPhases) / options.trials);
         parallelFor(0, states.size(), [&](std::size_t b0, std::size_t b1) {
           VolumeDomain::SideMemo memo;
           for (std::size_t b = b0; b < b1; ++b) {
@@ -348,6 +350,7 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
               grid.place(cell, p, 0);
           }
         }, 256);
+      }
       trialProgress.report(static_cast<double>(t + 1) / options.trials);
     }
     result.stats.afterTrials = grid.sampleCount();
@@ -449,10 +452,15 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
           // The moved particles go back into the grid (a cell's diagonal is 2r:
           // still one per cell), and the fill closes the gaps the moves opened.
           const auto t4 = Clock::now();
+          const Progress refillProgress =
+              progress.sub(0.9 + 0.09 * (cycle + 0.8) / cycles, 0.9 + 0.09 * (cycle + 1) / cycles);
           grid.clearSamples();
           for (BrickState& s : states)
             s.blocked = 0; // their blockers moved
+          std::size_t placed = 0;
           for (const Vec3& p : result.positions) {
+            if ((++placed & 0xffffu) == 0) // seconds on a million particles: answer an abort within
+              refillProgress.report(0.2 * static_cast<double>(placed) / static_cast<double>(result.positions.size()));
             const auto c = grid.cellCoordinates(p);
             const std::int32_t b = grid.findBrick(PoissonGrid::brickKeyOf(c));
             const PoissonGrid::Cell cell{b, PoissonGrid::localOf(c)};
@@ -473,21 +481,24 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
                     states[nb].blocked |= 1u << local;
                 }
           }
-          fillGaps(result.stats.refillRounds,
-                   progress.sub(0.9 + 0.09 * (cycle + 0.8) / cycles, 0.9 + 0.09 * (cycle + 1) / cycles));
+          fillGaps(result.stats.refillRounds, refillProgress.sub(0.2, 1.0));
           result.stats.refilled += grid.sampleCount() - result.positions.size();
           result.positions.clear();
           grid.forEachSample([&](const Vec3& p, std::int32_t) { result.positions.push_back(p); });
           result.stats.secondsRefill += secondsSince(t4);
         }
       }
-      result.stats.minimumDistanceAfterRelax = PointGrid(result.positions, d).minimumPairDistance(2 * d) / d;
+      result.stats.minimumDistanceAfterRelax = PointGrid(result.positions, 2 * d).minimumPairDistance(2 * d) / d; // cells of 2d: 27 to search
+      progress.report(0.993);
     }
     if (relaxing || options.computeDensityStatistics) {
       const auto t5 = Clock::now();
       const NeighbourBins bins(result.positions, measure.kernel().support());
-      result.stats.after = densityStatistics(sphDensities(result.positions, bins, measure),
-                                             interiorParticles(result.positions, domain, measure.interiorDepth()));
+      const std::vector<double> densities = sphDensities(result.positions, bins, measure);
+      progress.report(0.996); // the statistics take seconds on a million particles: answer an abort between
+      result.stats.after =
+          densityStatistics(densities, interiorParticles(result.positions, domain, measure.interiorDepth(),
+                                                         progress.sub(0.996, 1.0)));
       if (!relaxing)
         result.stats.before = result.stats.after;
       // The volume per particle that puts the interior at rest density by this
