@@ -68,7 +68,7 @@ struct PairList {
   /// The first near[i] pairs of particle i are the ones closer than the near reach.
   std::vector<std::uint32_t> near;
 
-  void build(const std::vector<Vec3>& x, double reach, double nearReach) {
+  void build(const std::vector<Vec3>& x, double reach, double nearReach, const Progress& progress) {
     const NeighbourBins bins(x, reach);
     const double reach2 = reach * reach, near2 = nearReach * nearReach;
     near.assign(x.size(), 0);
@@ -76,7 +76,9 @@ struct PairList {
     const std::size_t blocks = (x.size() + kBlock - 1) / kBlock;
     std::vector<std::vector<std::uint32_t>> perBlock(blocks);
     first.assign(x.size() + 1, 0);
-    parallelFor(0, blocks, [&](std::size_t b0, std::size_t b1) {
+    progress.report(0.1);
+    // Seconds on a million particles: report (and answer an abort) between chunks.
+    parallelForWithProgress(blocks, [&](std::size_t b0, std::size_t b1) {
       for (std::size_t b = b0; b < b1; ++b) {
         std::vector<std::uint32_t>& list = perBlock[b];
         for (std::size_t i = b * kBlock; i < std::min(x.size(), (b + 1) * kBlock); ++i) {
@@ -94,7 +96,7 @@ struct PairList {
           first[i + 1] = list.size() - before;
         }
       }
-    }, 1);
+    }, progress.sub(0.1, 0.9), 1);
     for (std::size_t i = 0; i < x.size(); ++i)
       first[i + 1] += first[i];
     other.resize(first.back());
@@ -161,7 +163,8 @@ SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDom
   std::vector<double> room(n);
   const std::vector<Vec3> start = x;
   const double reach = domain.clearance() + halfSkin;
-  constexpr double kDepthsShare = 0.2; // of the progress: the depths below, then the iterations
+  // Shares of the progress: the depths below, the pair list, then the iterations.
+  constexpr double kDepthsShare = 0.2, kPairsShare = 0.1;
   // Seconds on a million particles (a bounded triangle search each): report between chunks.
   parallelForWithProgress(n, [&](std::size_t i0, std::size_t i1) {
     for (std::size_t i = i0; i < i1; ++i) {
@@ -175,7 +178,7 @@ SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDom
   // The pairs within the support plus the skin, listed once: no particle
   // travels farther than half the skin (its room is capped there).
   PairList pairs;
-  pairs.build(x, w.support() + skin, 2.0 * r + skin);
+  pairs.build(x, w.support() + skin, 2.0 * r + skin, progress.sub(kDepthsShare, kDepthsShare + kPairsShare));
   std::vector<float> factor(pairs.other.size()); // per pair: W'(|d|) / |d| / -slopeScale
   std::vector<double> rho(n), lambda(n);
   std::vector<Vec3> proposed(n);
@@ -308,7 +311,7 @@ SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDom
       moved = proposed[i] != x[i];
     x.swap(proposed);
     ++stats.iterations;
-    progress.report(kDepthsShare + (1.0 - kDepthsShare) * (it + 1) / options.iterations);
+    progress.report(kDepthsShare + kPairsShare + (1.0 - kDepthsShare - kPairsShare) * (it + 1) / options.iterations);
     if (!moved)
       break;
   }
