@@ -73,4 +73,10 @@ void mapToFrame(std::vector<Vec3>& points, const AxisAlignedMap& toPrepared, Out
     p = toPrepared.invert(p);
 }
 
+void validateOutputMapping(const AxisAlignedMap& toPrepared, OutputFrame frame) {
+  if (!toPrepared.scale.allFinite() || (toPrepared.scale.array() <= 0.0).any() || !toPrepared.translation.allFinite())
+    throw InvalidInput("the preparation map must have finite, positive scale factors");
+  requireInRange("OutputFrame", static_cast<long long>(frame), 0, 1);
+}
+
 } // namespace leaven

@@ -76,6 +76,11 @@ Box3 mapBox(const Box3& inputBox, const AxisAlignedMap& toPrepared);
 /// factor that is not finite and positive.
 PreparedMesh prepareMesh(const TriangleMesh& input, const PreparationOptions& options);
 
+/// Checks a volume sampler's output mapping: \throw InvalidInput unless
+/// \p toPrepared has finite, positive scale factors and a finite translation,
+/// or naming OutputFrame when \p frame is not one of the enumeration's values.
+void validateOutputMapping(const AxisAlignedMap& toPrepared, OutputFrame frame);
+
 /// Maps points from the prepared frame to \p frame, in place.
 void mapToFrame(std::vector<Vec3>& points, const AxisAlignedMap& toPrepared, OutputFrame frame);
 

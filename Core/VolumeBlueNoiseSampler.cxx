@@ -258,10 +258,7 @@ std::vector<std::string> validateOptions(const VolumeBlueNoiseOptions& o) {
   requireNonNegative("RestDensity", o.restDensity); // 0: none given (relative densities, no Mass)
   requireAtLeast("MaximumParticles", static_cast<long long>(std::min<std::uint64_t>(o.maximumParticles, 1ull << 62)), 1);
   checkThreads("NumberOfThreads", o.threads, warnings);
-  if (!o.toPrepared.scale.allFinite() || (o.toPrepared.scale.array() <= 0.0).any() ||
-      !o.toPrepared.translation.allFinite())
-    throw InvalidInput("the preparation map must have finite, positive scale factors");
-  requireInRange("OutputFrame", static_cast<long long>(o.outputFrame), 0, 1);
+  validateOutputMapping(o.toPrepared, o.outputFrame);
   return warnings;
 }
 

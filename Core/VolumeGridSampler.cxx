@@ -1324,10 +1324,7 @@ std::vector<std::string> validateOptions(const VolumeGridOptions& o) {
   requireInRange("LatticeOrigin", static_cast<long long>(o.origin), 0, 1);
   requireAtLeast("MaximumParticles", static_cast<long long>(std::min<std::uint64_t>(o.maximumParticles, 1ull << 62)), 1);
   checkThreads("NumberOfThreads", o.threads, warnings);
-  if (!o.toPrepared.scale.allFinite() || (o.toPrepared.scale.array() <= 0.0).any() ||
-      !o.toPrepared.translation.allFinite())
-    throw InvalidInput("the preparation map must have finite, positive scale factors");
-  requireInRange("OutputFrame", static_cast<long long>(o.outputFrame), 0, 1);
+  validateOutputMapping(o.toPrepared, o.outputFrame);
   requireAtLeast("number of pieces", o.pieces, 1);
   requireInRange("piece", o.piece, 0, o.pieces - 1);
   return warnings;
