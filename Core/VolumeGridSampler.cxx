@@ -61,6 +61,37 @@ struct Block {
   std::int64_t cellCount() const { return cells(0) * cells(1) * cells(2); }
 };
 
+/// How a block is split: the axes at least half as long as the longest
+/// (physically) are halved. child[c] for c in [0, 8) (bit a: the upper half
+/// along axis a) exists only when every upper bit lies on a split axis;
+/// split[a] says which axes are split.
+struct BlockSplit {
+  Block child[8];
+  bool exists[8];
+  bool split[3];
+
+  BlockSplit(const LatticeLayout& L, const Block& b) {
+    double longest = 0.0;
+    for (int a = 0; a < 3; ++a)
+      longest = std::max(longest, static_cast<double>(b.cells(a)) * L.geometry.cell[a]);
+    for (int a = 0; a < 3; ++a)
+      split[a] = b.cells(a) > 1 && 2.0 * static_cast<double>(b.cells(a)) * L.geometry.cell[a] >= longest;
+    for (int c = 0; c < 8; ++c) {
+      child[c] = b;
+      exists[c] = true;
+      for (int a = 0; a < 3; ++a) {
+        const bool upper = (c >> a) & 1;
+        if (!split[a]) {
+          exists[c] = exists[c] && !upper;
+          continue;
+        }
+        const std::int64_t mid = b.lo[a] + b.cells(a) / 2;
+        (upper ? child[c].lo[a] : child[c].hi[a]) = mid;
+      }
+    }
+  }
+};
+
 /// The box spanned by a block's lattice points (contains every computed position).
 Box3 siteBox(const LatticeLayout& L, const Block& b) {
   return Box3(Vec3(L.coordinate(0, b.lo[0], L.siteMin.x()), L.coordinate(1, b.lo[1], L.siteMin.y()),
@@ -512,29 +543,12 @@ private:
     return best;
   }
 
-  /// Calls f for each child of b, split as BrickWorker::visit() splits.
+  /// Calls f for each child of b, split as BrickWorker::visit() splits (BlockSplit).
   template <class F> void forEachChild(const Block& b, F&& f) const {
-    double longest = 0.0;
-    for (int a = 0; a < 3; ++a)
-      longest = std::max(longest, static_cast<double>(b.cells(a)) * L_.geometry.cell[a]);
-    bool split[3];
-    for (int a = 0; a < 3; ++a)
-      split[a] = b.cells(a) > 1 && 2.0 * static_cast<double>(b.cells(a)) * L_.geometry.cell[a] >= longest;
-    for (int c = 0; c < 8; ++c) {
-      Block child = b;
-      bool exists = true;
-      for (int a = 0; a < 3; ++a) {
-        const bool upper = (c >> a) & 1;
-        if (!split[a]) {
-          exists = exists && !upper;
-          continue;
-        }
-        const std::int64_t mid = b.lo[a] + b.cells(a) / 2;
-        (upper ? child.lo[a] : child.hi[a]) = mid;
-      }
-      if (exists)
-        f(child);
-    }
+    const BlockSplit split(L_, b);
+    for (int c = 0; c < 8; ++c)
+      if (split.exists[c])
+        f(split.child[c]);
   }
 
   const LatticeLayout& L_;
@@ -779,30 +793,14 @@ private:
       return;
     }
     // Split the axes at least half as long as the longest (physically).
-    double longest = 0.0;
-    for (int a = 0; a < 3; ++a)
-      longest = std::max(longest, static_cast<double>(b.cells(a)) * L_.geometry.cell[a]);
-    bool split[3];
-    for (int a = 0; a < 3; ++a)
-      split[a] = b.cells(a) > 1 && 2.0 * static_cast<double>(b.cells(a)) * L_.geometry.cell[a] >= longest;
-    Block child[8];
+    const BlockSplit halves(L_, b);
+    const Block (&child)[8] = halves.child;
+    const bool (&exists)[8] = halves.exists;
+    const bool (&split)[3] = halves.split;
     Box3 childBox[8];
-    bool exists[8];
-    for (int c = 0; c < 8; ++c) {
-      child[c] = b;
-      exists[c] = true;
-      for (int a = 0; a < 3; ++a) {
-        const bool upper = (c >> a) & 1;
-        if (!split[a]) {
-          exists[c] = exists[c] && !upper;
-          continue;
-        }
-        const std::int64_t mid = b.lo[a] + b.cells(a) / 2;
-        (upper ? child[c].lo[a] : child[c].hi[a]) = mid;
-      }
+    for (int c = 0; c < 8; ++c)
       if (exists[c])
         childBox[c] = siteBox(L_, child[c]);
-    }
     // One pass over the candidates hands each to the children it may reach.
     const std::vector<Triangle>& tris = *s.triangles;
     const double rho2 = rho_ * rho_;
