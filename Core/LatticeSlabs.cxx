@@ -38,9 +38,8 @@ std::vector<double> planeWork(const TriangleMesh& mesh, const PlaneWorkOptions& 
   }
   std::vector<double> work(planes);
   for (std::size_t k = 0; k < planes; ++k) {
-    double inside = std::clamp(std::abs(area[k]), 0.0, o.invert ? o.boxArea : std::abs(area[k]));
-    if (o.invert)
-      inside = std::max(0.0, o.boxArea - inside);
+    const double mesh = std::abs(area[k]); // the sign says how the mesh is wound
+    const double inside = o.invert ? std::max(0.0, o.boxArea - mesh) : mesh;
     const double band = perimeter[k] * o.bandWidth;
     work[k] = (inside + kBandCost * band) / o.pointArea + 1.0; // + 1: an empty plane still costs its scan
   }
