@@ -57,7 +57,7 @@ if (LEAVEN_BUILD_PARAVIEW)
   endif ()
   find_package(VTK REQUIRED
     COMPONENTS CommonCore CommonDataModel CommonExecutionModel FiltersCore FiltersGeometry
-               FiltersSources IOCore IOGeometry IOLegacy IOPLY IOXML Python WrappingPythonCore
+               FiltersSources IOCore IOGeometry IOLegacy IOPLY IOXML ParallelCore Python WrappingPythonCore
                ${leaven_vtk_gui_components})
 
   # --- VTK module Leaven::Filters (library LeavenFilters) ---------------------

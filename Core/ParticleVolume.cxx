@@ -37,10 +37,13 @@ void checkLength(double length, const char* name) {
     throw InvalidInput(std::string(name) + " must be finite and positive, got " + std::to_string(length));
 }
 
-/// 1 / sum_j W_ij with the cubic spline of smoothing length h, in the prepared frame.
-std::vector<double> inverseKernelSums(const std::vector<Vec3>& prepared, double h) {
+/// 1 / sum_j W_ij with the cubic spline of smoothing length h, in the prepared
+/// frame; with \p layout, the bins are laid out for \p layoutCount points in it.
+std::vector<double> inverseKernelSums(const std::vector<Vec3>& prepared, double h, const Box3* layout = nullptr,
+                                      std::size_t layoutCount = 0) {
   const CubicSplineKernel w(h);
-  const NeighbourBins bins(prepared, w.support());
+  const NeighbourBins bins = layout ? NeighbourBins(prepared, w.support(), *layout, layoutCount)
+                                    : NeighbourBins(prepared, w.support());
   std::vector<double> v = kernelSums(prepared, bins, w);
   for (double& x : v)
     x = 1.0 / x; // >= W(0) > 0: the particle itself is in its sum
@@ -169,6 +172,38 @@ ParticleVolumes boundaryVolumes(const std::vector<Vec3>& positions, double spaci
   out.support = 2.0 * spacing;
   withThreads(threads, [&] {
     out.volume = inverseKernelSums(preparedPositions(positions, toPrepared, frame), out.smoothingLength);
+  });
+  const double unit = volumeUnit(toPrepared, frame);
+  for (double& v : out.volume)
+    v *= unit;
+  out.sum = sumOf(out.volume);
+  out.seconds = secondsSince(t0);
+  return out;
+}
+
+Box3 preparedLayout(const std::vector<Vec3>& positions, const AxisAlignedMap& toPrepared, OutputFrame frame) {
+  if (positions.empty())
+    return Box3(); // empty: the union with the other pieces' is theirs
+  return NeighbourBins::layoutOf(preparedPositions(positions, toPrepared, frame));
+}
+
+ParticleVolumes boundaryVolumesOfPiece(const std::vector<Vec3>& positions, std::size_t first, std::size_t count,
+                                       const Box3& layout, std::size_t total, double spacing,
+                                       const AxisAlignedMap& toPrepared, OutputFrame frame, int threads) {
+  const auto t0 = Clock::now();
+  checkLength(spacing, "the surface spacing");
+  if (first > positions.size() || count > positions.size() - first)
+    throw InvalidInput("boundaryVolumesOfPiece: the piece's range lies outside the positions");
+  ParticleVolumes out;
+  out.method = "AkinciBoundary";
+  out.kernel = "CubicSplineM4";
+  out.smoothingLength = spacing;
+  out.support = 2.0 * spacing;
+  withThreads(threads, [&] {
+    const std::vector<double> all =
+        inverseKernelSums(preparedPositions(positions, toPrepared, frame), out.smoothingLength, &layout, total);
+    out.volume.assign(all.begin() + static_cast<std::ptrdiff_t>(first),
+                      all.begin() + static_cast<std::ptrdiff_t>(first + count));
   });
   const double unit = volumeUnit(toPrepared, frame);
   for (double& v : out.volume)

@@ -91,6 +91,22 @@ ParticleVolumes blueNoiseVolumes(const std::vector<Vec3>& positions, const Signe
 ParticleVolumes boundaryVolumes(const std::vector<Vec3>& positions, double spacing, const AxisAlignedMap& toPrepared,
                                 OutputFrame frame, int threads = 0);
 
+/// boundaryVolumes() of positions[first, first + count) only, in a piece of a
+/// distributed sampling: the other positions are the other pieces' samples
+/// next to it (every neighbour within 2 spacing must be there), all in the
+/// whole sampling's order, and the neighbour bins are laid out for the whole
+/// sampling (\p layout: preparedLayout() of all its samples; \p total: their
+/// number), so that each volume is boundaryVolumes()'s on the whole set bit
+/// for bit. \c sum is the piece's. \throw InvalidInput as boundaryVolumes().
+ParticleVolumes boundaryVolumesOfPiece(const std::vector<Vec3>& positions, std::size_t first, std::size_t count,
+                                       const Box3& layout, std::size_t total, double spacing,
+                                       const AxisAlignedMap& toPrepared, OutputFrame frame, int threads = 0);
+
+/// The bounds boundaryVolumes() lays its neighbour bins out by: those of the
+/// positions in the prepared frame (empty for none). The union of the
+/// pieces' layouts is the whole set's.
+Box3 preparedLayout(const std::vector<Vec3>& positions, const AxisAlignedMap& toPrepared, OutputFrame frame);
+
 /// rho_0 * volume, per particle. \throw InvalidInput for a rest density that is not finite and positive.
 std::vector<double> particleMasses(const std::vector<double>& volume, double restDensity);
 

@@ -162,12 +162,30 @@ public:
 
   /// Samples in brick-key and local order (the fixed output order).
   template <class F> void forEachSample(const F& f) const {
-    for (const std::int32_t b : sortedBricks_)
-      for (std::uint32_t bits = occupancy_[b].load(std::memory_order_relaxed); bits; bits &= bits - 1) {
-        const Sample& s = samples_[slots_[b][__builtin_ctz(bits)]];
-        f(s.p, s.tag);
-      }
+    forEachSample(0, ~std::uint64_t{0}, [&](const Vec3& p, std::int32_t tag, std::uint64_t, int) { f(p, tag); });
   }
+  /// The same for the bricks of keys in [firstKey, lastKey) only (keys are
+  /// z-major: layerKey() bounds a slab of brick layers), as f(position, tag,
+  /// brick key, local cell).
+  template <class F> void forEachSample(std::uint64_t firstKey, std::uint64_t lastKey, const F& f) const {
+    const auto lo = std::lower_bound(sortedKeys_.begin(), sortedKeys_.end(), firstKey);
+    const auto hi = std::lower_bound(lo, sortedKeys_.end(), lastKey);
+    for (auto it = lo; it != hi; ++it) {
+      const std::int32_t b = sortedBricks_[static_cast<std::size_t>(it - sortedKeys_.begin())];
+      for (std::uint32_t bits = occupancy_[b].load(std::memory_order_relaxed); bits; bits &= bits - 1) {
+        const int l = __builtin_ctz(bits);
+        const Sample& s = samples_[slots_[b][l]];
+        f(s.p, s.tag, *it, l);
+      }
+    }
+  }
+
+  /// Brick layers along z (the grid's box), the layer (brick z) of a brick
+  /// key, the smallest key of a layer, and the z where a layer begins.
+  std::int64_t brickLayers() const { return static_cast<std::int64_t>(brickCounts_[2]); }
+  static std::int64_t layerOfKey(std::uint64_t key) { return static_cast<std::int64_t>(key >> (2 * kBitsPerAxis)); }
+  static std::uint64_t layerKey(std::int64_t layer) { return packBrickKey(0, 0, layer); }
+  double layerBottom(std::int64_t layer) const { return origin_.z() + 3.0 * cellSize_ * static_cast<double>(layer); }
   std::size_t sampleCount() const { return placed_.load(); }
   /// Empties every cell; the bricks stay (for placing moved samples anew).
   void clearSamples() {

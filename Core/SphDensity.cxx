@@ -20,19 +20,27 @@ CubicSplineKernel::CubicSplineKernel(double smoothingLength)
     throw InvalidInput("the SPH smoothing length must be finite and positive");
 }
 
-NeighbourBins::NeighbourBins(const std::vector<Vec3>& points, double cell) : points_(points), cell_(cell) {
-  if (!(cell > 0.0) || !std::isfinite(cell))
-    throw InvalidInput("NeighbourBins: the bin size must be finite and positive");
-  if (points.size() >= std::numeric_limits<std::uint32_t>::max())
-    throw InvalidInput("NeighbourBins: too many points");
+Box3 NeighbourBins::layoutOf(const std::vector<Vec3>& points) {
   Box3 box;
   for (const Vec3& p : points)
     box.extend(p);
   if (points.empty())
     box.extend(Vec3::Zero()); // one block of empty bins, not an empty box's infinities
+  return box;
+}
+
+NeighbourBins::NeighbourBins(const std::vector<Vec3>& points, double cell)
+    : NeighbourBins(points, cell, layoutOf(points), points.size()) {}
+
+NeighbourBins::NeighbourBins(const std::vector<Vec3>& points, double cell, const Box3& box, std::size_t layoutCount)
+    : points_(points), cell_(cell) {
+  if (!(cell > 0.0) || !std::isfinite(cell))
+    throw InvalidInput("NeighbourBins: the bin size must be finite and positive");
+  if (points.size() >= std::numeric_limits<std::uint32_t>::max())
+    throw InvalidInput("NeighbourBins: too many points");
   if (!box.min().allFinite() || !box.max().allFinite())
     throw InvalidInput("NeighbourBins: a point has a coordinate that is not finite");
-  const double limit = 8.0 * static_cast<double>(points.size()) + 65536.0;
+  const double limit = 8.0 * static_cast<double>(layoutCount) + 65536.0;
   for (;;) {
     double bins = 1.0;
     for (int a = 0; a < 3; ++a)

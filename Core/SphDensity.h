@@ -70,6 +70,12 @@ struct SphMeasure {
 class NeighbourBins {
 public:
   NeighbourBins(const std::vector<Vec3>& points, double cell);
+  /// Bins laid out as for a set of \p layoutCount points bounded by \p layout
+  /// (which holds \p points): a subset of that set sees its neighbours in the
+  /// same order as the whole set does (a piece of a distributed sampling).
+  NeighbourBins(const std::vector<Vec3>& points, double cell, const Box3& layout, std::size_t layoutCount);
+  /// The bounds the first constructor lays its bins out by.
+  static Box3 layoutOf(const std::vector<Vec3>& points);
 
   double cell() const { return cell_; }
 

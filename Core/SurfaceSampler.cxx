@@ -2,8 +2,10 @@
 
 #include "BallCover.h"
 #include "Errors.h"
+#include "LatticeSlabs.h"
 #include "Memory.h"
 #include "Parallel.h"
+#include "PieceExchange.h"
 #include "PoissonGrid.h"
 #include "RadixSort.h"
 #include "RandomStream.h"
@@ -13,6 +15,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
+#include <exception>
 #include <iterator>
 #include <limits>
 #include <string>
@@ -98,6 +102,217 @@ constexpr double kBytesPerSample = 92.0;
 /// The candidates are indexed with 32 bits.
 constexpr double kMaximumCandidates = 4.0e9;
 
+/// The part of a planar triangle's area below height z, for its corners'
+/// heights lo <= mid <= hi: its cross-sections grow linearly from lo to mid
+/// and shrink linearly to hi, so the part is piecewise quadratic in z.
+double areaFractionBelow(double z, double lo, double mid, double hi) {
+  if (z <= lo)
+    return 0.0;
+  if (z >= hi)
+    return 1.0;
+  const double span = hi - lo;
+  if (z <= mid)
+    return (z - lo) * (z - lo) / (span * (mid - lo));
+  return 1.0 - (hi - z) * (hi - z) / (span * (hi - mid));
+}
+
+/// A sample on the wire: its brick and cell, its triangle and position.
+struct WireSample {
+  std::uint64_t key;
+  std::int32_t local;
+  std::int32_t tag;
+  double x, y, z;
+};
+
+template <class T> void appendRecord(std::vector<char>& buffer, const T& record) {
+  const std::size_t n = buffer.size();
+  buffer.resize(n + sizeof(T));
+  std::memcpy(buffer.data() + n, &record, sizeof(T));
+}
+
+template <class T, class F> void forEachRecord(const std::vector<char>& buffer, const F& f) {
+  if (buffer.size() % sizeof(T) != 0)
+    throw Error("a distributed sampling received a truncated message");
+  for (std::size_t at = 0; at < buffer.size(); at += sizeof(T)) {
+    T record;
+    std::memcpy(&record, buffer.data() + at, sizeof(T));
+    f(record);
+  }
+}
+
+/// This piece's part of a distributed sampling: its slab of brick layers
+/// (whole layers of 3 x 3 x 3 cells, so that a phase's cells are split between
+/// the pieces as they are between threads, and the z-major output order
+/// makes the slabs' outputs consecutive), its peers (the pieces whose slabs
+/// are within kGhostLayers layers of its own), and the steps of the exchange.
+/// With one piece, or none to talk to, steps only run their work.
+class PieceLink {
+public:
+  /// Bit of a step's flags: this piece has gap cells to fill this round.
+  static constexpr unsigned kHasGaps = 2u;
+
+  PieceLink(const SurfaceOptions& o, const PoissonGrid& grid, const TriangleMesh& mesh,
+            const std::vector<double>& areas)
+      : piece_(o.piece), pieces_(std::max(o.pieces, 1)), exchange_(o.pieces > 1 ? o.exchange : nullptr) {
+    const std::int64_t layers = grid.brickLayers();
+    bounds_ = {0, layers};
+    share_ = 1.0;
+    if (pieces_ > 1) {
+      // Work per layer: the surface area in it (the trials' candidates and the
+      // fill's pieces are in proportion), plus a little per layer.
+      std::vector<double> work(static_cast<std::size_t>(layers), 0.0);
+      const double side = grid.layerBottom(1) - grid.layerBottom(0);
+      double total = 0.0;
+      for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+        double z[3] = {mesh.corner(t, 0).z(), mesh.corner(t, 1).z(), mesh.corner(t, 2).z()};
+        std::sort(z, z + 3);
+        const auto layerOf = [&](double h) {
+          return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((h - grid.layerBottom(0)) / side)), 0,
+                                          layers - 1);
+        };
+        double below = 0.0;
+        const std::int64_t top = layerOf(z[2]);
+        for (std::int64_t k = layerOf(z[0]); k <= top; ++k) {
+          const double next = k == top ? 1.0 : areaFractionBelow(grid.layerBottom(k + 1), z[0], z[1], z[2]);
+          work[static_cast<std::size_t>(k)] += areas[t] * (next - below);
+          below = next;
+        }
+        total += areas[t];
+      }
+      for (double& w : work)
+        w += 1e-6 * total / static_cast<double>(layers);
+      bounds_ = splitByWork(work, pieces_);
+      if (exchange_) {
+        // This piece's slab and the ghost layers around it.
+        double mine = 0.0;
+        for (std::int64_t k = std::max<std::int64_t>(0, bounds_[piece_] - kGhostLayers);
+             k < std::min(layers, bounds_[piece_ + 1] + kGhostLayers); ++k)
+          mine += work[static_cast<std::size_t>(k)];
+        share_ = std::min(1.0, mine / std::max(total, 1e-300));
+      }
+    }
+    first_ = pieces_ > 1 ? bounds_[piece_] : 0;
+    last_ = pieces_ > 1 ? bounds_[piece_ + 1] : layers;
+    if (!exchange_ || first_ >= last_)
+      return;
+    for (int q = 0; q < pieces_; ++q) {
+      const std::int64_t q0 = bounds_[q], q1 = bounds_[q + 1];
+      if (q == piece_ || q0 >= q1 || q1 + kGhostLayers <= first_ || q0 >= last_ + kGhostLayers)
+        continue;
+      peers_.push_back(q);
+      sendFirst_.push_back(std::max(first_, q0 - kGhostLayers));
+      sendLast_.push_back(std::min(last_, q1 + kGhostLayers));
+    }
+  }
+
+  /// Whether the pieces talk (else this process samples everything).
+  bool distributed() const { return exchange_ != nullptr; }
+  std::int64_t firstLayer() const { return first_; }
+  std::int64_t lastLayer() const { return last_; }
+  const std::vector<int>& peers() const { return peers_; }
+  /// The fraction of the whole work this process does (for the memory estimate).
+  double share() const { return share_; }
+  bool owns(std::uint64_t brickKey) const {
+    const std::int64_t layer = PoissonGrid::layerOfKey(brickKey);
+    return layer >= first_ && layer < last_;
+  }
+  /// Whether peer \p i is to see the samples of this brick.
+  bool sendsTo(std::size_t i, std::uint64_t brickKey) const {
+    const std::int64_t layer = PoissonGrid::layerOfKey(brickKey);
+    return layer >= sendFirst_[i] && layer < sendLast_[i];
+  }
+  bool nearAnyPeer(std::uint64_t brickKey) const {
+    for (std::size_t i = 0; i < peers_.size(); ++i)
+      if (sendsTo(i, brickKey))
+        return true;
+    return false;
+  }
+
+  /// Runs work(outgoing), which fills one buffer per peer and returns this
+  /// piece's flags, then exchanges the buffers and the flags. An exception of the work is sent to every piece as
+  /// a failure and rethrown; another piece's failure throws PieceFailed here.
+  /// Returns the OR of every piece's flags.
+  template <class Work> unsigned step(const Work& work) {
+    std::vector<std::vector<char>> outgoing(peers_.size());
+    if (!exchange_)
+      return work(outgoing);
+    std::exception_ptr error;
+    unsigned flags = 0;
+    try {
+      flags = work(outgoing);
+    } catch (...) {
+      error = std::current_exception();
+      outgoing.assign(peers_.size(), {});
+    }
+    incoming_.clear();
+    const unsigned all =
+        exchange_->exchange(peers_, outgoing, incoming_, flags | (error ? PieceExchange::kFailed : 0u));
+    ++steps_;
+    for (const std::vector<char>& b : outgoing) {
+      ++buffers_;
+      bytes_ += b.size();
+    }
+    if (error)
+      std::rethrow_exception(error);
+    if (all & PieceExchange::kFailed)
+      throw PieceFailed();
+    if (incoming_.size() != peers_.size())
+      throw Error("a distributed sampling received " + std::to_string(incoming_.size()) + " messages from " +
+                  std::to_string(peers_.size()) + " peers");
+    return all;
+  }
+
+  /// Adds a sample of this piece's brick to the buffers of the peers that are to see it.
+  void send(std::vector<std::vector<char>>& outgoing, std::uint64_t key, int local, const Vec3& p,
+            std::int32_t tag) const {
+    for (std::size_t i = 0; i < peers_.size(); ++i)
+      if (sendsTo(i, key))
+        appendRecord(outgoing[i], WireSample{key, local, tag, p.x(), p.y(), p.z()});
+  }
+  /// Adds a brick key to the buffers of the peers that are to see its samples.
+  void sendKey(std::vector<std::vector<char>>& outgoing, std::uint64_t key) const {
+    for (std::size_t i = 0; i < peers_.size(); ++i)
+      if (sendsTo(i, key))
+        appendRecord(outgoing[i], key);
+  }
+  /// The brick keys the last step received.
+  std::vector<std::uint64_t> receivedKeys() const {
+    std::vector<std::uint64_t> keys;
+    for (const std::vector<char>& b : incoming_)
+      forEachRecord<std::uint64_t>(b, [&](std::uint64_t k) { keys.push_back(k); });
+    return keys;
+  }
+  /// Places the samples the last step received in their (existing) bricks.
+  void placeReceived(PoissonGrid& grid) {
+    for (const std::vector<char>& b : incoming_)
+      forEachRecord<WireSample>(b, [&](const WireSample& s) {
+        const std::int32_t brick = grid.findBrick(s.key);
+        if (brick < 0 || s.local < 0 || s.local >= PoissonGrid::kPhases || grid.occupied({brick, s.local}))
+          throw Error("a distributed sampling received a sample for a cell it cannot hold");
+        grid.place({brick, s.local}, Vec3(s.x, s.y, s.z), s.tag);
+        ++received_;
+      });
+  }
+
+  void addStats(SurfaceSamples::Stats& stats) const {
+    stats.exchangeSteps = steps_;
+    stats.exchangeBuffers = buffers_;
+    stats.exchangeBytes = bytes_;
+    stats.ghostSamples = received_;
+  }
+
+private:
+  int piece_, pieces_;
+  PieceExchange* exchange_;
+  std::vector<std::int64_t> bounds_;
+  std::int64_t first_ = 0, last_ = 0;
+  double share_ = 1.0;
+  std::vector<int> peers_;
+  std::vector<std::int64_t> sendFirst_, sendLast_;
+  std::vector<std::vector<char>> incoming_;
+  std::size_t steps_ = 0, buffers_ = 0, bytes_ = 0, received_ = 0;
+};
+
 /// Random candidates on the surface (paper, section 3.1): about
 /// \p expected of them, spread over the triangles in proportion to their area
 /// (stochastic rounding of each triangle's share), uniform on each triangle.
@@ -106,16 +321,30 @@ constexpr double kMaximumCandidates = 4.0e9;
 /// phase order (phaseSortKey), in random order within a cell, and
 /// \p cellKeys holds their phase keys in that order. (Reading candidates
 /// through \p order costs the trials less than gathering a sorted copy.)
+/// With \p link distributed, only the candidates in its slab are kept, in the
+/// same order: the triangles outside it are skipped (each draws from its own
+/// stream), the others' candidates outside it dropped.
 BufferVector<Candidate> generateCandidates(const TriangleMesh& mesh, const std::vector<double>& areas, double area,
                                           double expected, std::uint64_t seed, const PoissonGrid& grid,
-                                          std::vector<std::uint64_t>& cellKeys, BufferVector<std::uint32_t>& order) {
+                                          std::vector<std::uint64_t>& cellKeys, BufferVector<std::uint32_t>& order,
+                                          const PieceLink& link) {
   const std::size_t nt = mesh.triangles.size();
+  const bool slab = link.distributed();
+  // A cell of margin: rounding puts a point on a layer's border either way.
+  const double zLow = grid.layerBottom(link.firstLayer()) - grid.cellSize();
+  const double zHigh = grid.layerBottom(link.lastLayer()) + grid.cellSize();
   std::vector<std::size_t> offset(nt + 1, 0);
   for (std::size_t t = 0; t < nt; ++t) {
     RandomStream rng(seed, t);
-    offset[t + 1] = offset[t] + static_cast<std::size_t>(std::floor(expected * areas[t] / area + rng.uniform()));
+    std::size_t n = static_cast<std::size_t>(std::floor(expected * areas[t] / area + rng.uniform()));
+    if (slab) {
+      const double z0 = mesh.corner(t, 0).z(), z1 = mesh.corner(t, 1).z(), z2 = mesh.corner(t, 2).z();
+      if (std::max({z0, z1, z2}) < zLow || std::min({z0, z1, z2}) > zHigh)
+        n = 0;
+    }
+    offset[t + 1] = offset[t] + n;
   }
-  const std::size_t count = offset[nt];
+  std::size_t count = offset[nt];
   BufferVector<Candidate> raw(count);
   std::vector<std::uint64_t> keys(count);
   parallelFor(0, nt, [&](std::size_t t0, std::size_t t1) {
@@ -132,6 +361,17 @@ BufferVector<Candidate> generateCandidates(const TriangleMesh& mesh, const std::
       }
     }
   }, 64);
+  if (slab) {
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < count; ++i)
+      if (link.owns(PoissonGrid::brickKeyOf(grid.cellCoordinates(raw[i].p)))) {
+        raw[kept] = raw[i];
+        keys[kept++] = keys[i];
+      }
+    count = kept;
+    raw.resize(count);
+    keys.resize(count);
+  }
 
   order = radixSortedOrder(std::move(keys), &cellKeys);
   // Within a cell the radix sort keeps triangle order: shuffle each run with
@@ -200,6 +440,17 @@ public:
   GapSearch(const SurfaceMetric& metric, double d, double leaf, double settle, std::uint64_t seed)
       : metric_(metric), d_(d), leaf2_(leaf * leaf), settle2_(settle * settle), seed_(seed) {}
 
+  /// A distributed piece searches only the sub-triangles that meet the heights
+  /// [low, high] (its slab widened by more than the settle diameter): a
+  /// settled sub-triangle that meets the slab lies within the band whole, so
+  /// every sub-triangle whose outcome decides a gap point in the slab is still
+  /// searched as alone; the others would only find points of other slabs.
+  void setZone(double low, double high) {
+    zoned_ = true;
+    zLow_ = low;
+    zHigh_ = high;
+  }
+
   /// The gap points of \p piece, given the samples that may cover it, are
   /// appended to \p gaps, and the pieces of it that hold them to \p open.
   void run(const Piece& piece, std::vector<NearSample>& near, std::vector<Vec3>& gaps, std::vector<Piece>& open) {
@@ -209,6 +460,8 @@ public:
     open_ = &open;
     const Vec3 &a = piece.a, &b = piece.b, &c = piece.c;
     const std::size_t count = near.size();
+    if (outsideZone(a, b, c))
+      return;
     const double diam2 = longestEdge2(a, b, c);
     // The samples were gathered with this piece's reach: a piece no ball
     // covers (two seldom do) goes straight to its children.
@@ -223,6 +476,8 @@ private:
   /// \p parent2: the squared diameter of its parent.
   bool search(const Vec3& a, const Vec3& b, const Vec3& c, std::size_t begin, std::size_t count, std::uint64_t path,
               double parent2) {
+    if (outsideZone(a, b, c))
+      return false;
     std::vector<NearSample>& near = *near_;
     const double diam2 = longestEdge2(a, b, c);
     const bool single = diam2 <= 4.0 * d_ * d_; // else no ball can hold its corners
@@ -378,6 +633,12 @@ private:
 
   static constexpr std::size_t kMaximumVoronoi = 12; ///< more samples than this: subdivide instead
 
+  bool outsideZone(const Vec3& a, const Vec3& b, const Vec3& c) const {
+    return zoned_ && (std::max({a.z(), b.z(), c.z()}) < zLow_ || std::min({a.z(), b.z(), c.z()}) > zHigh_);
+  }
+  bool zoned_ = false;
+  double zLow_ = 0.0, zHigh_ = 0.0;
+
   const SurfaceMetric& metric_;
   double d_, leaf2_, settle2_;
   std::uint64_t seed_;
@@ -402,9 +663,17 @@ public:
   static constexpr int kGapPointsPerCell = 8;
   static constexpr int kMaximumRounds = 64;
 
+  /// A distributed piece (\p link) fills the gaps of its slab only (see sampleSurface()).
   GapFiller(const TriangleMesh& mesh, const std::vector<Vec3>& normals, PoissonGrid& grid,
-            const SurfaceMetric& metric, std::uint64_t seed)
-      : mesh_(mesh), normals_(normals), grid_(grid), metric_(metric), seed_(seed) {}
+            const SurfaceMetric& metric, std::uint64_t seed, PieceLink& link)
+      : mesh_(mesh), normals_(normals), grid_(grid), metric_(metric), seed_(seed), link_(link),
+        zoned_(link.distributed()) {
+    // The slab widened by d and two cells: more than the settle diameter d / 2
+    // plus the rounding of points to cells.
+    const double margin = grid.minimumDistance() + 2.0 * grid.cellSize();
+    zLow_ = grid.layerBottom(link.firstLayer()) - margin;
+    zHigh_ = grid.layerBottom(link.lastLayer()) + margin;
+  }
 
   /// Triangles and pieces examined, over all rounds.
   std::size_t examined() const { return examined_; }
@@ -416,7 +685,7 @@ public:
     std::vector<std::int32_t> triangles;
     std::vector<std::uint64_t> keys;
     for (std::size_t t = 0; t < mesh_.triangles.size(); ++t)
-      if (!normals_[t].isZero()) {
+      if (!normals_[t].isZero() && !outsideZone(mesh_.corner(t, 0), mesh_.corner(t, 1), mesh_.corner(t, 2))) {
         triangles.push_back(static_cast<std::int32_t>(t));
         const Vec3 centre = (mesh_.corner(t, 0) + mesh_.corner(t, 1) + mesh_.corner(t, 2)) / 3.0;
         keys.push_back(grid_.cellSortKey(grid_.cellCoordinates(centre)));
@@ -432,22 +701,33 @@ public:
       }
     }
     int round = 0;
-    while (!pieces.empty() && round < kMaximumRounds) {
+    // Distributed, every piece runs the same rounds: until no piece has a gap.
+    while ((zoned_ || !pieces.empty()) && round < kMaximumRounds) {
       ++round;
       examined_ += pieces.size();
       // Round r reports in [1 - 2^(1-r), 1 - 2^-r): the first does most of the work.
       const double done = 1.0 - std::ldexp(1.0, 1 - round);
       std::vector<std::vector<Vec3>> found;
       std::vector<std::vector<Piece>> open;
-      findAllGaps(pieces, round, found, open, progress.sub(done, done + 0.5 * (1.0 - done)));
-      std::vector<CellGaps> gaps = gapsByCell(pieces, found, round);
-      if (gaps.empty())
+      std::vector<CellGaps> gaps;
+      // The bricks of the gap cells near a peer go to it, which makes them too.
+      const unsigned all = link_.step([&](std::vector<std::vector<char>>& out) {
+        findAllGaps(pieces, round, found, open, progress.sub(done, done + 0.5 * (1.0 - done)));
+        gaps = gapsByCell(pieces, found, round);
+        for (const CellGaps& g : gaps)
+          link_.sendKey(out, g.brick);
+        return gaps.empty() ? 0u : PieceLink::kHasGaps;
+      });
+      if (!(all & PieceLink::kHasGaps))
         break;
+      const std::vector<std::uint64_t> ghostBricks = zoned_ ? link_.receivedKeys() : std::vector<std::uint64_t>{};
       std::vector<Piece> left;
       for (const std::vector<Piece>& o : open)
-        left.insert(left.end(), o.begin(), o.end());
+        for (const Piece& q : o)
+          if (!outsideZone(q.a, q.b, q.c))
+            left.push_back(q);
       pieces.swap(left);
-      throwDarts(gaps);
+      throwDarts(gaps, ghostBricks);
     }
     return round;
   }
@@ -479,6 +759,8 @@ private:
     parallelForWithProgress(pieces.size(), [&](std::size_t i0, std::size_t i1) {
       std::vector<NearSample> near, group;
       GapSearch search(metric_, d, kLeafFraction * d, kSettleFraction * d, seed_ ^ round);
+      if (zoned_)
+        search.setZone(zLow_, zHigh_);
       for (std::size_t i = i0; i < i1;) {
         const std::uint64_t brick = PoissonGrid::brickKeyOf(grid_.cellCoordinates(centreOf(pieces[i])));
         std::size_t j = i + 1;
@@ -526,7 +808,7 @@ private:
         ++j;
       const std::int32_t brick = grid_.findBrick(keys[i].brick);
       const int local = static_cast<int>(keys[i].local);
-      if (brick < 0 || !grid_.occupied({brick, local})) {
+      if ((brick < 0 || !grid_.occupied({brick, local})) && (!zoned_ || link_.owns(keys[i].brick))) {
         RandomStream rng(seed_ ^ 0x5bd1e995u, (keys[i].brick * 27 + keys[i].local) * 131 + round);
         CellGaps cell{keys[i].brick, local, {}};
         const std::size_t n = j - i, keep = std::min<std::size_t>(kGapPointsPerCell, n);
@@ -541,31 +823,56 @@ private:
     return result;
   }
 
-  void throwDarts(const std::vector<CellGaps>& gaps) {
+  /// Darts in the gap cells, phase by phase; distributed, the peers' new
+  /// samples near this slab arrive after each phase (\p ghostBricks: the
+  /// bricks they may be in).
+  void throwDarts(const std::vector<CellGaps>& gaps, const std::vector<std::uint64_t>& ghostBricks) {
     std::vector<std::uint64_t> keys;
-    keys.reserve(gaps.size());
+    keys.reserve(gaps.size() + ghostBricks.size());
     for (const CellGaps& g : gaps)
       keys.push_back(g.brick);
+    keys.insert(keys.end(), ghostBricks.begin(), ghostBricks.end());
     grid_.setBricks(std::move(keys));
     std::array<std::vector<std::size_t>, PoissonGrid::kPhases> byPhase;
     for (std::size_t i = 0; i < gaps.size(); ++i)
       byPhase[gaps[i].local].push_back(i);
-    for (const auto& phase : byPhase)
-      parallelFor(0, phase.size(), [&](std::size_t i0, std::size_t i1) {
-        for (std::size_t i = i0; i < i1; ++i) {
-          const CellGaps& g = gaps[phase[i]];
-          const PoissonGrid::Cell cell{grid_.findBrick(g.brick), g.local};
-          for (const Candidate& cand : g.points) {
-            const bool conflict = grid_.anyNeighbour(cell, [&](const Vec3& q, std::int32_t tq) {
-              return metric_.closer(cand.p, cand.triangle, q, tq);
-            });
-            if (!conflict) {
-              grid_.place(cell, cand.p, cand.triangle);
-              break;
-            }
+    for (const auto& phase : byPhase) {
+      link_.step([&](std::vector<std::vector<char>>& out) {
+        throwPhase(gaps, phase);
+        if (zoned_)
+          for (const std::size_t i : phase) {
+            const CellGaps& g = gaps[i];
+            const PoissonGrid::Cell cell{grid_.findBrick(g.brick), g.local};
+            if (grid_.occupied(cell) && link_.nearAnyPeer(g.brick))
+              link_.send(out, g.brick, g.local, grid_.sample(cell), grid_.tag(cell));
+          }
+        return 0u;
+      });
+      if (zoned_)
+        link_.placeReceived(grid_);
+    }
+  }
+
+  void throwPhase(const std::vector<CellGaps>& gaps, const std::vector<std::size_t>& phase) {
+    parallelFor(0, phase.size(), [&](std::size_t i0, std::size_t i1) {
+      for (std::size_t i = i0; i < i1; ++i) {
+        const CellGaps& g = gaps[phase[i]];
+        const PoissonGrid::Cell cell{grid_.findBrick(g.brick), g.local};
+        for (const Candidate& cand : g.points) {
+          const bool conflict = grid_.anyNeighbour(cell, [&](const Vec3& q, std::int32_t tq) {
+            return metric_.closer(cand.p, cand.triangle, q, tq);
+          });
+          if (!conflict) {
+            grid_.place(cell, cand.p, cand.triangle);
+            break;
           }
         }
-      }, 64);
+      }
+    }, 64);
+  }
+
+  bool outsideZone(const Vec3& a, const Vec3& b, const Vec3& c) const {
+    return zoned_ && (std::max({a.z(), b.z(), c.z()}) < zLow_ || std::min({a.z(), b.z(), c.z()}) > zHigh_);
   }
 
   const TriangleMesh& mesh_;
@@ -573,6 +880,9 @@ private:
   PoissonGrid& grid_;
   const SurfaceMetric& metric_;
   std::uint64_t seed_;
+  PieceLink& link_;
+  bool zoned_;
+  double zLow_ = 0.0, zHigh_ = 0.0;
   std::size_t examined_ = 0;
 };
 
@@ -587,6 +897,8 @@ std::vector<std::string> validateOptions(const SurfaceOptions& o) {
   checkThreads("NumberOfThreads", o.threads, warnings);
   validateOptions(o.preparation);
   requireInRange("OutputFrame", static_cast<long long>(o.outputFrame), 0, 1);
+  requireAtLeast("number of pieces", o.pieces, 1);
+  requireInRange("piece", o.piece, 0, o.pieces - 1);
   return warnings;
 }
 
@@ -624,38 +936,52 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
   if (wanted > kMaximumCandidates)
     throw LimitExceeded(what + ", more than the " + formatNumber(kMaximumCandidates) +
                         " candidates the sampler can index; raise MinimumDistance or lower Density");
-  checkMemory(what + ", which", wanted * kBytesPerCandidate +
-                                    samples * (kBytesPerSample + static_cast<double>(options.extraBytesPerSample)),
-              options.memoryLimit);
   const SurfaceMetric metric(options.norm, normals, d);
+  PoissonGrid grid(mesh.bounds(), d);
+  PieceLink link(options, grid, mesh, areas);
 
+  // Distributed (link.distributed()): this piece tries the candidates of its
+  // slab's cells only, in the same phases and trials; after each phase it
+  // sends the samples it placed within kGhostLayers layers of a peer's slab to
+  // that peer, which places them in its ghost bricks before the next phase.
+  // A cell's test then sees exactly the samples it sees in a one-piece run,
+  // so the slab's samples are the one-piece run's. The fill pass does the same
+  // for its darts; its gap search needs every sample within about 14 d of the
+  // sub-triangles that decide a gap point of the slab (the sub-triangles no
+  // sample set can cover are at most 6 d across, and reach d beyond their
+  // spread), hence kGhostLayers layers of sqrt(3) d.
   withThreads(options.threads, [&] {
     const auto t0 = Clock::now();
-    PoissonGrid grid(mesh.bounds(), d);
+    constexpr int kPhases = PoissonGrid::kPhases;
     std::vector<std::uint64_t> keys;
     BufferVector<std::uint32_t> order;
-    BufferVector<Candidate> candidates = generateCandidates(mesh, areas, area, wanted, options.seed, grid, keys, order);
-    const std::size_t count = candidates.size();
-    progress.report(0.2);
-
-    // The cells, phase after phase (the keys are phase-major), each phase in
-    // brick order; the phases are independent, so they are built in parallel.
-    constexpr int kPhases = PoissonGrid::kPhases;
+    BufferVector<Candidate> candidates;
     std::array<std::size_t, kPhases + 1> phaseBegin;
-    for (int p = 0; p <= kPhases; ++p)
-      phaseBegin[p] = static_cast<std::size_t>(
-          std::lower_bound(keys.begin(), keys.end(), grid.firstPhaseKey(p)) - keys.begin());
     std::array<std::vector<std::uint64_t>, kPhases> phaseBricks; // brick key of each cell
     std::array<std::vector<std::size_t>, kPhases> phaseRuns;     // first candidate of each cell
-    parallelFor(0, kPhases, [&](std::size_t p0, std::size_t p1) {
-      for (std::size_t p = p0; p < p1; ++p)
-        for (std::size_t i = phaseBegin[p]; i < phaseBegin[p + 1]; ++i)
-          if (i == phaseBegin[p] || keys[i] != keys[i - 1]) {
-            phaseRuns[p].push_back(i);
-            phaseBricks[p].push_back(grid.brickKeyOfSortKey(grid.cellSortKeyOfPhaseKey(keys[i])));
-          }
-    });
-    {
+    std::vector<std::uint64_t> bricks;
+    // First step: the candidates and bricks of this piece; the bricks near a
+    // peer go to it, which makes them as ghost bricks.
+    link.step([&](std::vector<std::vector<char>>& out) {
+      checkMemory(what + ", which", link.share() * (wanted * kBytesPerCandidate +
+                                                    samples * (kBytesPerSample + static_cast<double>(options.extraBytesPerSample))),
+                  options.memoryLimit);
+      candidates = generateCandidates(mesh, areas, area, wanted, options.seed, grid, keys, order, link);
+      progress.report(0.2);
+
+      // The cells, phase after phase (the keys are phase-major), each phase in
+      // brick order; the phases are independent, so they are built in parallel.
+      for (int p = 0; p <= kPhases; ++p)
+        phaseBegin[p] = static_cast<std::size_t>(
+            std::lower_bound(keys.begin(), keys.end(), grid.firstPhaseKey(p)) - keys.begin());
+      parallelFor(0, kPhases, [&](std::size_t p0, std::size_t p1) {
+        for (std::size_t p = p0; p < p1; ++p)
+          for (std::size_t i = phaseBegin[p]; i < phaseBegin[p + 1]; ++i)
+            if (i == phaseBegin[p] || keys[i] != keys[i - 1]) {
+              phaseRuns[p].push_back(i);
+              phaseBricks[p].push_back(grid.brickKeyOfSortKey(grid.cellSortKeyOfPhaseKey(keys[i])));
+            }
+      });
       // Each phase lists its bricks in key order: their union, pairwise.
       std::vector<std::vector<std::uint64_t>> lists(phaseBricks.begin(), phaseBricks.end());
       while (lists.size() > 1) {
@@ -673,8 +999,18 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
         }, 1);
         lists.swap(merged);
       }
-      grid.setBricks(std::move(lists.front()));
+      bricks.swap(lists.front());
+      if (link.distributed())
+        for (const std::uint64_t key : bricks)
+          link.sendKey(out, key);
+      return 0u;
+    });
+    if (link.distributed()) {
+      const std::vector<std::uint64_t> ghosts = link.receivedKeys();
+      bricks.insert(bricks.end(), ghosts.begin(), ghosts.end());
     }
+    grid.setBricks(std::move(bricks));
+
     std::array<std::size_t, kPhases + 1> cellBegin{};
     for (int p = 0; p < kPhases; ++p)
       cellBegin[p + 1] = cellBegin[p] + phaseRuns[p].size();
@@ -695,7 +1031,7 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
       }
     });
     std::vector<std::uint64_t>().swap(keys);
-    result.stats.candidates = count;
+    result.stats.candidates = candidates.size();
     result.stats.cells = cells.size();
     progress.report(0.25);
 
@@ -703,29 +1039,46 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
     const Progress trialProgress = progress.sub(0.25, options.fillGaps ? 0.6 : 0.95);
     constexpr std::size_t kPrefetch = 8;
     for (int t = 0; t < options.trials; ++t) {
-      for (const auto& phase : byPhase)
-        parallelFor(0, phase.size(), [&](std::size_t i0, std::size_t i1) {
-          for (std::size_t i = i0; i < i1; ++i) {
-            if (i + kPrefetch < i1) { // candidates lie in triangle order: fetch ahead
-              const CandidateCell& ahead = cells[phase[i + kPrefetch]];
-              if (ahead.begin + static_cast<std::size_t>(t) < ahead.end)
-                __builtin_prefetch(&candidates[order[ahead.begin + static_cast<std::size_t>(t)]]);
+      for (int p = 0; p < kPhases; ++p) {
+        const auto& phase = byPhase[p];
+        link.step([&](std::vector<std::vector<char>>& out) {
+          parallelFor(0, phase.size(), [&](std::size_t i0, std::size_t i1) {
+            for (std::size_t i = i0; i < i1; ++i) {
+              if (i + kPrefetch < i1) { // candidates lie in triangle order: fetch ahead
+                const CandidateCell& ahead = cells[phase[i + kPrefetch]];
+                if (ahead.begin + static_cast<std::size_t>(t) < ahead.end)
+                  __builtin_prefetch(&candidates[order[ahead.begin + static_cast<std::size_t>(t)]]);
+              }
+              CandidateCell& c = cells[phase[i]];
+              const std::size_t k = c.begin + static_cast<std::size_t>(t);
+              if (k >= c.end || grid.occupied(c.cell))
+                continue;
+              const Candidate& cand = candidates[order[k]];
+              const PoissonGrid::Cell last = c.rejectedBy;
+              if (last.brick >= 0 && metric.closer(cand.p, cand.triangle, grid.sample(last), grid.tag(last)))
+                continue;
+              c.rejectedBy = grid.firstNeighbour(c.cell, [&](const Vec3& q, std::int32_t tq) {
+                return metric.closer(cand.p, cand.triangle, q, tq);
+              });
+              if (c.rejectedBy.brick < 0)
+                grid.place(c.cell, cand.p, cand.triangle);
             }
-            CandidateCell& c = cells[phase[i]];
-            const std::size_t k = c.begin + static_cast<std::size_t>(t);
-            if (k >= c.end || grid.occupied(c.cell))
-              continue;
-            const Candidate& cand = candidates[order[k]];
-            const PoissonGrid::Cell last = c.rejectedBy;
-            if (last.brick >= 0 && metric.closer(cand.p, cand.triangle, grid.sample(last), grid.tag(last)))
-              continue;
-            c.rejectedBy = grid.firstNeighbour(c.cell, [&](const Vec3& q, std::int32_t tq) {
-              return metric.closer(cand.p, cand.triangle, q, tq);
-            });
-            if (c.rejectedBy.brick < 0)
-              grid.place(c.cell, cand.p, cand.triangle);
-          }
-        }, 256);
+          }, 256);
+          // The phase's cells were empty when the trial began: the occupied ones are new.
+          if (link.distributed())
+            for (const std::uint32_t i : phase) {
+              const CandidateCell& c = cells[i];
+              const std::uint64_t key = grid.brickKey(static_cast<std::size_t>(c.cell.brick));
+              if (grid.occupied(c.cell) && link.nearAnyPeer(key))
+                link.send(out, key, c.cell.local, grid.sample(c.cell), grid.tag(c.cell));
+            }
+          if (p + 1 == kPhases)
+            trialProgress.report(static_cast<double>(t + 1) / options.trials);
+          return 0u;
+        });
+        if (link.distributed())
+          link.placeReceived(grid);
+      }
       // Cells that got a sample or have no candidate left drop out of the later trials.
       parallelFor(0, kPhases, [&](std::size_t p0, std::size_t p1) {
         for (std::size_t p = p0; p < p1; ++p)
@@ -736,33 +1089,57 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
                                           }),
                            byPhase[p].end());
       });
-      trialProgress.report(static_cast<double>(t + 1) / options.trials);
     }
     BufferVector<Candidate>().swap(candidates);
-    result.stats.afterTrials = grid.sampleCount();
+    const std::uint64_t firstKey = PoissonGrid::layerKey(link.firstLayer());
+    const std::uint64_t lastKey = PoissonGrid::layerKey(link.lastLayer());
+    const auto ownSamples = [&] {
+      std::size_t n = 0;
+      grid.forEachSample(firstKey, lastKey, [&](const Vec3&, std::int32_t, std::uint64_t, int) { ++n; });
+      return n;
+    };
+    result.stats.afterTrials = ownSamples();
     result.stats.secondsTrials = secondsSince(t0);
 
     if (options.fillGaps) {
       const auto t1 = Clock::now();
-      GapFiller filler(mesh, normals, grid, metric, options.seed);
+      GapFiller filler(mesh, normals, grid, metric, options.seed, link);
       result.stats.fillRounds = filler.run(progress.sub(0.6, 0.95));
       result.stats.fillPieceVisits = filler.examined();
       result.stats.secondsFill = secondsSince(t1);
     }
-    result.stats.afterFill = grid.sampleCount();
+    result.stats.afterFill = ownSamples();
 
     result.positions.reserve(result.stats.afterFill);
-    grid.forEachSample([&](const Vec3& p, std::int32_t tri) {
+    grid.forEachSample(firstKey, lastKey, [&](const Vec3& p, std::int32_t tri, std::uint64_t, int) {
       result.positions.push_back(p);
       result.triangles.push_back(tri);
     });
+    if (options.pieces > 1) {
+      // The other pieces' samples next to the slab (all of them when this
+      // process sampled everything).
+      const std::int64_t reach = link.distributed() ? SurfaceSamples::kNeighbourLayers : grid.brickLayers();
+      const auto collect = [&](std::int64_t from, std::int64_t to, std::vector<Vec3>& into) {
+        grid.forEachSample(PoissonGrid::layerKey(std::max<std::int64_t>(from, 0)),
+                           PoissonGrid::layerKey(std::max<std::int64_t>(to, 0)),
+                           [&](const Vec3& p, std::int32_t, std::uint64_t, int) { into.push_back(p); });
+      };
+      collect(link.firstLayer() - reach, link.firstLayer(), result.neighboursBefore);
+      collect(link.lastLayer(), link.lastLayer() + reach, result.neighboursAfter);
+    }
   });
+  link.addStats(result.stats);
+  result.firstLayer = link.firstLayer();
+  result.layers = link.lastLayer() - link.firstLayer();
+  result.peers = link.peers();
 
   const bool prepared_frame = options.outputFrame == OutputFrame::Prepared;
   result.normals.reserve(result.triangles.size());
   for (std::int32_t t : result.triangles)
     result.normals.push_back(prepared_frame ? normals[t] : input.unitNormal(t));
   mapToFrame(result.positions, prepared.toPrepared, options.outputFrame);
+  mapToFrame(result.neighboursBefore, prepared.toPrepared, options.outputFrame);
+  mapToFrame(result.neighboursAfter, prepared.toPrepared, options.outputFrame);
   // Pairwise distances in the input frame are at least d / (largest scale factor).
   result.radius = prepared_frame ? d : d / prepared.toPrepared.scale.maxCoeff();
   progress.report(1.0);

@@ -14,6 +14,8 @@
 
 namespace leaven {
 
+class PieceExchange;
+
 enum class DistanceNorm {
   Euclidean, ///< straight-line distance
   Geodesic   ///< Bowers et al.'s approximation from the two face normals
@@ -35,7 +37,28 @@ struct SurfaceOptions {
   /// Bytes the caller allocates per output sample (the filters' points, cells
   /// and arrays), counted in the budget too.
   std::size_t extraBytesPerSample = 0;
+
+  /// Distributed sampling (ParaView under MPI): piece \c piece of \c pieces
+  /// returns the samples of its slab of whole brick layers of the Poisson grid
+  /// along z, the slabs balanced by the surface area in each layer (the work
+  /// of the trials and the fill is about proportional to it). Output order is
+  /// z-major, so the pieces' samples concatenated in piece order are the
+  /// one-piece output bit for bit, for any number of pieces and threads.
+  int piece = 0;
+  int pieces = 1;
+  /// How this piece talks to the others: each runs the 27 phases on its own
+  /// bricks and, after each phase, hands the samples it placed within
+  /// kGhostLayers brick layers of another piece's slab to that piece. Every
+  /// piece must call sampleSurface() with the same options but \c piece.
+  /// nullptr with pieces > 1: this process samples the whole surface and
+  /// keeps its slab (the same output, not faster).
+  PieceExchange* exchange = nullptr;
 };
+
+/// Brick layers (of side sqrt(3) d) next to a piece's slab whose samples it
+/// receives from the other pieces: enough for every test of the trials and the
+/// fill pass that decides a sample of the slab (SurfaceSampler.cxx says why).
+constexpr std::int64_t kGhostLayers = 10;
 
 struct SurfaceSamples {
   std::vector<Vec3> positions;          ///< in the output frame
@@ -55,7 +78,25 @@ struct SurfaceSamples {
     std::size_t fillPieceVisits = 0;    ///< triangles (first round) and pieces of them the fill examined, over its rounds
     double secondsTrials = 0.0;
     double secondsFill = 0.0;
+    // Distributed sampling: this piece's steps, buffers sent (one per peer
+    // and step, empty ones included), bytes sent and samples received.
+    std::size_t exchangeSteps = 0;
+    std::size_t exchangeBuffers = 0;
+    std::size_t exchangeBytes = 0;
+    std::size_t ghostSamples = 0;
   } stats;
+
+  /// This piece's slab: brick layers [firstLayer, firstLayer + layers) (the
+  /// whole grid for one piece), and the pieces it exchanges with.
+  std::int64_t firstLayer = 0;
+  std::int64_t layers = 0;
+  std::vector<int> peers;
+  /// pieces > 1: the samples of the other pieces within kNeighbourLayers
+  /// brick layers below (before) and above (after) the slab, in output order
+  /// and frame; without an exchange, all of them. Per-particle measures over
+  /// a neighbourhood (boundary volumes) need them.
+  std::vector<Vec3> neighboursBefore, neighboursAfter;
+  static constexpr std::int64_t kNeighbourLayers = 3; ///< 3 sqrt(3) d > 2 d, the volumes' kernel support
 };
 
 /// Checks every option: \throw InvalidInput naming the first one out of range

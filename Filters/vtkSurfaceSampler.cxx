@@ -2,14 +2,17 @@
 
 #include "Parallel.h"
 #include "ParticleVolume.h"
+#include "PieceExchange.h"
 #include "SurfaceSampler.h"
 #include "Validation.h"
 #include "vtkLeavenMeshConversion.h"
 
+#include "vtkCommunicator.h"
 #include "vtkDataSet.h"
 #include "vtkFieldData.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
+#include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkPolyData.h"
 
@@ -19,6 +22,77 @@ static_assert(vtkSurfaceSampler::GEODESIC == static_cast<int>(leaven::DistanceNo
   "DistanceNorm values must match leaven::DistanceNorm");
 
 vtkStandardNewMacro(vtkSurfaceSampler);
+
+namespace
+{
+/// The core's piece exchange over the MPI processes of ParaView: per peer, a
+/// length and the bytes each way (the lower process sends first, so blocking
+/// sends cannot wait on each other: every process takes its pairs in the same
+/// global order), then one all-reduce of the flags.
+class ControllerExchange : public leaven::PieceExchange
+{
+public:
+  explicit ControllerExchange(vtkMultiProcessController* controller)
+    : Controller(controller)
+  {
+  }
+
+  unsigned exchange(const std::vector<int>& peers, const std::vector<std::vector<char>>& outgoing,
+    std::vector<std::vector<char>>& incoming, unsigned flags) override
+  {
+    const int me = this->Controller->GetLocalProcessId();
+    incoming.assign(peers.size(), {});
+    for (std::size_t i = 0; i < peers.size(); ++i)
+    {
+      if (me < peers[i])
+      {
+        this->SendTo(peers[i], outgoing[i]);
+        this->ReceiveFrom(peers[i], incoming[i]);
+      }
+      else
+      {
+        this->ReceiveFrom(peers[i], incoming[i]);
+        this->SendTo(peers[i], outgoing[i]);
+      }
+    }
+    int mine = static_cast<int>(flags), all = 0;
+    if (!this->Controller->AllReduce(&mine, &all, 1, vtkCommunicator::BITWISE_OR_OP))
+    {
+      throw leaven::Error("the MPI all-reduce of the distributed sampling failed");
+    }
+    return static_cast<unsigned>(all);
+  }
+
+private:
+  static constexpr int kTag = 31113;
+
+  void SendTo(int peer, const std::vector<char>& buffer)
+  {
+    const vtkIdType n = static_cast<vtkIdType>(buffer.size());
+    if (!this->Controller->Send(&n, 1, peer, kTag) ||
+      (n > 0 && !this->Controller->Send(buffer.data(), n, peer, kTag + 1)))
+    {
+      throw leaven::Error("an MPI send of the distributed sampling failed");
+    }
+  }
+
+  void ReceiveFrom(int peer, std::vector<char>& buffer)
+  {
+    vtkIdType n = 0;
+    if (!this->Controller->Receive(&n, 1, peer, kTag) || n < 0)
+    {
+      throw leaven::Error("an MPI receive of the distributed sampling failed");
+    }
+    buffer.resize(static_cast<std::size_t>(n));
+    if (n > 0 && !this->Controller->Receive(buffer.data(), n, peer, kTag + 1))
+    {
+      throw leaven::Error("an MPI receive of the distributed sampling failed");
+    }
+  }
+
+  vtkMultiProcessController* Controller;
+};
+} // namespace
 
 //------------------------------------------------------------------------------
 vtkSurfaceSampler::vtkSurfaceSampler()
@@ -83,14 +157,23 @@ int vtkSurfaceSampler::RequestData(vtkInformation* vtkNotUsed(request),
     return 0;
   }
 
-  if (!IsWorkingPiece(outputVector))
-  {
-    return 1; // piece 0 samples the whole mesh; this one stays empty
-  }
+  // Each piece samples its slab of space (every process has the whole mesh:
+  // RequestUpdateExtent() asks for it). With one process per piece, as
+  // ParaView runs under MPI, the pieces talk through the global controller;
+  // otherwise each samples everything and keeps its slab.
+  int piece = 0, pieces = 1;
+  RequestedPiece(outputVector, piece, pieces);
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  const bool distributed = pieces > 1 && controller &&
+    controller->GetNumberOfProcesses() == pieces && controller->GetLocalProcessId() == piece;
+  ControllerExchange exchange(controller);
 
   return lf::RunReportingErrors(this, output, [&]() -> int {
     // Options first: a bad one is reported before the input is read.
-    const leaven::SurfaceOptions options = this->MakeOptions();
+    leaven::SurfaceOptions options = this->MakeOptions();
+    options.piece = piece;
+    options.pieces = pieces;
+    options.exchange = distributed ? &exchange : nullptr;
     lf::ReportWarnings(this, leaven::validateOptions(options));
     const lf::InputMesh mesh = lf::ToCoreMesh(input, this);
     if (mesh.mesh.triangles.empty())
@@ -102,14 +185,65 @@ int vtkSurfaceSampler::RequestData(vtkInformation* vtkNotUsed(request),
     const leaven::SurfaceSamples samples =
       leaven::sampleSurface(mesh.mesh, options, lf::MakeProgress(this));
 
+    // Boundary volumes: from the other pieces' samples next to the slab too,
+    // with the neighbour bins of the whole set, so they equal a one-piece run's.
+    leaven::ParticleVolumes volumes;
+    if (pieces == 1)
+    {
+      volumes = leaven::boundaryVolumes(samples.positions, samples.minimumDistance,
+        samples.toPrepared, options.outputFrame, options.threads);
+    }
+    else
+    {
+      std::vector<leaven::Vec3> near = samples.neighboursBefore;
+      near.insert(near.end(), samples.positions.begin(), samples.positions.end());
+      near.insert(near.end(), samples.neighboursAfter.begin(), samples.neighboursAfter.end());
+      leaven::Box3 layout;
+      long long total = 0;
+      if (distributed)
+      {
+        const leaven::Box3 mine =
+          leaven::preparedLayout(samples.positions, samples.toPrepared, options.outputFrame);
+        double low[3], high[3], lowAll[3], highAll[3];
+        for (int a = 0; a < 3; ++a)
+        {
+          low[a] = mine.isEmpty() ? VTK_DOUBLE_MAX : mine.min()[a];
+          high[a] = mine.isEmpty() ? -VTK_DOUBLE_MAX : mine.max()[a];
+        }
+        long long count = static_cast<long long>(samples.positions.size());
+        if (!controller->AllReduce(low, lowAll, 3, vtkCommunicator::MIN_OP) ||
+          !controller->AllReduce(high, highAll, 3, vtkCommunicator::MAX_OP) ||
+          !controller->AllReduce(&count, &total, 1, vtkCommunicator::SUM_OP))
+        {
+          throw leaven::Error("the MPI all-reduce of the samples' bounds failed");
+        }
+        layout = leaven::Box3(leaven::Vec3(lowAll[0], lowAll[1], lowAll[2]),
+          leaven::Vec3(highAll[0], highAll[1], highAll[2]));
+      }
+      else
+      {
+        // This process sampled everything: the neighbours are all the others.
+        layout = leaven::preparedLayout(near, samples.toPrepared, options.outputFrame);
+        total = static_cast<long long>(near.size());
+      }
+      if (total > 0)
+      {
+        volumes = leaven::boundaryVolumesOfPiece(near, samples.neighboursBefore.size(),
+          samples.positions.size(), layout, static_cast<std::size_t>(total), samples.minimumDistance,
+          samples.toPrepared, options.outputFrame, options.threads);
+      }
+      else
+      {
+        volumes = leaven::boundaryVolumes(samples.positions, samples.minimumDistance,
+          samples.toPrepared, options.outputFrame, options.threads);
+      }
+    }
+
     lf::SetPointsAndVertices(output, samples.positions);
     lf::AddParticleSizeArrays(output, samples.radius, samples.radius);
     lf::AddPointNormals(output, "Normals", samples.normals);
     lf::AddSourceCellArray(output, "TriangleId", samples.triangles, mesh);
-    lf::AddParticleVolumes(output,
-      leaven::boundaryVolumes(samples.positions, samples.minimumDistance, samples.toPrepared,
-        options.outputFrame, options.threads),
-      this->RestDensity, samples.toPrepared, options.outputFrame);
+    lf::AddParticleVolumes(output, volumes, this->RestDensity, samples.toPrepared, options.outputFrame);
 
     vtkFieldData* fd = output->GetFieldData();
     lf::RecordPreparation(fd, this, samples.toPrepared, mesh);
@@ -133,6 +267,16 @@ int vtkSurfaceSampler::RequestData(vtkInformation* vtkNotUsed(request),
     lf::AddField(fd, "FillRounds", static_cast<long long>(stats.fillRounds));
     lf::AddField(fd, "SecondsTrials", stats.secondsTrials);
     lf::AddField(fd, "SecondsFill", stats.secondsFill);
+    lf::AddField(fd, "Piece", static_cast<long long>(options.piece));
+    lf::AddField(fd, "NumberOfPieces", static_cast<long long>(options.pieces));
+    lf::AddField(fd, "Distributed", static_cast<long long>(distributed ? 1 : 0));
+    lf::AddField(fd, "SlabFirstLayer", static_cast<long long>(samples.firstLayer));
+    lf::AddField(fd, "SlabLayers", static_cast<long long>(samples.layers));
+    lf::AddField(fd, "Peers", static_cast<long long>(samples.peers.size()));
+    lf::AddField(fd, "ExchangeSteps", static_cast<long long>(stats.exchangeSteps));
+    lf::AddField(fd, "ExchangeBuffers", static_cast<long long>(stats.exchangeBuffers));
+    lf::AddField(fd, "ExchangeBytes", static_cast<long long>(stats.exchangeBytes));
+    lf::AddField(fd, "GhostSamples", static_cast<long long>(stats.ghostSamples));
     lf::AddField(fd, "Samples", static_cast<long long>(samples.positions.size()));
     return 1;
   });

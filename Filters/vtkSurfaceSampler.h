@@ -26,6 +26,20 @@
  *   cell numbering (for non-polydata input, the cell whose face it is).
  * Field data records every parameter and the sampler's statistics.
  *
+ * In pieces (ParaView under MPI: UPDATE_PIECE_NUMBER of
+ * UPDATE_NUMBER_OF_PIECES) every process reads the whole mesh and samples its
+ * slab of whole Poisson-grid brick layers along z, the slabs balanced by the
+ * surface area in them; after each of the 27 phases of each trial, and of
+ * each fill round, the processes hand each other the samples placed near
+ * their slabs (vtkMultiProcessController::GetGlobalController()). The pieces
+ * concatenated in piece order are the one-piece output bit for bit, positions
+ * and every array (Volume is computed with the neighbouring pieces' samples),
+ * for any number of processes and threads. Field data adds Piece,
+ * NumberOfPieces, Distributed, SlabFirstLayer, SlabLayers, Peers and the
+ * exchange's ExchangeSteps, ExchangeBuffers, ExchangeBytes (sent) and
+ * GhostSamples (received). Pieces without one process each (a streaming
+ * pipeline in one process) are sampled whole and cut to their slab.
+ *
  * An input without any triangle gives an empty output and a warning. Invalid
  * parameters (for instance a non-positive Scale) are reported as errors.
  * The output depends on Seed but not on NumberOfThreads.

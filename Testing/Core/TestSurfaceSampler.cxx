@@ -1,13 +1,16 @@
 // Surface Poisson-disk sampling: spacing, on-surface, determinism, coverage, errors.
 #include "Errors.h"
+#include "LocalPieces.h"
 #include "MeshDistance.h"
 #include "MeshIO.h"
+#include "PieceExchange.h"
 #include "Shapes.h"
 #include "SurfaceSampler.h"
 #include "TestUtilities.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace leaven;
@@ -33,6 +36,37 @@ double minimumGeodesic(const SurfaceSamples& s, double d) {
       best = std::min(best, geodesicDistance(s.positions[i], s.normals[i], s.positions[j], s.normals[j]));
     }
   return best;
+}
+
+/// The pieces' samples concatenated in piece order (the pieces as threads).
+struct PieceRun {
+  SurfaceSamples all;
+  std::vector<SurfaceSamples> pieces;
+};
+PieceRun sampleInPieces(const TriangleMesh& mesh, SurfaceOptions o, int pieces, bool exchange = true) {
+  LocalPieces local(pieces);
+  PieceRun run;
+  run.pieces.resize(static_cast<std::size_t>(pieces));
+  o.pieces = pieces;
+  local.run([&](int p) {
+    SurfaceOptions mine = o;
+    mine.piece = p;
+    mine.exchange = exchange ? local.exchange(p) : nullptr;
+    run.pieces[static_cast<std::size_t>(p)] = sampleSurface(mesh, mine);
+  });
+  for (const SurfaceSamples& s : run.pieces) {
+    run.all.positions.insert(run.all.positions.end(), s.positions.begin(), s.positions.end());
+    run.all.normals.insert(run.all.normals.end(), s.normals.begin(), s.normals.end());
+    run.all.triangles.insert(run.all.triangles.end(), s.triangles.begin(), s.triangles.end());
+  }
+  return run;
+}
+
+void expectSameSamples(const SurfaceSamples& one, const SurfaceSamples& pieces, const std::string& what) {
+  EXPECT_EQ(one.positions.size(), pieces.positions.size()) << what;
+  EXPECT_TRUE(one.positions == pieces.positions) << what;
+  EXPECT_TRUE(one.triangles == pieces.triangles) << what;
+  EXPECT_TRUE(one.normals == pieces.normals) << what;
 }
 
 } // namespace
@@ -185,4 +219,134 @@ TEST(SurfaceSampler, RealMeshBunny) {
   EXPECT_GE(minimumDistanceRatio(s.positions, o.minimumDistance), 1.0);
   const PreparedMesh p = prepareMesh(bunny, o.preparation);
   EXPECT_LE(coverage(s.positions, surfaceProbes(p.mesh, 100000, 1), o.minimumDistance), 1.0 + 1.0 / 64);
+}
+
+// Distributed sampling (pieces as threads, the exchange in memory): the pieces'
+// samples in piece order are the one-piece run's, bit for bit, whatever the
+// number of pieces and threads, for both norms, with and without the fill,
+// on fine meshes and on one of a few large triangles (which span every slab).
+TEST(SurfaceSamplerPieces, UnionIsTheOnePieceRun) {
+  struct Case {
+    const char* name;
+    TriangleMesh mesh;
+    double d;
+    DistanceNorm norm;
+    bool fill;
+  };
+  const std::vector<Case> cases = {
+      {"torus", shapes::torus(1.0, 0.3, 96, 48), 0.04, DistanceNorm::Euclidean, true},
+      {"torus geodesic", shapes::torus(1.0, 0.3, 96, 48), 0.04, DistanceNorm::Geodesic, true},
+      {"cube of 12 triangles", shapes::box({0, 0, 0}, {1, 1, 1}, 1), 0.03, DistanceNorm::Euclidean, true},
+      {"plate geodesic", shapes::box({0, 0, 0}, {1, 1, 0.04}, 8), 0.05, DistanceNorm::Geodesic, true},
+      {"sphere, trials only", shapes::sphere(1.0, 5), 0.05, DistanceNorm::Euclidean, false},
+  };
+  for (const Case& c : cases) {
+    SurfaceOptions o = unprepared(c.d);
+    o.norm = c.norm;
+    o.fillGaps = c.fill;
+    o.seed = 7;
+    o.threads = 2;
+    const SurfaceSamples one = sampleSurface(c.mesh, o);
+    for (const int pieces : {2, 3, 5}) {
+      o.threads = pieces == 3 ? 1 : 2;
+      const PieceRun run = sampleInPieces(c.mesh, o, pieces);
+      expectSameSamples(one, run.all, std::string(c.name) + ", " + std::to_string(pieces) + " pieces");
+      std::int64_t layer = 0;
+      for (const SurfaceSamples& s : run.pieces) {
+        EXPECT_EQ(s.firstLayer, layer) << c.name;
+        layer += s.layers;
+        EXPECT_GT(s.stats.exchangeSteps, 27u * static_cast<std::size_t>(o.trials)) << c.name;
+        EXPECT_EQ(s.stats.fillRounds, one.stats.fillRounds) << c.name;
+      }
+    }
+  }
+}
+
+// Without an exchange each piece samples everything and keeps its slab: the same output.
+TEST(SurfaceSamplerPieces, WithoutAnExchangeEachPieceKeepsItsSlab) {
+  const TriangleMesh torus = shapes::torus(1.0, 0.3, 64, 32);
+  const SurfaceOptions o = unprepared(0.05);
+  const SurfaceSamples one = sampleSurface(torus, o);
+  const PieceRun run = sampleInPieces(torus, o, 3, false);
+  expectSameSamples(one, run.all, "3 pieces without an exchange");
+  for (const SurfaceSamples& s : run.pieces)
+    EXPECT_EQ(s.stats.exchangeSteps, 0u);
+  // Every other sample is a neighbour then, in output order.
+  std::vector<Vec3> middle = run.pieces[1].neighboursBefore;
+  middle.insert(middle.end(), run.pieces[1].positions.begin(), run.pieces[1].positions.end());
+  middle.insert(middle.end(), run.pieces[1].neighboursAfter.begin(), run.pieces[1].neighboursAfter.end());
+  EXPECT_TRUE(middle == one.positions);
+}
+
+// The neighbours a piece reports are the other pieces' samples next to its slab.
+TEST(SurfaceSamplerPieces, NeighboursAreTheOtherPiecesSamplesNearTheSlab) {
+  const TriangleMesh sphere = shapes::sphere(1.0, 5);
+  const SurfaceOptions o = unprepared(0.05);
+  const PieceRun run = sampleInPieces(sphere, o, 3);
+  const SurfaceSamples& middle = run.pieces[1];
+  ASSERT_FALSE(middle.neighboursBefore.empty());
+  ASSERT_FALSE(middle.neighboursAfter.empty());
+  const std::vector<Vec3>& below = run.pieces[0].positions;
+  const std::vector<Vec3>& above = run.pieces[2].positions;
+  // A suffix of the piece below and a prefix of the piece above (z-major order).
+  ASSERT_LE(middle.neighboursBefore.size(), below.size());
+  EXPECT_TRUE(std::equal(middle.neighboursBefore.begin(), middle.neighboursBefore.end(),
+                         below.end() - static_cast<std::ptrdiff_t>(middle.neighboursBefore.size())));
+  ASSERT_LE(middle.neighboursAfter.size(), above.size());
+  EXPECT_TRUE(std::equal(middle.neighboursAfter.begin(), middle.neighboursAfter.end(), above.begin()));
+  // They reach farther than twice d beyond the slab's samples.
+  double lowest = 1e300, highest = -1e300;
+  for (const Vec3& p : middle.positions) {
+    lowest = std::min(lowest, p.z());
+    highest = std::max(highest, p.z());
+  }
+  EXPECT_LT(middle.neighboursBefore.front().z(), lowest - 2.0 * o.minimumDistance);
+  EXPECT_GT(middle.neighboursAfter.back().z(), highest + 2.0 * o.minimumDistance);
+}
+
+// A piece that fails (here: aborts) makes every piece stop at the same step, none waits forever.
+TEST(SurfaceSamplerPieces, OnePieceFailingStopsThemAll) {
+  const TriangleMesh torus = shapes::torus(1.0, 0.3, 64, 32);
+  SurfaceOptions o = unprepared(0.04);
+  o.pieces = 3;
+  LocalPieces local(3);
+  std::vector<int> outcome(3, 0); // 1: Aborted, 2: PieceFailed
+  local.run([&](int p) {
+    SurfaceOptions mine = o;
+    mine.piece = p;
+    mine.exchange = local.exchange(p);
+    const Progress progress([p](double f) { return p != 1 || f < 0.4; });
+    try {
+      sampleSurface(torus, mine, progress);
+    } catch (const Aborted&) {
+      outcome[static_cast<std::size_t>(p)] = 1;
+    } catch (const PieceFailed&) {
+      outcome[static_cast<std::size_t>(p)] = 2;
+    }
+  });
+  EXPECT_EQ(outcome, (std::vector<int>{2, 1, 2}));
+  EXPECT_EQ(local.steps(0), local.steps(1));
+  EXPECT_EQ(local.steps(2), local.steps(1));
+}
+
+// A real mesh in 2, 3 and 4 pieces, both norms: the union is the one-piece run.
+TEST(SurfaceSamplerPieces, RealMeshBunnyUnionIsTheOnePieceRun) {
+  const std::string path = sharedMesh("bunny.obj");
+  if (path.empty())
+    GTEST_SKIP() << "shared meshes not present";
+  const TriangleMesh bunny = readMesh(path);
+  SurfaceOptions o;
+  o.preparation = normalisedPreparation(2.0);
+  o.minimumDistance = 0.02;
+  for (const DistanceNorm norm : {DistanceNorm::Euclidean, DistanceNorm::Geodesic}) {
+    o.norm = norm;
+    o.threads = 2;
+    const SurfaceSamples one = sampleSurface(bunny, o);
+    for (const int pieces : {2, 3, 4}) {
+      o.threads = 1;
+      expectSameSamples(one, sampleInPieces(bunny, o, pieces).all,
+                        std::string(norm == DistanceNorm::Geodesic ? "geodesic, " : "euclidean, ") +
+                            std::to_string(pieces) + " pieces");
+    }
+  }
 }

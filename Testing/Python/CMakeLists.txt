@@ -65,9 +65,6 @@ set_tests_properties(Example.NumpyPython Example.Pvpython PROPERTIES LABELS "pyt
 find_program(LEAVEN_PVBATCH NAMES pvbatch DOC "ParaView's pvbatch")
 find_program(LEAVEN_MPIEXEC NAMES mpiexec DOC "mpiexec of ParaView's MPI")
 if (LEAVEN_PVBATCH AND LEAVEN_MPIEXEC)
-  add_test(NAME Python.SurfaceSamplerMpi
-    COMMAND "${LEAVEN_MPIEXEC}" --oversubscribe -np 2 "${LEAVEN_PVBATCH}"
-            "${CMAKE_CURRENT_SOURCE_DIR}/TestSurfaceSamplerMpi.py" "${leaven_plugin}")
   add_test(NAME Python.SignedDistanceFieldMpi
     COMMAND "${LEAVEN_MPIEXEC}" --oversubscribe -np 2 "${LEAVEN_PVBATCH}"
             "${CMAKE_CURRENT_SOURCE_DIR}/TestSignedDistanceFieldMpi.py" "${leaven_plugin}")
@@ -75,6 +72,9 @@ if (LEAVEN_PVBATCH AND LEAVEN_MPIEXEC)
     COMMAND "${LEAVEN_MPIEXEC}" --oversubscribe -np 3 "${LEAVEN_PVBATCH}"
             "${CMAKE_CURRENT_SOURCE_DIR}/TestSignedDistanceFieldMpi.py" "${leaven_plugin}")
   foreach (ranks IN ITEMS 2 3)
+    add_test(NAME Python.SurfaceSamplerMpi${ranks}
+      COMMAND "${LEAVEN_MPIEXEC}" --oversubscribe -np ${ranks} "${LEAVEN_PVBATCH}"
+              "${CMAKE_CURRENT_SOURCE_DIR}/TestSurfaceSamplerMpi.py" "${leaven_plugin}")
     add_test(NAME Python.VolumeGridSamplerMpi${ranks}
       COMMAND "${LEAVEN_MPIEXEC}" --oversubscribe -np ${ranks} "${LEAVEN_PVBATCH}"
               "${CMAKE_CURRENT_SOURCE_DIR}/TestVolumeGridSamplerMpi.py" "${leaven_plugin}")
@@ -83,7 +83,7 @@ if (LEAVEN_PVBATCH AND LEAVEN_MPIEXEC)
   add_test(NAME Python.VolumeGridSamplerPvserver
     COMMAND "${LEAVEN_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestVolumeGridSamplerPvserver.py"
             "${leaven_plugin}" "${LEAVEN_MPIEXEC}" "${LEAVEN_PVSERVER}")
-  set_tests_properties(Python.SurfaceSamplerMpi Python.SignedDistanceFieldMpi Python.SignedDistanceFieldMpi3
+  set_tests_properties(Python.SurfaceSamplerMpi2 Python.SurfaceSamplerMpi3 Python.SignedDistanceFieldMpi Python.SignedDistanceFieldMpi3
                        Python.VolumeGridSamplerMpi2 Python.VolumeGridSamplerMpi3 Python.VolumeGridSamplerPvserver PROPERTIES
     ENVIRONMENT "${leaven_env};DISPLAY=;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
     PROCESSORS 2
