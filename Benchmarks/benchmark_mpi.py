@@ -1,18 +1,28 @@
-"""The Volume Grid Sampler distributed over MPI processes: wall time and peak memory per process.
+"""The distributed samplers over MPI processes: wall time and peak memory per process.
 
 Run under ParaView's own MPI engine, every process running this script
-(pvbatch --symmetric), once per process count:
+(pvbatch --symmetric), once per process count and sampler:
 
   for n in 1 2 4; do
     mpiexec --oversubscribe -np $n pvbatch --symmetric Benchmarks/benchmark_mpi.py \\
-        [--plugin build/lib/paraview-5.11/plugins/Leaven/Leaven.so] [--meshes DIR] [--particles 1e6 1e7]
+        [--sampler grid|surface] [--plugin build/lib/paraview-5.11/plugins/Leaven/Leaven.so] [--meshes DIR] \\
+        [--particles 1e6 1e7]
   done
 
-Setting: the dragon normalised and scaled x12 (the paper's Table 1), simple
-cubic lattice, r chosen for about the requested number of particles (r = 0.02
-gives 1.42 million). Each process times UpdatePipeline() of its own piece (the
-mesh read, the conversion, its slab's sampling and VTK output) and reports its
-particle count, its peak resident memory (getrusage) and the bytes per
+Volume Grid Sampler (--sampler grid, the default): the dragon normalised and
+scaled x12 (the paper's Table 1), simple cubic lattice, r chosen for about the
+requested number of particles (r = 0.02 gives 1.42 million).
+
+Surface Sampler (--sampler surface): the dragon normalised (area 1.734), the
+Euclidean norm with the fill, d chosen for about the requested number of
+samples (d = 0.004 gives 75513; default 1e6 samples). Its rows add the
+process's exchange: steps, megabytes sent, and samples received from the
+other processes (ghosts).
+
+Each process times UpdatePipeline() of its own piece (the mesh read, the
+conversion, its slab's sampling and VTK output) and reports its particle
+count, its peak resident memory (getrusage: the process's peak so far, so run
+one sampler per invocation and read the first row of a size) and the bytes per
 particle of its output, one row per process.
 """
 
@@ -25,6 +35,7 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE = os.path.dirname(HERE)
 PARTICLES_AT_002 = 1.4195e6  # the dragon x12 at r = 0.02, simple cubic
+SAMPLES_AT_0004 = 75513  # the normalised dragon's surface at d = 0.004
 
 
 def main():
@@ -32,8 +43,13 @@ def main():
     parser.add_argument("--plugin", default=os.path.join(
         SOURCE, "build", "lib", "paraview-5.11", "plugins", "Leaven", "Leaven.so"))
     parser.add_argument("--meshes", default=os.path.join(os.path.dirname(SOURCE), "shared", "meshes"))
-    parser.add_argument("--particles", type=float, nargs="+", default=[1e6, 1e7])
+    parser.add_argument("--sampler", choices=("grid", "surface"), default="grid")
+    parser.add_argument("--threads", type=int, default=0, help="NumberOfThreads of each process (0: all)")
+    parser.add_argument("--particles", type=float, nargs="+", default=None,
+                        help="particles (grid; default 1e6 1e7) or samples (surface; default 1e6) asked for")
     arguments = parser.parse_args()
+    if arguments.particles is None:
+        arguments.particles = [1e6, 1e7] if arguments.sampler == "grid" else [1e6]
 
     from paraview import servermanager, simple
     from vtkmodules.vtkParallelCore import vtkMultiProcessController
@@ -46,15 +62,28 @@ def main():
         if rank == 0:
             print("benchmark_mpi: no dragon.obj in %s; nothing to measure (pass --meshes)" % arguments.meshes)
         return 0
+    surface = arguments.sampler == "surface"
     if rank == 0:
-        print("Volume Grid Sampler, dragon x12, simple cubic, %d process(es)\n" % ranks)
-        print("| particles asked | r | process | seconds | particles | peak MiB | output bytes / particle |")
-        print("|---|---|---|---|---|---|---|")
+        if surface:
+            print("Surface Sampler, dragon normalised, Euclidean norm with the fill, %d process(es), threads %d\n"
+                  % (ranks, arguments.threads))
+            print("| samples asked | d | process | seconds | samples | peak MiB | output bytes / sample "
+                  "| trials s | fill s | exchange steps | MB sent | ghosts received |")
+            print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+        else:
+            print("Volume Grid Sampler, dragon x12, simple cubic, %d process(es)\n" % ranks)
+            print("| particles asked | r | process | seconds | particles | peak MiB | output bytes / particle |")
+            print("|---|---|---|---|---|---|---|")
     for wanted in arguments.particles:
-        radius = 0.02 * (PARTICLES_AT_002 / wanted) ** (1.0 / 3.0)
         reader = simple.OpenDataFile(mesh)
-        sampler = simple.VolumeGridSampler(Input=reader, NormalizeMesh=1, Scale=[12, 12, 12], Radius=radius,
-                                           OutputFrame="Prepared")
+        if surface:
+            length = 0.004 * (SAMPLES_AT_0004 / wanted) ** 0.5
+            sampler = simple.SurfaceSampler(Input=reader, NormalizeMesh=1, MinimumDistance=length,
+                                            OutputFrame="Prepared", NumberOfThreads=arguments.threads)
+        else:
+            length = 0.02 * (PARTICLES_AT_002 / wanted) ** (1.0 / 3.0)
+            sampler = simple.VolumeGridSampler(Input=reader, NormalizeMesh=1, Scale=[12, 12, 12], Radius=length,
+                                               OutputFrame="Prepared", NumberOfThreads=arguments.threads)
         controller.Barrier()
         start = time.perf_counter()
         sampler.UpdatePipeline()
@@ -64,7 +93,12 @@ def main():
         peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0  # KiB -> MiB
         per_particle = output.GetActualMemorySize() * 1024.0 / count if count else 0.0
         row = "| %.0e | %.5f | %d of %d | %.2f | %d | %.0f | %.1f |" % (
-            wanted, radius, rank, ranks, seconds, count, peak, per_particle)
+            wanted, length, rank, ranks, seconds, count, peak, per_particle)
+        if surface:
+            fd = output.GetFieldData()
+            field = lambda name: fd.GetArray(name).GetValue(0) if fd.GetArray(name) else 0  # noqa: E731
+            row += " %.2f | %.2f | %d | %.2f | %d |" % (field("SecondsTrials"), field("SecondsFill"), field("ExchangeSteps"),
+                                                      field("ExchangeBytes") / 1e6, field("GhostSamples"))
         # One row per process, in rank order (each prints its own line).
         for turn in range(ranks):
             controller.Barrier()

@@ -14,6 +14,7 @@ duplicate.
 Usage: mpiexec -np N pvbatch TestSurfaceSamplerMpi.py <Leaven.so>  (N >= 2)
 """
 
+import hashlib
 import sys
 
 import numpy as np
@@ -126,6 +127,15 @@ for name, make in (("sphere", sphere_pair), ("cube", cube_pair)):
                 check(mine.shape == theirs.shape and np.array_equal(mine, theirs),
                       "%s: the slabs' %s must equal the serial one" % (what, n_))
         check(len(np.unique(union, axis=0)) == len(union), "%s: duplicate samples in the union" % what)
+        digest = hashlib.sha256(union.tobytes()).hexdigest()[:16]
+        if name == "sphere" and norm == "Euclidean":
+            # N processes x 1 thread: the same samples as N x all threads.
+            sampler.NumberOfThreads = 1
+            sampler.UpdatePipeline()
+            one_thread = np.concatenate([vtk_to_numpy(servermanager.Fetch(sampler, r).GetPoints().GetData())
+                                         for r in range(ranks)])
+            check(hashlib.sha256(one_thread.tobytes()).hexdigest()[:16] == digest,
+                  "%s: one thread per process gives other samples" % what)
 
         # The union as one particle set, measured against the mesh.
         merged = vtkPolyData()
@@ -151,9 +161,9 @@ for name, make in (("sphere", sphere_pair), ("cube", cube_pair)):
         check(spacing >= 1.0 - (1e-12 if norm == "Euclidean" else 1e-6), "%s: union spacing ratio %g" % (what, spacing))
         check(value("LargestGapRatio") <= 1.0 + 1.0 / 64, "%s: union largest gap ratio %g" % (
             what, value("LargestGapRatio")))
-        print("%s: %d samples in %d slabs; %s spacing ratio %.6f, largest gap ratio %.3f; %d exchange steps, "
-              "%d bytes sent in all" % (what, total, ranks, norm.lower(), spacing, value("LargestGapRatio"),
-                                        steps, bytes_sent))
+        print("%s: %d samples in %d slabs (sha256 %s); %s spacing ratio %.6f, largest gap ratio %.3f; "
+              "%d exchange steps, %d bytes sent in all" % (what, total, ranks, digest, norm.lower(), spacing,
+                                                           value("LargestGapRatio"), steps, bytes_sent))
 
 exit_on_failures()
 print("MPI test passed on %d processes" % ranks)
