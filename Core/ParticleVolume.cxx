@@ -2,10 +2,12 @@
 
 #include "Errors.h"
 #include "Parallel.h"
+#include "PieceExchange.h"
 #include "SphDensity.h"
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
 
 namespace leaven {
 
@@ -154,6 +156,159 @@ ParticleVolumes blueNoiseVolumes(const std::vector<Vec3>& positions, const Signe
     out.scale = target / out.rawSum;
     for (double& v : out.volume)
       v *= out.scale * unit;
+  }
+  out.rawSum *= unit;
+  out.sum = sumOf(out.volume);
+  out.seconds = secondsSince(t0);
+  return out;
+}
+
+namespace {
+/// One step of \p exchange with \p peers, sending doubles; returns what each sent.
+std::vector<std::vector<double>> exchangeValues(PieceExchange& exchange, const std::vector<int>& peers,
+                                                const std::vector<double>& values) {
+  std::vector<char> bytes(values.size() * sizeof(double));
+  if (!values.empty())
+    std::memcpy(bytes.data(), values.data(), bytes.size());
+  std::vector<std::vector<char>> incoming;
+  if (exchange.exchange(peers, std::vector<std::vector<char>>(peers.size(), bytes), incoming, 0) &
+      PieceExchange::kFailed)
+    throw PieceFailed();
+  std::vector<std::vector<double>> out(incoming.size());
+  for (std::size_t i = 0; i < incoming.size(); ++i) {
+    out[i].resize(incoming[i].size() / sizeof(double));
+    if (!out[i].empty())
+      std::memcpy(out[i].data(), incoming[i].data(), out[i].size() * sizeof(double));
+  }
+  return out;
+}
+} // namespace
+
+ParticleVolumes blueNoiseVolumesOfPiece(const std::vector<Vec3>& positions, std::size_t first, std::size_t count,
+                                        const SignedDistanceField& field, const VolumeDomainOptions& domainOptions,
+                                        const AxisAlignedMap& toPrepared, OutputFrame frame, int piece, int pieces,
+                                        PieceExchange* exchange, int threads) {
+  const auto t0 = Clock::now();
+  if (first > positions.size() || count > positions.size() - first)
+    throw InvalidInput("blueNoiseVolumesOfPiece: the piece's range lies outside the positions");
+  if (exchange && (pieces < 1 || piece < 0 || piece >= pieces))
+    throw InvalidInput("blueNoiseVolumesOfPiece: piece " + std::to_string(piece) + " of " + std::to_string(pieces));
+  const VolumeDomain domain(field, domainOptions);
+  double target = domain.volume();
+  for (const auto& obstacle : domainOptions.obstacles)
+    target -= enclosedVolume(obstacle->exact().mesh());
+  ParticleVolumes out;
+  out.method = "SphNumberDensity";
+  out.kernel = "CubicSplineM4";
+  out.smoothingLength = 2.0 * domainOptions.radius;
+  out.support = 2.0 * out.smoothingLength;
+  const double unit = volumeUnit(toPrepared, frame);
+  out.target = target * unit;
+  std::vector<int> others;
+  for (int q = 0; exchange && q < pieces; ++q)
+    if (q != piece)
+      others.push_back(q);
+
+  std::vector<Vec3> prepared;
+  withThreads(threads, [&] { prepared = preparedPositions(positions, toPrepared, frame); });
+  // The whole set's layout and count: the pieces' own, from every piece.
+  Box3 layout;
+  std::size_t total = 0;
+  if (exchange) {
+    const std::vector<Vec3> mine(prepared.begin() + static_cast<std::ptrdiff_t>(first),
+                                 prepared.begin() + static_cast<std::ptrdiff_t>(first + count));
+    Box3 own;
+    for (const Vec3& p : mine)
+      own.extend(p);
+    layout = own;
+    total = count;
+    const std::vector<std::vector<double>> theirs = exchangeValues(
+        *exchange, others,
+        count ? std::vector<double>{own.min().x(), own.min().y(), own.min().z(), own.max().x(), own.max().y(),
+                                    own.max().z(), static_cast<double>(count)}
+              : std::vector<double>{});
+    for (const std::vector<double>& v : theirs)
+      if (v.size() == 7) {
+        layout.extend(Vec3(v[0], v[1], v[2]));
+        layout.extend(Vec3(v[3], v[4], v[5]));
+        total += static_cast<std::size_t>(v[6]);
+      }
+  } else {
+    layout = NeighbourBins::layoutOf(prepared);
+    total = prepared.size();
+  }
+  if (total == 0)
+    return out;
+  if (!(target > 0.0) || !std::isfinite(target))
+    throw InvalidInput("the sampled volume (" + std::to_string(target) +
+                       ", the domain's less the obstacles') must be positive to share it among the particles");
+  std::vector<char> layer;
+  withThreads(threads, [&] {
+    const std::vector<double> all = inverseKernelSums(prepared, out.smoothingLength, &layout, total);
+    // Without an exchange this process has every particle: it sums them all.
+    const std::size_t from = exchange ? first : 0, to = exchange ? first + count : prepared.size();
+    out.volume.assign(all.begin() + static_cast<std::ptrdiff_t>(from), all.begin() + static_cast<std::ptrdiff_t>(to));
+    layer = firstLayer(std::vector<Vec3>(prepared.begin() + static_cast<std::ptrdiff_t>(from),
+                                         prepared.begin() + static_cast<std::ptrdiff_t>(to)),
+                       field, domain, out.smoothingLength);
+  });
+  // The sums, folded in the whole set's order: piece p continues piece p - 1's.
+  double sums[3] = {0.0, 0.0, 0.0}; // inLayer, rawSum, particles in the layer
+  const auto fold = [&] {
+    for (std::size_t i = 0; i < layer.size(); ++i)
+      if (layer[i]) {
+        sums[0] += out.volume[i];
+        sums[2] += 1.0;
+      }
+    for (const double v : out.volume)
+      sums[1] += v;
+  };
+  if (!exchange) {
+    fold();
+  } else {
+    if (piece == 0)
+      fold();
+    for (int k = 0; k + 1 < pieces; ++k) {
+      const std::vector<int> peers = piece == k ? std::vector<int>{k + 1}
+                                                : piece == k + 1 ? std::vector<int>{k} : std::vector<int>{};
+      const std::vector<std::vector<double>> got =
+          exchangeValues(*exchange, peers, piece == k ? std::vector<double>(sums, sums + 3) : std::vector<double>{});
+      if (piece == k + 1) {
+        if (got.size() != 1 || got[0].size() != 3)
+          throw Error("the distributed volumes received no running sums");
+        std::copy(got[0].begin(), got[0].end(), sums);
+        fold();
+      }
+    }
+    // The last piece's totals to every piece.
+    const int last = pieces - 1;
+    const std::vector<std::vector<double>> got =
+        exchangeValues(*exchange, piece == last ? others : std::vector<int>{last},
+                       piece == last ? std::vector<double>(sums, sums + 3) : std::vector<double>{});
+    if (piece != last) {
+      if (got.size() != 1 || got[0].size() != 3)
+        throw Error("the distributed volumes received no totals");
+      std::copy(got[0].begin(), got[0].end(), sums);
+    }
+  }
+  const double inLayer = sums[0];
+  out.rawSum = sums[1];
+  out.boundaryParticles = static_cast<std::size_t>(sums[2]);
+  const double factor = inLayer > 0.0 ? 1.0 + (target - out.rawSum) / inLayer : 0.0;
+  if (factor > 0.0) {
+    out.scale = factor;
+    for (std::size_t i = 0; i < layer.size(); ++i)
+      out.volume[i] *= (layer[i] ? factor : 1.0) * unit;
+  } else {
+    out.boundaryParticles = 0;
+    out.scale = target / out.rawSum;
+    for (double& v : out.volume)
+      v *= out.scale * unit;
+  }
+  if (!exchange) {
+    // This process's slab of the whole set.
+    out.volume.erase(out.volume.begin() + static_cast<std::ptrdiff_t>(first + count), out.volume.end());
+    out.volume.erase(out.volume.begin(), out.volume.begin() + static_cast<std::ptrdiff_t>(first));
   }
   out.rawSum *= unit;
   out.sum = sumOf(out.volume);

@@ -51,6 +51,8 @@
 
 namespace leaven {
 
+class PieceExchange;
+
 struct ParticleVolumeOptions {
   /// rho_0 for the Mass array and the SPH statistics; 0 = none given: no mass (and relative densities).
   double restDensity = 0.0;
@@ -101,6 +103,21 @@ ParticleVolumes boundaryVolumes(const std::vector<Vec3>& positions, double spaci
 ParticleVolumes boundaryVolumesOfPiece(const std::vector<Vec3>& positions, std::size_t first, std::size_t count,
                                        const Box3& layout, std::size_t total, double spacing,
                                        const AxisAlignedMap& toPrepared, OutputFrame frame, int threads = 0);
+
+/// blueNoiseVolumes() of positions[first, first + count) in piece \p piece of
+/// \p pieces of a distributed sampling (the other positions: the other
+/// pieces' particles next to it, kBlueNoiseGhostLayers layers, all in the
+/// whole set's order), equal to blueNoiseVolumes() on the whole set bit for
+/// bit: the neighbour bins are laid out for the whole set and the sums that
+/// scale the first layer are folded in the whole set's order, piece after
+/// piece. Every piece calls it (pieces + 1 steps of \p exchange). Without an
+/// exchange \p positions is the whole set and the slab is cut from its
+/// volumes. \c sum is the piece's. \throw InvalidInput as blueNoiseVolumes();
+/// PieceFailed.
+ParticleVolumes blueNoiseVolumesOfPiece(const std::vector<Vec3>& positions, std::size_t first, std::size_t count,
+                                        const SignedDistanceField& field, const VolumeDomainOptions& domainOptions,
+                                        const AxisAlignedMap& toPrepared, OutputFrame frame, int piece, int pieces,
+                                        PieceExchange* exchange, int threads = 0);
 
 /// The bounds boundaryVolumes() lays its neighbour bins out by: those of the
 /// positions in the prepared frame (empty for none). The union of the

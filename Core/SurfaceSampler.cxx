@@ -2,10 +2,9 @@
 
 #include "BallCover.h"
 #include "Errors.h"
-#include "LatticeSlabs.h"
 #include "Memory.h"
 #include "Parallel.h"
-#include "PieceExchange.h"
+#include "PieceLink.h"
 #include "PoissonGrid.h"
 #include "RadixSort.h"
 #include "RandomStream.h"
@@ -15,8 +14,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstring>
-#include <exception>
 #include <iterator>
 #include <limits>
 #include <string>
@@ -116,202 +113,35 @@ double areaFractionBelow(double z, double lo, double mid, double hi) {
   return 1.0 - (hi - z) * (hi - z) / (span * (hi - mid));
 }
 
-/// A sample on the wire: its brick and cell, its triangle and position.
-struct WireSample {
-  std::uint64_t key;
-  std::int32_t local;
-  std::int32_t tag;
-  double x, y, z;
-};
-
-template <class T> void appendRecord(std::vector<char>& buffer, const T& record) {
-  const std::size_t n = buffer.size();
-  buffer.resize(n + sizeof(T));
-  std::memcpy(buffer.data() + n, &record, sizeof(T));
+/// The Surface Sampler's work per brick layer: the surface area in it (the
+/// trials' candidates and the fill's pieces are in proportion), plus a little
+/// per layer.
+std::vector<double> surfaceLayerWork(const PoissonGrid& grid, const TriangleMesh& mesh,
+                                     const std::vector<double>& areas) {
+  const std::int64_t layers = grid.brickLayers();
+  std::vector<double> work(static_cast<std::size_t>(layers), 0.0);
+  const double side = grid.layerBottom(1) - grid.layerBottom(0);
+  double total = 0.0;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    double z[3] = {mesh.corner(t, 0).z(), mesh.corner(t, 1).z(), mesh.corner(t, 2).z()};
+    std::sort(z, z + 3);
+    const auto layerOf = [&](double h) {
+      return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((h - grid.layerBottom(0)) / side)), 0,
+                                      layers - 1);
+    };
+    double below = 0.0;
+    const std::int64_t top = layerOf(z[2]);
+    for (std::int64_t k = layerOf(z[0]); k <= top; ++k) {
+      const double next = k == top ? 1.0 : areaFractionBelow(grid.layerBottom(k + 1), z[0], z[1], z[2]);
+      work[static_cast<std::size_t>(k)] += areas[t] * (next - below);
+      below = next;
+    }
+    total += areas[t];
+  }
+  for (double& w : work)
+    w += 1e-6 * total / static_cast<double>(layers);
+  return work;
 }
-
-template <class T, class F> void forEachRecord(const std::vector<char>& buffer, const F& f) {
-  if (buffer.size() % sizeof(T) != 0)
-    throw Error("a distributed sampling received a truncated message");
-  for (std::size_t at = 0; at < buffer.size(); at += sizeof(T)) {
-    T record;
-    std::memcpy(&record, buffer.data() + at, sizeof(T));
-    f(record);
-  }
-}
-
-/// This piece's part of a distributed sampling: its slab of brick layers
-/// (whole layers of 3 x 3 x 3 cells, so that a phase's cells are split between
-/// the pieces as they are between threads, and the z-major output order
-/// makes the slabs' outputs consecutive), its peers (the pieces whose slabs
-/// are within kGhostLayers layers of its own), and the steps of the exchange.
-/// With one piece, or none to talk to, steps only run their work.
-class PieceLink {
-public:
-  /// Bit of a step's flags: this piece has gap cells to fill this round.
-  static constexpr unsigned kHasGaps = 2u;
-
-  PieceLink(const SurfaceOptions& o, const PoissonGrid& grid, const TriangleMesh& mesh,
-            const std::vector<double>& areas)
-      : piece_(o.piece), pieces_(std::max(o.pieces, 1)), exchange_(o.pieces > 1 ? o.exchange : nullptr) {
-    const std::int64_t layers = grid.brickLayers();
-    bounds_ = {0, layers};
-    share_ = 1.0;
-    if (pieces_ > 1) {
-      // Work per layer: the surface area in it (the trials' candidates and the
-      // fill's pieces are in proportion), plus a little per layer.
-      std::vector<double> work(static_cast<std::size_t>(layers), 0.0);
-      const double side = grid.layerBottom(1) - grid.layerBottom(0);
-      double total = 0.0;
-      for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-        double z[3] = {mesh.corner(t, 0).z(), mesh.corner(t, 1).z(), mesh.corner(t, 2).z()};
-        std::sort(z, z + 3);
-        const auto layerOf = [&](double h) {
-          return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((h - grid.layerBottom(0)) / side)), 0,
-                                          layers - 1);
-        };
-        double below = 0.0;
-        const std::int64_t top = layerOf(z[2]);
-        for (std::int64_t k = layerOf(z[0]); k <= top; ++k) {
-          const double next = k == top ? 1.0 : areaFractionBelow(grid.layerBottom(k + 1), z[0], z[1], z[2]);
-          work[static_cast<std::size_t>(k)] += areas[t] * (next - below);
-          below = next;
-        }
-        total += areas[t];
-      }
-      for (double& w : work)
-        w += 1e-6 * total / static_cast<double>(layers);
-      bounds_ = splitByWork(work, pieces_);
-      if (exchange_) {
-        // This piece's slab and the ghost layers around it.
-        double mine = 0.0;
-        for (std::int64_t k = std::max<std::int64_t>(0, bounds_[piece_] - kGhostLayers);
-             k < std::min(layers, bounds_[piece_ + 1] + kGhostLayers); ++k)
-          mine += work[static_cast<std::size_t>(k)];
-        share_ = std::min(1.0, mine / std::max(total, 1e-300));
-      }
-    }
-    first_ = pieces_ > 1 ? bounds_[piece_] : 0;
-    last_ = pieces_ > 1 ? bounds_[piece_ + 1] : layers;
-    if (!exchange_ || first_ >= last_)
-      return;
-    for (int q = 0; q < pieces_; ++q) {
-      const std::int64_t q0 = bounds_[q], q1 = bounds_[q + 1];
-      if (q == piece_ || q0 >= q1 || q1 + kGhostLayers <= first_ || q0 >= last_ + kGhostLayers)
-        continue;
-      peers_.push_back(q);
-      sendFirst_.push_back(std::max(first_, q0 - kGhostLayers));
-      sendLast_.push_back(std::min(last_, q1 + kGhostLayers));
-    }
-  }
-
-  /// Whether the pieces talk (else this process samples everything).
-  bool distributed() const { return exchange_ != nullptr; }
-  std::int64_t firstLayer() const { return first_; }
-  std::int64_t lastLayer() const { return last_; }
-  const std::vector<int>& peers() const { return peers_; }
-  /// The fraction of the whole work this process does (for the memory estimate).
-  double share() const { return share_; }
-  bool owns(std::uint64_t brickKey) const {
-    const std::int64_t layer = PoissonGrid::layerOfKey(brickKey);
-    return layer >= first_ && layer < last_;
-  }
-  /// Whether peer \p i is to see the samples of this brick.
-  bool sendsTo(std::size_t i, std::uint64_t brickKey) const {
-    const std::int64_t layer = PoissonGrid::layerOfKey(brickKey);
-    return layer >= sendFirst_[i] && layer < sendLast_[i];
-  }
-  bool nearAnyPeer(std::uint64_t brickKey) const {
-    for (std::size_t i = 0; i < peers_.size(); ++i)
-      if (sendsTo(i, brickKey))
-        return true;
-    return false;
-  }
-
-  /// Runs work(outgoing), which fills one buffer per peer and returns this
-  /// piece's flags, then exchanges the buffers and the flags. An exception of the work is sent to every piece as
-  /// a failure and rethrown; another piece's failure throws PieceFailed here.
-  /// Returns the OR of every piece's flags.
-  template <class Work> unsigned step(const Work& work) {
-    std::vector<std::vector<char>> outgoing(peers_.size());
-    if (!exchange_)
-      return work(outgoing);
-    std::exception_ptr error;
-    unsigned flags = 0;
-    try {
-      flags = work(outgoing);
-    } catch (...) {
-      error = std::current_exception();
-      outgoing.assign(peers_.size(), {});
-    }
-    incoming_.clear();
-    const unsigned all =
-        exchange_->exchange(peers_, outgoing, incoming_, flags | (error ? PieceExchange::kFailed : 0u));
-    ++steps_;
-    for (const std::vector<char>& b : outgoing) {
-      ++buffers_;
-      bytes_ += b.size();
-    }
-    if (error)
-      std::rethrow_exception(error);
-    if (all & PieceExchange::kFailed)
-      throw PieceFailed();
-    if (incoming_.size() != peers_.size())
-      throw Error("a distributed sampling received " + std::to_string(incoming_.size()) + " messages from " +
-                  std::to_string(peers_.size()) + " peers");
-    return all;
-  }
-
-  /// Adds a sample of this piece's brick to the buffers of the peers that are to see it.
-  void send(std::vector<std::vector<char>>& outgoing, std::uint64_t key, int local, const Vec3& p,
-            std::int32_t tag) const {
-    for (std::size_t i = 0; i < peers_.size(); ++i)
-      if (sendsTo(i, key))
-        appendRecord(outgoing[i], WireSample{key, local, tag, p.x(), p.y(), p.z()});
-  }
-  /// Adds a brick key to the buffers of the peers that are to see its samples.
-  void sendKey(std::vector<std::vector<char>>& outgoing, std::uint64_t key) const {
-    for (std::size_t i = 0; i < peers_.size(); ++i)
-      if (sendsTo(i, key))
-        appendRecord(outgoing[i], key);
-  }
-  /// The brick keys the last step received.
-  std::vector<std::uint64_t> receivedKeys() const {
-    std::vector<std::uint64_t> keys;
-    for (const std::vector<char>& b : incoming_)
-      forEachRecord<std::uint64_t>(b, [&](std::uint64_t k) { keys.push_back(k); });
-    return keys;
-  }
-  /// Places the samples the last step received in their (existing) bricks.
-  void placeReceived(PoissonGrid& grid) {
-    for (const std::vector<char>& b : incoming_)
-      forEachRecord<WireSample>(b, [&](const WireSample& s) {
-        const std::int32_t brick = grid.findBrick(s.key);
-        if (brick < 0 || s.local < 0 || s.local >= PoissonGrid::kPhases || grid.occupied({brick, s.local}))
-          throw Error("a distributed sampling received a sample for a cell it cannot hold");
-        grid.place({brick, s.local}, Vec3(s.x, s.y, s.z), s.tag);
-        ++received_;
-      });
-  }
-
-  void addStats(SurfaceSamples::Stats& stats) const {
-    stats.exchangeSteps = steps_;
-    stats.exchangeBuffers = buffers_;
-    stats.exchangeBytes = bytes_;
-    stats.ghostSamples = received_;
-  }
-
-private:
-  int piece_, pieces_;
-  PieceExchange* exchange_;
-  std::vector<std::int64_t> bounds_;
-  std::int64_t first_ = 0, last_ = 0;
-  double share_ = 1.0;
-  std::vector<int> peers_;
-  std::vector<std::int64_t> sendFirst_, sendLast_;
-  std::vector<std::vector<char>> incoming_;
-  std::size_t steps_ = 0, buffers_ = 0, bytes_ = 0, received_ = 0;
-};
 
 /// Random candidates on the surface (paper, section 3.1): about
 /// \p expected of them, spread over the triangles in proportion to their area
@@ -938,7 +768,8 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
                         " candidates the sampler can index; raise MinimumDistance or lower Density");
   const SurfaceMetric metric(options.norm, normals, d);
   PoissonGrid grid(mesh.bounds(), d);
-  PieceLink link(options, grid, mesh, areas);
+  PieceLink link(options.piece, options.pieces, options.exchange, grid.brickLayers(),
+                 options.pieces > 1 ? surfaceLayerWork(grid, mesh, areas) : std::vector<double>{}, kGhostLayers);
 
   // Distributed (link.distributed()): this piece tries the candidates of its
   // slab's cells only, in the same phases and trials; after each phase it
@@ -1128,7 +959,10 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
       collect(link.lastLayer(), link.lastLayer() + reach, result.neighboursAfter);
     }
   });
-  link.addStats(result.stats);
+  result.stats.exchangeSteps = link.steps();
+  result.stats.exchangeBuffers = link.buffers();
+  result.stats.exchangeBytes = link.bytes();
+  result.stats.ghostSamples = link.received();
   result.firstLayer = link.firstLayer();
   result.layers = link.lastLayer() - link.firstLayer();
   result.peers = link.peers();

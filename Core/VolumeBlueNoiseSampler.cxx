@@ -2,8 +2,10 @@
 
 #include "BallCover.h"
 #include "Errors.h"
+#include "LatticeSlabs.h"
 #include "Memory.h"
 #include "Parallel.h"
+#include "PieceLink.h"
 #include "PointGrid.h"
 #include "PoissonGrid.h"
 #include "RadixSort.h"
@@ -55,7 +57,11 @@ constexpr std::uint32_t kAllCells = (1u << PoissonGrid::kPhases) - 1;
 /// Bricks of the grid the domain may reach, classified hierarchically: blocks
 /// of 4^3 bricks, then bricks, then the cells of bricks that are Mixed.
 /// O(bricks near the boundary * 27 + interior / 64) classifications.
-std::vector<BrickState> classifyBricks(const PoissonGrid& grid, const VolumeDomain& domain, const Progress& progress) {
+/// Only the bricks of layers [layerFrom, layerTo) are kept (the blocks are
+/// the same whatever the range, so each brick is classified as in a run on
+/// the whole grid).
+std::vector<BrickState> classifyBricks(const PoissonGrid& grid, const VolumeDomain& domain, const Progress& progress,
+                                       std::int64_t layerFrom, std::int64_t layerTo) {
   const Box3& box = domain.samplingBox();
   const auto lo = grid.cellCoordinates(box.min()), hi = grid.cellCoordinates(box.max());
   std::array<std::int64_t, 3> blo{}, bcount{};
@@ -78,11 +84,13 @@ std::vector<BrickState> classifyBricks(const PoissonGrid& grid, const VolumeDoma
       const std::int64_t I = static_cast<std::int64_t>(b) % nb[0], J = (static_cast<std::int64_t>(b) / nb[0]) % nb[1],
                          K = static_cast<std::int64_t>(b) / (nb[0] * nb[1]);
       const std::int64_t bi0 = blo[0] + I * kBlock, bj0 = blo[1] + J * kBlock, bk0 = blo[2] + K * kBlock;
+      if (bk0 + kBlock <= layerFrom || bk0 >= layerTo)
+        continue;
       VolumeDomain::SideMemo memo; // the boxes below are nested: sides carry over
       const VolumeDomain::Region blockRegion = domain.classify(brickBox(bi0, bj0, bk0, kBlock), memo);
       if (blockRegion == VolumeDomain::Region::Outside)
         continue;
-      for (std::int64_t bk = bk0; bk < std::min(bk0 + kBlock, blo[2] + bcount[2]); ++bk)
+      for (std::int64_t bk = std::max(bk0, layerFrom); bk < std::min({bk0 + kBlock, blo[2] + bcount[2], layerTo}); ++bk)
         for (std::int64_t bj = bj0; bj < std::min(bj0 + kBlock, blo[1] + bcount[1]); ++bj)
           for (std::int64_t bi = bi0; bi < std::min(bi0 + kBlock, blo[0] + bcount[0]); ++bi) {
             const std::uint64_t key = PoissonGrid::brickKeyOf({3 * bi, 3 * bj, 3 * bk});
@@ -259,6 +267,8 @@ std::vector<std::string> validateOptions(const VolumeBlueNoiseOptions& o) {
   requireAtLeast("MaximumParticles", static_cast<long long>(std::min<std::uint64_t>(o.maximumParticles, 1ull << 62)), 1);
   checkThreads("NumberOfThreads", o.threads, warnings);
   validateOutputMapping(o.toPrepared, o.outputFrame);
+  requireAtLeast("number of pieces", o.pieces, 1);
+  requireInRange("piece", o.piece, 0, o.pieces - 1);
   return warnings;
 }
 
@@ -278,26 +288,61 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
   if (estimate > static_cast<double>(options.maximumParticles))
     throw LimitExceeded(what + ", above MaximumParticles " + std::to_string(options.maximumParticles) +
                         "; raise the radius or the limit");
-  {
-    // Cells of side 2r / sqrt(3) over the sampling box, those the domain may reach.
-    const double cell = d / std::sqrt(3.0);
-    const Vec3 sizes = domain.samplingBox().sizes();
-    const double cells = std::min((sizes.x() / cell + 2) * (sizes.y() / cell + 2) * (sizes.z() / cell + 2),
-                                  2.0 * result.stats.volume / (cell * cell * cell) +
-                                      2.0 * domain.field().exact().mesh().area() / (cell * cell) * 2.0);
-    const double perParticle = kBytesPerParticle + (options.relax ? kRelaxBytesPerParticle : 0.0) +
-                               static_cast<double>(options.extraBytesPerParticle);
-    checkMemory(what + " and " + formatNumber(cells) + " cells, which", cells * kBytesPerCell + estimate * perParticle,
-                options.memoryLimit);
+  PoissonGrid grid(domain.samplingBox(), d);
+  const std::int64_t layers = grid.brickLayers();
+  const bool distributed = options.pieces > 1 && options.exchange && !options.relax;
+  std::vector<double> work;
+  if (options.pieces > 1) {
+    // Work per brick layer: the cells in the mesh's cross-section at its
+    // middle, and those near its contour (where candidates need exact tests).
+    PlaneWorkOptions w;
+    const double side = grid.layerBottom(1) - grid.layerBottom(0);
+    w.z0 = grid.layerBottom(0) + 0.5 * side;
+    w.dz = side;
+    w.planes = layers;
+    w.pointArea = grid.cellSize() * grid.cellSize() / 3.0; // a layer is 3 cells thick
+    w.bandWidth = d;
+    w.invert = options.invert;
+    w.boxArea = domain.samplingBox().sizes().x() * domain.samplingBox().sizes().y();
+    work = planeWork(field.exact().mesh(), w);
   }
+  PieceLink link(options.piece, options.pieces, distributed ? options.exchange : nullptr, layers, work,
+                 kBlueNoiseGhostLayers);
 
   withThreads(options.threads, [&] {
     const auto t0 = Clock::now();
-    PoissonGrid grid(domain.samplingBox(), d);
-    std::vector<BrickState> states = classifyBricks(grid, domain, progress.sub(0.0, 0.05));
+    std::vector<BrickState> states;
+    // First step: the memory check (this piece's share) and the bricks of its
+    // slab and of the ghost layers around it.
+    link.step([&](std::vector<std::vector<char>>&) {
+      // Cells of side 2r / sqrt(3) over the sampling box, those the domain may reach.
+      const double cell = d / std::sqrt(3.0);
+      const Vec3 sizes = domain.samplingBox().sizes();
+      const double cells = std::min((sizes.x() / cell + 2) * (sizes.y() / cell + 2) * (sizes.z() / cell + 2),
+                                    2.0 * result.stats.volume / (cell * cell * cell) +
+                                        2.0 * domain.field().exact().mesh().area() / (cell * cell) * 2.0);
+      const double perParticle = kBytesPerParticle + (options.relax ? kRelaxBytesPerParticle : 0.0) +
+                                 static_cast<double>(options.extraBytesPerParticle);
+      checkMemory(what + " and " + formatNumber(cells) + " cells, which",
+                  link.share() * (cells * kBytesPerCell + estimate * perParticle), options.memoryLimit);
+      states = distributed ? classifyBricks(grid, domain, progress.sub(0.0, 0.05),
+                                            link.firstLayer() - kBlueNoiseGhostLayers,
+                                            link.lastLayer() + kBlueNoiseGhostLayers)
+                           : classifyBricks(grid, domain, progress.sub(0.0, 0.05), 0, layers);
+      return 0u;
+    });
     std::vector<std::uint64_t> keys(states.size());
+    std::vector<char> owned(states.size(), 1);
+    std::vector<std::size_t> border; // own bricks whose particles a peer sees
     for (std::size_t b = 0; b < states.size(); ++b) {
       keys[b] = states[b].key;
+      if (distributed) {
+        owned[b] = link.owns(states[b].key);
+        if (owned[b] && link.nearAnyPeer(states[b].key))
+          border.push_back(b);
+      }
+      if (!owned[b])
+        continue;
       result.stats.cells += static_cast<std::size_t>(__builtin_popcount(~states[b].outside & kAllCells));
       result.stats.insideCells += static_cast<std::size_t>(__builtin_popcount(states[b].inside));
     }
@@ -305,6 +350,19 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
     const CellCandidates candidates{grid, options.seed, options.density};
     result.stats.secondsSetup = secondsSince(t0);
     progress.report(0.05);
+    // After a phase: the particles of the border bricks' cell \p local that are new go to the peers.
+    std::vector<char> wasOccupied(border.size());
+    const auto noteBorder = [&](int local) {
+      for (std::size_t i = 0; i < border.size(); ++i)
+        wasOccupied[i] = grid.occupied({static_cast<std::int32_t>(border[i]), local});
+    };
+    const auto sendBorder = [&](int local, std::vector<std::vector<char>>& out) {
+      for (std::size_t i = 0; i < border.size(); ++i) {
+        const PoissonGrid::Cell c{static_cast<std::int32_t>(border[i]), local};
+        if (!wasOccupied[i] && grid.occupied(c))
+          link.send(out, states[border[i]].key, local, grid.sample(c), 0);
+      }
+    };
 
     const auto t1 = Clock::now();
     const double d2 = d * d;
@@ -314,43 +372,58 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
     // skips its later trials (it would reject them all), and the fill skips it.
     for (int t = 0; t < options.trials; ++t) {
       for (int local = 0; local < PoissonGrid::kPhases; ++local) {
-        // A trial takes about a second on a million particles: report (and answer an abort) per phase.
-        trialProgress.report((t + static_cast<double>(local) / PoissonGrid::kPhases) / options.trials);
-        parallelFor(0, states.size(), [&](std::size_t b0, std::size_t b1) {
-          VolumeDomain::SideMemo memo;
-          for (std::size_t b = b0; b < b1; ++b) {
-            BrickState& s = states[b]; // only this thread touches brick b in this phase
-            const PoissonGrid::Cell cell{static_cast<std::int32_t>(b), local};
-            if ((((s.outside | s.blocked) >> local) & 1u) || grid.occupied(cell) ||
-                t >= candidates.count(s.key, local))
-              continue;
-            const Box3 cellBox = grid.cellBox(s.key, local);
-            const Vec3 p = candidates.draw(s.key, local, cellBox, t);
-            // The conflict test first: it is cheap, and most late candidates fail it,
-            // which spares them the domain test (an exact query near the surface).
-            PoissonGrid::Cell blocker{-1, 0};
-            const std::uint32_t last = s.rejectedBy[local];
-            if (last != ~0u) {
-              const PoissonGrid::Cell c{static_cast<std::int32_t>(last >> 5), static_cast<int>(last & 31u)};
-              if ((p - grid.sample(c)).squaredNorm() < d2)
-                blocker = c;
+        link.step([&](std::vector<std::vector<char>>& out) {
+          // A trial takes about a second on a million particles: report (and answer an abort) per phase.
+          trialProgress.report((t + static_cast<double>(local) / PoissonGrid::kPhases) / options.trials);
+          noteBorder(local);
+          parallelFor(0, states.size(), [&](std::size_t b0, std::size_t b1) {
+            VolumeDomain::SideMemo memo;
+            for (std::size_t b = b0; b < b1; ++b) {
+              BrickState& s = states[b]; // only this thread touches brick b in this phase
+              const PoissonGrid::Cell cell{static_cast<std::int32_t>(b), local};
+              if (!owned[b] || (((s.outside | s.blocked) >> local) & 1u) || grid.occupied(cell) ||
+                  t >= candidates.count(s.key, local))
+                continue;
+              const Box3 cellBox = grid.cellBox(s.key, local);
+              const Vec3 p = candidates.draw(s.key, local, cellBox, t);
+              // The conflict test first: it is cheap, and most late candidates fail it,
+              // which spares them the domain test (an exact query near the surface).
+              PoissonGrid::Cell blocker{-1, 0};
+              const std::uint32_t last = s.rejectedBy[local];
+              if (last != ~0u) {
+                const PoissonGrid::Cell c{static_cast<std::int32_t>(last >> 5), static_cast<int>(last & 31u)};
+                if ((p - grid.sample(c)).squaredNorm() < d2)
+                  blocker = c;
+              }
+              if (blocker.brick < 0)
+                blocker = grid.firstNeighbour(cell, [&](const Vec3& q, std::int32_t) { return (p - q).squaredNorm() < d2; });
+              if (blocker.brick >= 0) {
+                s.rejectedBy[local] = static_cast<std::uint32_t>(blocker.brick) << 5 | static_cast<std::uint32_t>(blocker.local);
+                if (farthestCorner2(cellBox, grid.sample(blocker)) < d2)
+                  s.blocked |= 1u << local;
+                continue;
+              }
+              if (((s.inside >> local) & 1u) || domain.contains(p, memo))
+                grid.place(cell, p, 0);
             }
-            if (blocker.brick < 0)
-              blocker = grid.firstNeighbour(cell, [&](const Vec3& q, std::int32_t) { return (p - q).squaredNorm() < d2; });
-            if (blocker.brick >= 0) {
-              s.rejectedBy[local] = static_cast<std::uint32_t>(blocker.brick) << 5 | static_cast<std::uint32_t>(blocker.local);
-              if (farthestCorner2(cellBox, grid.sample(blocker)) < d2)
-                s.blocked |= 1u << local;
-              continue;
-            }
-            if (((s.inside >> local) & 1u) || domain.contains(p, memo))
-              grid.place(cell, p, 0);
-          }
-        }, 256);
+          }, 256);
+          sendBorder(local, out);
+          if (local + 1 == PoissonGrid::kPhases)
+            trialProgress.report(static_cast<double>(t + 1) / options.trials);
+          return 0u;
+        });
+        if (distributed)
+          link.placeReceived(grid);
       }
-      trialProgress.report(static_cast<double>(t + 1) / options.trials);
     }
-    result.stats.afterTrials = grid.sampleCount();
+    const std::uint64_t firstKey = PoissonGrid::layerKey(distributed ? link.firstLayer() : 0);
+    const std::uint64_t lastKey = PoissonGrid::layerKey(distributed ? link.lastLayer() : layers);
+    const auto ownCount = [&] {
+      std::size_t n = 0;
+      grid.forEachSample(firstKey, lastKey, [&](const Vec3&, std::int32_t, std::uint64_t, int) { ++n; });
+      return n;
+    };
+    result.stats.afterTrials = ownCount();
     result.stats.secondsTrials = secondsSince(t1);
 
     // Rounds: find one uncovered domain point in every empty cell, throw it
@@ -360,17 +433,20 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
       std::vector<PoissonGrid::Cell> pending;
       for (std::size_t b = 0; b < states.size(); ++b)
         for (int l = 0; l < PoissonGrid::kPhases; ++l)
-          if (!((states[b].outside >> l) & 1u))
+          if (owned[b] && !((states[b].outside >> l) & 1u))
             pending.push_back({static_cast<std::int32_t>(b), l});
       constexpr int kMaximumRounds = 64;
       constexpr int kDepth = 3; // leaves of an eighth of a cell
-      while (!pending.empty() && rounds < kMaximumRounds) {
+      // Distributed, every piece runs the same rounds: until no piece finds a gap.
+      while ((distributed || !pending.empty()) && rounds < kMaximumRounds) {
         ++rounds;
         std::vector<Vec3> gaps(pending.size());
         std::vector<char> hasGap(pending.size(), 0);
         // The search is most of a round: report (and answer an abort) within it.
         const auto fillFraction = [](int done) { return std::min(1.0, done / 4.0); };
         const Progress searchProgress = fillProgress.sub(fillFraction(rounds - 1), fillFraction(rounds));
+        std::size_t found = 0;
+        const unsigned all = link.step([&](std::vector<std::vector<char>>&) {
         parallelForWithProgress(pending.size(), [&](std::size_t i0, std::size_t i1) {
           std::array<NearSample, kMaximumNear> near;
           VolumeDomain::SideMemo memo;
@@ -389,33 +465,44 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
                                 inside ? Known::Inside : Known::Mixed, gaps[i]);
           }
         }, searchProgress, 256);
-        std::array<std::vector<std::size_t>, PoissonGrid::kPhases> byPhase;
-        std::size_t found = 0;
-        for (std::size_t i = 0; i < pending.size(); ++i)
-          if (hasGap[i]) {
-            byPhase[pending[i].local].push_back(i);
-            ++found;
-          }
-        if (found == 0)
+          for (std::size_t i = 0; i < pending.size(); ++i)
+            found += hasGap[i] ? 1 : 0;
+          return found > 0 ? PieceLink::kHasGaps : 0u;
+        });
+        if (!(all & PieceLink::kHasGaps))
           break;
-        for (const auto& phase : byPhase)
-          parallelFor(0, phase.size(), [&](std::size_t k0, std::size_t k1) {
-            for (std::size_t k = k0; k < k1; ++k) {
-              const std::size_t i = phase[k];
-              const Vec3& p = gaps[i];
-              const bool conflict = grid.anyNeighbour(
-                  pending[i], [&](const Vec3& q, std::int32_t) { return (p - q).squaredNorm() < d2; });
-              if (!conflict)
-                grid.place(pending[i], p, 0);
-            }
-          }, 256);
+        std::array<std::vector<std::size_t>, PoissonGrid::kPhases> byPhase;
+        for (std::size_t i = 0; i < pending.size(); ++i)
+          if (hasGap[i])
+            byPhase[pending[i].local].push_back(i);
+        for (int local = 0; local < PoissonGrid::kPhases; ++local) {
+          const auto& phase = byPhase[local];
+          link.step([&](std::vector<std::vector<char>>& out) {
+            noteBorder(local);
+            parallelFor(0, phase.size(), [&](std::size_t k0, std::size_t k1) {
+              for (std::size_t k = k0; k < k1; ++k) {
+                const std::size_t i = phase[k];
+                const Vec3& p = gaps[i];
+                const bool conflict = grid.anyNeighbour(
+                    pending[i], [&](const Vec3& q, std::int32_t) { return (p - q).squaredNorm() < d2; });
+                if (!conflict)
+                  grid.place(pending[i], p, 0);
+              }
+            }, 256);
+            sendBorder(local, out);
+            if (local + 1 == PoissonGrid::kPhases)
+              fillProgress.report(fillFraction(rounds));
+            return 0u;
+          });
+          if (distributed)
+            link.placeReceived(grid);
+        }
         std::vector<PoissonGrid::Cell> next;
         next.reserve(found);
         for (std::size_t i = 0; i < pending.size(); ++i)
           if (hasGap[i])
             next.push_back(pending[i]);
         pending.swap(next);
-        fillProgress.report(fillFraction(rounds));
       }
     };
     if (options.maximal) {
@@ -423,9 +510,36 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
       fillGaps(result.stats.fillRounds, progress.sub(0.5, 0.9));
       result.stats.secondsFill = secondsSince(t2);
     }
-    result.stats.afterFill = grid.sampleCount();
+    result.stats.afterFill = ownCount();
     result.positions.reserve(result.stats.afterFill);
-    grid.forEachSample([&](const Vec3& p, std::int32_t) { result.positions.push_back(p); });
+    grid.forEachSample(firstKey, lastKey,
+                       [&](const Vec3& p, std::int32_t, std::uint64_t, int) { result.positions.push_back(p); });
+    if (distributed) {
+      const auto collect = [&](std::int64_t from, std::int64_t to, std::vector<Vec3>& into) {
+        grid.forEachSample(PoissonGrid::layerKey(std::max<std::int64_t>(from, 0)),
+                           PoissonGrid::layerKey(std::max<std::int64_t>(to, 0)),
+                           [&](const Vec3& p, std::int32_t, std::uint64_t, int) { into.push_back(p); });
+      };
+      collect(link.firstLayer() - kBlueNoiseGhostLayers, link.firstLayer(), result.neighboursBefore);
+      collect(link.lastLayer(), link.lastLayer() + kBlueNoiseGhostLayers, result.neighboursAfter);
+    }
+    // One process sampling everything for pieces > 1: its slab's particles, by
+    // layer (the output is in brick order) or, when relaxation without the
+    // fill keeps the order of the particles it moved, by their place before.
+    std::size_t sliceBegin = 0, sliceEnd = result.positions.size();
+    const auto layerOf = [&](const Vec3& p) { return grid.cellCoordinates(p)[2] / 3; };
+    const auto sliceByLayer = [&] {
+      const auto below = [&](std::int64_t layer) {
+        return static_cast<std::size_t>(
+            std::partition_point(result.positions.begin(), result.positions.end(),
+                                 [&](const Vec3& p) { return layerOf(p) < layer; }) -
+            result.positions.begin());
+      };
+      sliceBegin = below(link.firstLayer());
+      sliceEnd = below(link.lastLayer());
+    };
+    if (!distributed && options.pieces > 1)
+      sliceByLayer();
 
     const SphMeasure measure{d, options.restDensity};
     const bool relaxing = options.relax && options.relaxIterations > 0 && !result.positions.empty();
@@ -485,13 +599,36 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
           result.stats.secondsRefill += secondsSince(t4);
         }
       }
+      if (options.maximal && options.pieces > 1)
+        sliceByLayer();
       result.stats.minimumDistanceAfterRelax = PointGrid(result.positions, 2 * d).minimumPairDistance(2 * d) / d; // cells of 2d: 27 to search
       progress.report(0.993);
     }
+    if (!distributed && options.pieces > 1) {
+      result.neighboursBefore.assign(result.positions.begin(), result.positions.begin() + static_cast<std::ptrdiff_t>(sliceBegin));
+      result.neighboursAfter.assign(result.positions.begin() + static_cast<std::ptrdiff_t>(sliceEnd), result.positions.end());
+      if (relaxing || options.computeDensityStatistics) {
+        // The statistics of the whole set, as this process has it.
+      } else {
+        result.positions.erase(result.positions.begin() + static_cast<std::ptrdiff_t>(sliceEnd), result.positions.end());
+        result.positions.erase(result.positions.begin(), result.positions.begin() + static_cast<std::ptrdiff_t>(sliceBegin));
+      }
+    }
     if (relaxing || options.computeDensityStatistics) {
       const auto t5 = Clock::now();
-      const NeighbourBins bins(result.positions, measure.kernel().support());
-      const std::vector<double> densities = sphDensities(result.positions, bins, measure);
+      // Distributed: this piece's particles, with their neighbours from the others.
+      std::vector<Vec3> near = result.neighboursBefore;
+      const std::size_t own = distributed ? near.size() : 0;
+      if (distributed) {
+        near.insert(near.end(), result.positions.begin(), result.positions.end());
+        near.insert(near.end(), result.neighboursAfter.begin(), result.neighboursAfter.end());
+      }
+      const std::vector<Vec3>& all = distributed ? near : result.positions;
+      const NeighbourBins bins(all, measure.kernel().support());
+      std::vector<double> densities = sphDensities(all, bins, measure);
+      if (distributed)
+        densities = std::vector<double>(densities.begin() + static_cast<std::ptrdiff_t>(own),
+                                        densities.begin() + static_cast<std::ptrdiff_t>(own + result.positions.size()));
       progress.report(0.996); // the statistics take seconds on a million particles: answer an abort between
       result.stats.after =
           densityStatistics(densities, interiorParticles(result.positions, domain, measure.interiorDepth(),
@@ -504,7 +641,19 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
         result.stats.restVolume = measure.mass() / result.stats.after.mean;
       result.stats.secondsStatistics = secondsSince(t5);
     }
+    if (!distributed && options.pieces > 1 && (relaxing || options.computeDensityStatistics)) {
+      result.positions.erase(result.positions.begin() + static_cast<std::ptrdiff_t>(sliceEnd), result.positions.end());
+      result.positions.erase(result.positions.begin(), result.positions.begin() + static_cast<std::ptrdiff_t>(sliceBegin));
+    }
   });
+  result.stats.exchangeSteps = link.steps();
+  result.stats.exchangeBuffers = link.buffers();
+  result.stats.exchangeBytes = link.bytes();
+  result.stats.ghostParticles = link.received();
+  result.firstLayer = link.firstLayer();
+  result.layers = link.lastLayer() - link.firstLayer();
+  result.peers = link.peers();
+  result.distributed = distributed;
 
   const std::size_t count = result.positions.size();
   result.stats.latticeRatio = result.stats.volume > 0 ? count * d * d * d / result.stats.volume : 0.0;
@@ -512,6 +661,8 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
     result.stats.restVolume /= options.toPrepared.scale.prod();
   result.stats.suggestedMass = options.restDensity * result.stats.restVolume;
   mapToFrame(result.positions, options.toPrepared, options.outputFrame);
+  mapToFrame(result.neighboursBefore, options.toPrepared, options.outputFrame);
+  mapToFrame(result.neighboursAfter, options.toPrepared, options.outputFrame);
   const bool prepared = options.outputFrame == OutputFrame::Prepared;
   result.radius = prepared ? r : r / options.toPrepared.scale.maxCoeff();
   progress.report(1.0);

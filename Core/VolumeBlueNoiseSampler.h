@@ -27,6 +27,8 @@
 
 namespace leaven {
 
+class PieceExchange;
+
 /// The SDF tolerance a blue-noise field needs: the field only culls (exact
 /// distances decide near the clearance), so a coarse field gives the same
 /// particles and builds about ten times faster than SdfOptions' default.
@@ -61,7 +63,26 @@ struct VolumeBlueNoiseOptions {
   std::size_t extraBytesPerParticle = 0;
   AxisAlignedMap toPrepared;     ///< the field's preparation (input -> prepared frame), for outputFrame
   OutputFrame outputFrame = OutputFrame::InputUnits;
+
+  /// Distributed sampling (ParaView under MPI), as the surface sampler's
+  /// (SurfaceOptions::piece): piece \c piece of \c pieces returns the
+  /// particles of its slab of whole brick layers along z (balanced by the
+  /// mesh's cross-sections, LatticeSlabs.h), and the pieces in piece order are
+  /// the one-piece output bit for bit. The trials and the fill run on the
+  /// piece's own bricks; after each phase the particles placed within
+  /// kBlueNoiseGhostLayers layers of a peer's slab go to it. Relax: the
+  /// relaxation is global (every particle moves, every iteration), so each
+  /// process then samples everything and keeps its slab (the same output,
+  /// not faster); likewise without an exchange.
+  int piece = 0;
+  int pieces = 1;
+  PieceExchange* exchange = nullptr;
 };
+
+/// Brick layers (of side 2 r sqrt(3)) of the other pieces' particles a piece
+/// receives: the conflict stencil needs one, the volumes' kernel support
+/// (4 r) two, so three.
+constexpr std::int64_t kBlueNoiseGhostLayers = 3;
 
 struct VolumeBlueNoiseSamples {
   std::vector<Vec3> positions; ///< in the output frame, in cell order
@@ -90,7 +111,20 @@ struct VolumeBlueNoiseSamples {
     double suggestedMass = 0.0;
     double secondsSetup = 0.0, secondsTrials = 0.0, secondsFill = 0.0, secondsRelax = 0.0;
     double secondsRefill = 0.0, secondsStatistics = 0.0;
+    // Distributed sampling: this piece's steps, buffers and bytes sent, particles received.
+    std::size_t exchangeSteps = 0, exchangeBuffers = 0, exchangeBytes = 0, ghostParticles = 0;
   } stats;
+
+  /// This piece's slab of brick layers, its peers, and (pieces > 1) the other
+  /// pieces' particles within kBlueNoiseGhostLayers layers below and above it,
+  /// in output order and frame (all of them when this process sampled
+  /// everything). With pieces > 1 the cell counts and statistics are the
+  /// piece's (the density statistics over its particles, with their
+  /// neighbours from the other pieces).
+  std::int64_t firstLayer = 0, layers = 0;
+  std::vector<int> peers;
+  bool distributed = false;
+  std::vector<Vec3> neighboursBefore, neighboursAfter;
 };
 
 /// Checks every option: \throw InvalidInput naming the first one out of range

@@ -25,7 +25,8 @@ set(classes
 set(private_classes
   vtkLeavenFieldCache
   vtkLeavenFileUtilities
-  vtkLeavenMeshConversion)
+  vtkLeavenMeshConversion
+  vtkLeavenPieceExchange)
 
 vtk_module_add_module(Leaven::Filters
   CLASSES ${classes}

@@ -37,8 +37,7 @@
  * fields, coarse: it only accelerates exact decisions) and kept while the mesh
  * does not change. The output does not depend on NumberOfThreads. In a
  * parallel pipeline each process measures its own piece of particles against
- * the whole mesh (the blue-noise sampler puts all particles in piece 0; the
- * grid and surface samplers give each process its slab).
+ * the whole mesh (the samplers give each process its slab).
  */
 
 #ifndef vtkSamplingQuality_h

@@ -6,6 +6,7 @@
 #include "SurfaceSampler.h"
 #include "Validation.h"
 #include "vtkLeavenMeshConversion.h"
+#include "vtkLeavenPieceExchange.h"
 
 #include "vtkCommunicator.h"
 #include "vtkDataSet.h"
@@ -23,76 +24,6 @@ static_assert(vtkSurfaceSampler::GEODESIC == static_cast<int>(leaven::DistanceNo
 
 vtkStandardNewMacro(vtkSurfaceSampler);
 
-namespace
-{
-/// The core's piece exchange over the MPI processes of ParaView: per peer, a
-/// length and the bytes each way (the lower process sends first, so blocking
-/// sends cannot wait on each other: every process takes its pairs in the same
-/// global order), then one all-reduce of the flags.
-class ControllerExchange : public leaven::PieceExchange
-{
-public:
-  explicit ControllerExchange(vtkMultiProcessController* controller)
-    : Controller(controller)
-  {
-  }
-
-  unsigned exchange(const std::vector<int>& peers, const std::vector<std::vector<char>>& outgoing,
-    std::vector<std::vector<char>>& incoming, unsigned flags) override
-  {
-    const int me = this->Controller->GetLocalProcessId();
-    incoming.assign(peers.size(), {});
-    for (std::size_t i = 0; i < peers.size(); ++i)
-    {
-      if (me < peers[i])
-      {
-        this->SendTo(peers[i], outgoing[i]);
-        this->ReceiveFrom(peers[i], incoming[i]);
-      }
-      else
-      {
-        this->ReceiveFrom(peers[i], incoming[i]);
-        this->SendTo(peers[i], outgoing[i]);
-      }
-    }
-    int mine = static_cast<int>(flags), all = 0;
-    if (!this->Controller->AllReduce(&mine, &all, 1, vtkCommunicator::BITWISE_OR_OP))
-    {
-      throw leaven::Error("the MPI all-reduce of the distributed sampling failed");
-    }
-    return static_cast<unsigned>(all);
-  }
-
-private:
-  static constexpr int kTag = 31113;
-
-  void SendTo(int peer, const std::vector<char>& buffer)
-  {
-    const vtkIdType n = static_cast<vtkIdType>(buffer.size());
-    if (!this->Controller->Send(&n, 1, peer, kTag) ||
-      (n > 0 && !this->Controller->Send(buffer.data(), n, peer, kTag + 1)))
-    {
-      throw leaven::Error("an MPI send of the distributed sampling failed");
-    }
-  }
-
-  void ReceiveFrom(int peer, std::vector<char>& buffer)
-  {
-    vtkIdType n = 0;
-    if (!this->Controller->Receive(&n, 1, peer, kTag) || n < 0)
-    {
-      throw leaven::Error("an MPI receive of the distributed sampling failed");
-    }
-    buffer.resize(static_cast<std::size_t>(n));
-    if (n > 0 && !this->Controller->Receive(buffer.data(), n, peer, kTag + 1))
-    {
-      throw leaven::Error("an MPI receive of the distributed sampling failed");
-    }
-  }
-
-  vtkMultiProcessController* Controller;
-};
-} // namespace
 
 //------------------------------------------------------------------------------
 vtkSurfaceSampler::vtkSurfaceSampler()
@@ -166,7 +97,7 @@ int vtkSurfaceSampler::RequestData(vtkInformation* vtkNotUsed(request),
   vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
   const bool distributed = pieces > 1 && controller &&
     controller->GetNumberOfProcesses() == pieces && controller->GetLocalProcessId() == piece;
-  ControllerExchange exchange(controller);
+  vtkLeavenPieceExchange exchange(controller);
 
   return lf::RunReportingErrors(this, output, [&]() -> int {
     // Options first: a bad one is reported before the input is read.

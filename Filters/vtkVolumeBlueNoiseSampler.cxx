@@ -5,8 +5,10 @@
 #include "VolumeBlueNoiseSampler.h"
 #include "vtkLeavenFieldCache.h"
 #include "vtkLeavenMeshConversion.h"
+#include "vtkLeavenPieceExchange.h"
 
 #include "vtkFieldData.h"
+#include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkPolyData.h"
 
@@ -79,17 +81,46 @@ int vtkVolumeBlueNoiseSampler::Sample(const leaven::filters::VolumeFields& field
   namespace lf = leaven::filters;
   const lf::CachedField& mesh = *fields.mesh;
 
-  const leaven::VolumeBlueNoiseOptions options = this->MakeOptions(&fields);
+  leaven::VolumeBlueNoiseOptions options = this->MakeOptions(&fields);
+  // With one process per piece, as ParaView runs under MPI, the pieces talk
+  // through the global controller; otherwise each samples everything and
+  // keeps its slab.
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  vtkLeavenPieceExchange exchange(controller);
+  options.piece = fields.piece;
+  options.pieces = fields.pieces;
+  if (fields.pieces > 1 && controller && controller->GetNumberOfProcesses() == fields.pieces &&
+    controller->GetLocalProcessId() == fields.piece)
+  {
+    options.exchange = &exchange;
+  }
   const leaven::VolumeBlueNoiseSamples samples =
     leaven::sampleVolumeBlueNoise(*mesh.field, options, progress);
   const leaven::VolumeBlueNoiseSamples::Stats& stats = samples.stats;
 
+  // Volumes: with the other pieces' particles next to the slab and sums over
+  // the whole set, so that they equal a one-piece run's.
+  leaven::ParticleVolumes volumes;
+  if (options.pieces == 1)
+  {
+    volumes = leaven::blueNoiseVolumes(samples.positions, *mesh.field,
+      leaven::makeDomainOptions(options), options.toPrepared, options.outputFrame, options.threads);
+  }
+  else
+  {
+    std::vector<leaven::Vec3> near = samples.neighboursBefore;
+    near.insert(near.end(), samples.positions.begin(), samples.positions.end());
+    near.insert(near.end(), samples.neighboursAfter.begin(), samples.neighboursAfter.end());
+    volumes = leaven::blueNoiseVolumesOfPiece(near, samples.neighboursBefore.size(),
+      samples.positions.size(), *mesh.field, leaven::makeDomainOptions(options), options.toPrepared,
+      options.outputFrame, options.piece, options.pieces,
+      samples.distributed ? options.exchange : nullptr, options.threads);
+  }
+
   lf::SetPointsAndVertices(output, samples.positions);
   lf::AddParticleSizeArrays(output, samples.radius, 2.0 * samples.radius);
-  lf::AddParticleVolumes(output,
-    leaven::blueNoiseVolumes(samples.positions, *mesh.field, leaven::makeDomainOptions(options),
-      options.toPrepared, options.outputFrame, options.threads),
-    options.restDensity, options.toPrepared, options.outputFrame);
+  lf::AddParticleVolumes(
+    output, volumes, options.restDensity, options.toPrepared, options.outputFrame);
 
   vtkFieldData* fd = output->GetFieldData();
   lf::RecordPreparation(fd, this, mesh.toPrepared, mesh.input);
@@ -134,8 +165,18 @@ int vtkVolumeBlueNoiseSampler::Sample(const leaven::filters::VolumeFields& field
   lf::AddField(fd, "SecondsRelax", stats.secondsRelax);
   lf::AddField(fd, "SecondsRefill", stats.secondsRefill);
   lf::AddField(fd, "SecondsDensityStatistics", stats.secondsStatistics);
+  lf::AddField(fd, "Piece", static_cast<long long>(options.piece));
+  lf::AddField(fd, "NumberOfPieces", static_cast<long long>(options.pieces));
+  lf::AddField(fd, "Distributed", static_cast<long long>(samples.distributed ? 1 : 0));
+  lf::AddField(fd, "SlabFirstLayer", static_cast<long long>(samples.firstLayer));
+  lf::AddField(fd, "SlabLayers", static_cast<long long>(samples.layers));
+  lf::AddField(fd, "Peers", static_cast<long long>(samples.peers.size()));
+  lf::AddField(fd, "ExchangeSteps", static_cast<long long>(stats.exchangeSteps));
+  lf::AddField(fd, "ExchangeBuffers", static_cast<long long>(stats.exchangeBuffers));
+  lf::AddField(fd, "ExchangeBytes", static_cast<long long>(stats.exchangeBytes));
+  lf::AddField(fd, "GhostParticles", static_cast<long long>(stats.ghostParticles));
 
-  if (samples.positions.empty())
+  if (samples.positions.empty() && options.pieces == 1) // a piece may hold no particle
   {
     vtkWarningMacro(<< "no particle fits: the object is thinner than a particle needs (diameter 2r = "
                     << 2.0 * options.radius << " plus a clearance of " << options.surfaceClearance

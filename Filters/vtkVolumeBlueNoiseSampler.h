@@ -157,6 +157,11 @@ protected:
   int Sample(const leaven::filters::VolumeFields& fields, vtkPolyData* output,
     const leaven::Progress& progress) override;
   std::vector<std::string> ValidateOptions() override;
+  /// In pieces (distributed under MPI): each samples a slab of brick layers
+  /// along z; in piece order they are the one-piece output (see the core's
+  /// VolumeBlueNoiseOptions::piece; with Relax each process samples
+  /// everything and keeps its slab).
+  bool SamplesInPieces() const override { return true; }
 #endif
 
   double Density;

@@ -1,13 +1,19 @@
 // Blue-noise volume sampling: spacing, inside with clearance, maximal coverage,
 // determinism, obstacles, invert, relaxation, reuse of the field, errors.
 #include "Errors.h"
+#include "LocalPieces.h"
 #include "MeshDistance.h"
+#include "ParticleVolume.h"
+#include "PieceExchange.h"
 #include "Shapes.h"
 #include "SignedDistanceField.h"
 #include "TestUtilities.h"
 #include "VolumeBlueNoiseSampler.h"
 
 #include <gtest/gtest.h>
+
+#include <memory>
+#include <string>
 
 using namespace leaven;
 using namespace leaven::testing;
@@ -172,4 +178,110 @@ TEST(VolumeBlueNoiseSampler, AnObjectTooThinGivesNoParticle) {
     EXPECT_EQ(s.stats.suggestedMass, 0.0);
     EXPECT_GT(s.stats.volume, 0.0);
   }
+}
+
+namespace {
+/// The pieces (as threads) of a distributed blue-noise sampling, each with its volumes.
+struct BlueNoisePieces {
+  std::vector<Vec3> positions;
+  std::vector<double> volumes;
+  std::vector<VolumeBlueNoiseSamples> pieces;
+};
+BlueNoisePieces blueNoiseInPieces(const SignedDistanceField& field, VolumeBlueNoiseOptions o, int pieces,
+                                  bool exchange = true) {
+  LocalPieces local(pieces);
+  BlueNoisePieces run;
+  run.pieces.resize(static_cast<std::size_t>(pieces));
+  std::vector<std::vector<double>> volumes(static_cast<std::size_t>(pieces));
+  o.pieces = pieces;
+  local.run([&](int p) {
+    VolumeBlueNoiseOptions mine = o;
+    mine.piece = p;
+    mine.exchange = exchange ? local.exchange(p) : nullptr;
+    VolumeBlueNoiseSamples s = sampleVolumeBlueNoise(field, mine);
+    std::vector<Vec3> near = s.neighboursBefore;
+    near.insert(near.end(), s.positions.begin(), s.positions.end());
+    near.insert(near.end(), s.neighboursAfter.begin(), s.neighboursAfter.end());
+    volumes[static_cast<std::size_t>(p)] =
+        blueNoiseVolumesOfPiece(near, s.neighboursBefore.size(), s.positions.size(), field, makeDomainOptions(mine),
+                                mine.toPrepared, mine.outputFrame, p, pieces, s.distributed ? mine.exchange : nullptr)
+            .volume;
+    run.pieces[static_cast<std::size_t>(p)] = std::move(s);
+  });
+  for (int p = 0; p < pieces; ++p) {
+    const VolumeBlueNoiseSamples& s = run.pieces[static_cast<std::size_t>(p)];
+    run.positions.insert(run.positions.end(), s.positions.begin(), s.positions.end());
+    run.volumes.insert(run.volumes.end(), volumes[static_cast<std::size_t>(p)].begin(),
+                       volumes[static_cast<std::size_t>(p)].end());
+  }
+  return run;
+}
+} // namespace
+
+// Distributed (pieces as threads): the union in piece order is the one-piece
+// run bit for bit, particles and volumes, for any number of pieces and
+// threads, with and without the fill, inverted, with obstacles; with Relax
+// each piece samples everything and keeps its slab, the same output again.
+TEST(VolumeBlueNoiseSamplerPieces, UnionIsTheOnePieceRun) {
+  const SignedDistanceField& field = sphereField();
+  const auto obstacle = std::make_shared<const SignedDistanceField>(shapes::sphere(0.3, 3), SdfOptions{});
+  struct Case {
+    const char* name;
+    bool maximal, invert, relax, obstacle;
+  };
+  for (const Case& c : {Case{"maximal", true, false, false, false}, Case{"trials only", false, false, false, false},
+                        Case{"inverted", true, true, false, false}, Case{"obstacle", true, false, false, true},
+                        Case{"relaxed", true, false, true, false}}) {
+    VolumeBlueNoiseOptions o;
+    o.radius = 0.05;
+    o.seed = 5;
+    o.maximal = c.maximal;
+    o.invert = c.invert;
+    o.relax = c.relax;
+    o.relaxIterations = 4;
+    if (c.obstacle)
+      o.obstacles.push_back(obstacle);
+    o.threads = 2;
+    const VolumeBlueNoiseSamples one = sampleVolumeBlueNoise(field, o);
+    const std::vector<double> volumes =
+        blueNoiseVolumes(one.positions, field, makeDomainOptions(o), o.toPrepared, o.outputFrame).volume;
+    ASSERT_GT(one.positions.size(), 1000u) << c.name;
+    for (const int pieces : {2, 3, 4}) {
+      o.threads = pieces == 3 ? 1 : 2;
+      const BlueNoisePieces run = blueNoiseInPieces(field, o, pieces);
+      const std::string what = std::string(c.name) + ", " + std::to_string(pieces) + " pieces";
+      EXPECT_EQ(run.positions.size(), one.positions.size()) << what;
+      EXPECT_TRUE(run.positions == one.positions) << what;
+      EXPECT_TRUE(run.volumes == volumes) << what;
+      for (const VolumeBlueNoiseSamples& s : run.pieces) {
+        EXPECT_EQ(s.distributed, !c.relax) << what;
+        if (!c.relax) {
+          EXPECT_EQ(s.stats.fillRounds, one.stats.fillRounds) << what;
+        }
+      }
+    }
+  }
+}
+
+// A piece that fails makes every piece stop, none waits forever.
+TEST(VolumeBlueNoiseSamplerPieces, OnePieceFailingStopsThemAll) {
+  VolumeBlueNoiseOptions o;
+  o.radius = 0.05;
+  o.pieces = 3;
+  LocalPieces local(3);
+  std::vector<int> outcome(3, 0);
+  local.run([&](int p) {
+    VolumeBlueNoiseOptions mine = o;
+    mine.piece = p;
+    mine.exchange = local.exchange(p);
+    const Progress progress([p](double f) { return p != 2 || f < 0.3; });
+    try {
+      sampleVolumeBlueNoise(sphereField(), mine, progress);
+    } catch (const Aborted&) {
+      outcome[static_cast<std::size_t>(p)] = 1;
+    } catch (const PieceFailed&) {
+      outcome[static_cast<std::size_t>(p)] = 2;
+    }
+  });
+  EXPECT_EQ(outcome, (std::vector<int>{2, 2, 1}));
 }

@@ -75,6 +75,9 @@ if (LEAVEN_PVBATCH AND LEAVEN_MPIEXEC)
     add_test(NAME Python.SurfaceSamplerMpi${ranks}
       COMMAND "${LEAVEN_MPIEXEC}" --oversubscribe -np ${ranks} "${LEAVEN_PVBATCH}"
               "${CMAKE_CURRENT_SOURCE_DIR}/TestSurfaceSamplerMpi.py" "${leaven_plugin}")
+    add_test(NAME Python.VolumeBlueNoiseSamplerMpi${ranks}
+      COMMAND "${LEAVEN_MPIEXEC}" --oversubscribe -np ${ranks} "${LEAVEN_PVBATCH}"
+              "${CMAKE_CURRENT_SOURCE_DIR}/TestVolumeBlueNoiseSamplerMpi.py" "${leaven_plugin}")
     add_test(NAME Python.VolumeGridSamplerMpi${ranks}
       COMMAND "${LEAVEN_MPIEXEC}" --oversubscribe -np ${ranks} "${LEAVEN_PVBATCH}"
               "${CMAKE_CURRENT_SOURCE_DIR}/TestVolumeGridSamplerMpi.py" "${leaven_plugin}")
@@ -83,7 +86,8 @@ if (LEAVEN_PVBATCH AND LEAVEN_MPIEXEC)
   add_test(NAME Python.VolumeGridSamplerPvserver
     COMMAND "${LEAVEN_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestVolumeGridSamplerPvserver.py"
             "${leaven_plugin}" "${LEAVEN_MPIEXEC}" "${LEAVEN_PVSERVER}")
-  set_tests_properties(Python.SurfaceSamplerMpi2 Python.SurfaceSamplerMpi3 Python.SignedDistanceFieldMpi Python.SignedDistanceFieldMpi3
+  set_tests_properties(Python.SurfaceSamplerMpi2 Python.SurfaceSamplerMpi3
+                       Python.VolumeBlueNoiseSamplerMpi2 Python.VolumeBlueNoiseSamplerMpi3 Python.SignedDistanceFieldMpi Python.SignedDistanceFieldMpi3
                        Python.VolumeGridSamplerMpi2 Python.VolumeGridSamplerMpi3 Python.VolumeGridSamplerPvserver PROPERTIES
     ENVIRONMENT "${leaven_env};DISPLAY=;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
     PROCESSORS 2
