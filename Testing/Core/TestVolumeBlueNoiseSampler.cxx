@@ -285,3 +285,28 @@ TEST(VolumeBlueNoiseSamplerPieces, OnePieceFailingStopsThemAll) {
   });
   EXPECT_EQ(outcome, (std::vector<int>{2, 2, 1}));
 }
+
+// Without an exchange (or with Relax) each piece samples everything and keeps
+// its slab: by brick layer, or, relaxed without the fill (the particles keep
+// their order, not their cells), by their place before relaxation.
+TEST(VolumeBlueNoiseSamplerPieces, SampledWholeEachPieceKeepsItsSlab) {
+  const SignedDistanceField& field = sphereField();
+  for (const bool relax : {false, true}) {
+    VolumeBlueNoiseOptions o;
+    o.radius = 0.06;
+    o.relax = relax;
+    o.maximal = !relax;
+    o.relaxIterations = 3;
+    const VolumeBlueNoiseSamples one = sampleVolumeBlueNoise(field, o);
+    const std::vector<double> volumes =
+        blueNoiseVolumes(one.positions, field, makeDomainOptions(o), o.toPrepared, o.outputFrame).volume;
+    const BlueNoisePieces run = blueNoiseInPieces(field, o, 3, relax);
+    EXPECT_TRUE(run.positions == one.positions) << (relax ? "relaxed" : "no exchange");
+    EXPECT_TRUE(run.volumes == volumes) << (relax ? "relaxed" : "no exchange");
+    for (const VolumeBlueNoiseSamples& s : run.pieces) {
+      EXPECT_FALSE(s.distributed);
+      EXPECT_GT(s.positions.size(), 0u);
+      EXPECT_EQ(s.neighboursBefore.size() + s.positions.size() + s.neighboursAfter.size(), one.positions.size());
+    }
+  }
+}
