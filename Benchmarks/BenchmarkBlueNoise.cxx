@@ -8,12 +8,12 @@
 // again here without the project's SPH code (brute force over cells).
 // Usage: leaven-benchmark-bluenoise [mesh-folder] [probes] [threads...]
 #include "BenchmarkCommon.h"
-#include "MeshIO.h"
-#include "MeshPreparation.h"
-#include "Parallel.h"
-#include "PointGrid.h"
-#include "SignedDistanceField.h"
-#include "VolumeBlueNoiseSampler.h"
+#include "mesh/MeshIO.h"
+#include "mesh/MeshPreparation.h"
+#include "support/Parallel.h"
+#include "support/PointGrid.h"
+#include "sdf/SignedDistanceField.h"
+#include "sampling/VolumeBlueNoiseSampler.h"
 
 #include <cmath>
 #include <cstdio>

@@ -1,7 +1,7 @@
 #pragma once
 // Shared by the benchmark programs: the paper's Table 1 cases, timing,
 // memory, and the quality measures.
-#include "SamplingQuality.h"
+#include "quality/SamplingQuality.h"
 
 #include <algorithm>
 #include <chrono>

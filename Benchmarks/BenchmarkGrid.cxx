@@ -11,12 +11,12 @@
 
 #include "BenchmarkCommon.h"
 
-#include "Errors.h"
-#include "MeshIO.h"
-#include "MeshPreparation.h"
-#include "Parallel.h"
-#include "SignedDistanceField.h"
-#include "VolumeGridSampler.h"
+#include "support/Errors.h"
+#include "mesh/MeshIO.h"
+#include "mesh/MeshPreparation.h"
+#include "support/Parallel.h"
+#include "sdf/SignedDistanceField.h"
+#include "sampling/VolumeGridSampler.h"
 
 #include <cmath>
 #include <cstdio>

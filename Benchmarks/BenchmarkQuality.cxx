@@ -7,13 +7,13 @@
 // and what it reports.
 // Usage: leaven-benchmark-quality [mesh-folder] [probes] [threads]
 #include "BenchmarkCommon.h"
-#include "MeshIO.h"
-#include "MeshPreparation.h"
-#include "ParticleVolume.h"
-#include "SignedDistanceField.h"
-#include "SurfaceSampler.h"
-#include "VolumeBlueNoiseSampler.h"
-#include "VolumeGridSampler.h"
+#include "mesh/MeshIO.h"
+#include "mesh/MeshPreparation.h"
+#include "sph/ParticleVolume.h"
+#include "sdf/SignedDistanceField.h"
+#include "sampling/SurfaceSampler.h"
+#include "sampling/VolumeBlueNoiseSampler.h"
+#include "sampling/VolumeGridSampler.h"
 
 #include <cstdio>
 #include <sys/resource.h>

@@ -15,13 +15,13 @@
 // surface point plus a uniform offset in a ball of radius 0.05 D, so within
 // 5% of D of the surface. The reference is exactSignedDistance() (CGAL AABB
 // distance, the field's robust sign).
-#include "MeshIO.h"
-#include "MeshPreparation.h"
-#include "Parallel.h"
-#include "RandomStream.h"
-#include "SdfSign.h"
-#include "SignedDistanceField.h"
-#include "WindingNumber.h"
+#include "mesh/MeshIO.h"
+#include "mesh/MeshPreparation.h"
+#include "support/Parallel.h"
+#include "support/RandomStream.h"
+#include "distance/SdfSign.h"
+#include "sdf/SignedDistanceField.h"
+#include "distance/WindingNumber.h"
 
 #include <algorithm>
 #include <array>

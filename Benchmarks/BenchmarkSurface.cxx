@@ -4,9 +4,9 @@
 // the median time and the best one are printed, the trial and fill times of
 // the median run. Usage: leaven-benchmark-surface [mesh-folder] [probes] [runs]
 #include "BenchmarkCommon.h"
-#include "MeshIO.h"
-#include "PointGrid.h"
-#include "SurfaceSampler.h"
+#include "mesh/MeshIO.h"
+#include "support/PointGrid.h"
+#include "sampling/SurfaceSampler.h"
 
 #include <algorithm>
 #include <cstdio>

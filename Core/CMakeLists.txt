@@ -3,29 +3,32 @@ find_package(CGAL 5.4 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(TBB QUIET)
 
+# One folder a layer, each using only the ones before it (docs/ARCHITECTURE.md):
+# support, mesh, distance (exact queries), sdf (the field), domain (where a
+# particle may go), sph, sampling (the samplers), quality (their measures).
 add_library(LeavenCore STATIC
-  MeshDistance.cxx
-  Memory.cxx
-  MeshIO.cxx
-  MeshPreparation.cxx
-  ParticleVolume.cxx
-  PointGrid.cxx
-  PoissonGrid.cxx
-  SamplingQuality.cxx
-  SdfContinuity.cxx
-  SdfSign.cxx
-  Shapes.cxx
-  SignedDistanceField.cxx
-  SphDensity.cxx
-  SphRelaxation.cxx
-  SurfaceSampler.cxx
-  TriangleMesh.cxx
-  Validation.cxx
-  VolumeBlueNoiseSampler.cxx
-  VolumeDomain.cxx
-  LatticeSlabs.cxx
-  VolumeGridSampler.cxx
-  WindingNumber.cxx
+  support/Memory.cxx
+  support/PointGrid.cxx
+  support/Validation.cxx
+  mesh/MeshIO.cxx
+  mesh/MeshPreparation.cxx
+  mesh/Shapes.cxx
+  mesh/TriangleMesh.cxx
+  distance/MeshDistance.cxx
+  distance/SdfSign.cxx
+  distance/WindingNumber.cxx
+  sdf/SdfContinuity.cxx
+  sdf/SignedDistanceField.cxx
+  domain/VolumeDomain.cxx
+  sph/ParticleVolume.cxx
+  sph/SphDensity.cxx
+  sph/SphRelaxation.cxx
+  sampling/LatticeSlabs.cxx
+  sampling/PoissonGrid.cxx
+  sampling/SurfaceSampler.cxx
+  sampling/VolumeBlueNoiseSampler.cxx
+  sampling/VolumeGridSampler.cxx
+  quality/SamplingQuality.cxx
 )
 add_library(Leaven::Core ALIAS LeavenCore)
 set_target_properties(LeavenCore PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME Core)

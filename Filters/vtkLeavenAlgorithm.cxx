@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "MeshPreparation.h"
+#include "mesh/MeshPreparation.h"
 
 #include "vtkDataObject.h"
 #include "vtkDemandDrivenPipeline.h"

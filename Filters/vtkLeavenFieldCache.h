@@ -33,9 +33,9 @@
 #ifndef vtkLeavenFieldCache_h
 #define vtkLeavenFieldCache_h
 
-#include "MeshPreparation.h"
-#include "Progress.h"
-#include "SignedDistanceField.h"
+#include "mesh/MeshPreparation.h"
+#include "support/Progress.h"
+#include "sdf/SignedDistanceField.h"
 #include "vtkLeavenMeshConversion.h"
 
 #include "vtkType.h"

@@ -1,6 +1,6 @@
 #include "vtkLeavenFileUtilities.h"
 
-#include "Errors.h"
+#include "support/Errors.h"
 
 #include "vtkAlgorithm.h"
 #include "vtkErrorCode.h"

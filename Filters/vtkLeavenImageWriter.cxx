@@ -1,6 +1,6 @@
 #include "vtkLeavenImageWriter.h"
 
-#include "Errors.h"
+#include "support/Errors.h"
 #include "vtkLeavenFileUtilities.h"
 
 #include "vtkErrorCode.h"

@@ -1,6 +1,6 @@
 #include "vtkLeavenMeshAlgorithm.h"
 
-#include "ParticleVolume.h"
+#include "sph/ParticleVolume.h"
 
 #include "vtkDataObject.h"
 #include "vtkExecutive.h"

@@ -1,8 +1,8 @@
 #include "vtkLeavenMeshConversion.h"
 
-#include "Errors.h"
-#include "Memory.h"
-#include "Validation.h"
+#include "support/Errors.h"
+#include "support/Memory.h"
+#include "support/Validation.h"
 
 #include "vtkLeavenAlgorithm.h"
 

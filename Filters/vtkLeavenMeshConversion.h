@@ -18,11 +18,11 @@
 #ifndef vtkLeavenMeshConversion_h
 #define vtkLeavenMeshConversion_h
 
-#include "Errors.h"
-#include "MeshPreparation.h"
-#include "ParticleVolume.h"
-#include "Progress.h"
-#include "TriangleMesh.h"
+#include "support/Errors.h"
+#include "mesh/MeshPreparation.h"
+#include "sph/ParticleVolume.h"
+#include "support/Progress.h"
+#include "mesh/TriangleMesh.h"
 
 #include "vtkType.h"
 

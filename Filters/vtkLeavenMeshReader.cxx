@@ -1,7 +1,7 @@
 #include "vtkLeavenMeshReader.h"
 
-#include "Errors.h"
-#include "MeshIO.h"
+#include "support/Errors.h"
+#include "mesh/MeshIO.h"
 #include "vtkLeavenFileUtilities.h"
 
 #include "vtkCellArray.h"

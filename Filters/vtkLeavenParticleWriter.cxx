@@ -1,6 +1,6 @@
 #include "vtkLeavenParticleWriter.h"
 
-#include "Errors.h"
+#include "support/Errors.h"
 #include "vtkLeavenFileUtilities.h"
 
 #include "vtkCellArray.h"

@@ -1,8 +1,8 @@
 #include "vtkLeavenVolumeAlgorithm.h"
 
-#include "Parallel.h"
-#include "SignedDistanceField.h"
-#include "VolumeDomain.h"
+#include "support/Parallel.h"
+#include "sdf/SignedDistanceField.h"
+#include "domain/VolumeDomain.h"
 #include "vtkLeavenFieldCache.h"
 #include "vtkLeavenMeshConversion.h"
 

@@ -1,8 +1,8 @@
 #include "vtkSamplingQuality.h"
 
-#include "Parallel.h"
-#include "SamplingQuality.h"
-#include "VolumeBlueNoiseSampler.h"
+#include "support/Parallel.h"
+#include "quality/SamplingQuality.h"
+#include "sampling/VolumeBlueNoiseSampler.h"
 #include "vtkLeavenFieldCache.h"
 #include "vtkLeavenMeshConversion.h"
 

@@ -1,9 +1,9 @@
 #include "vtkSignedDistanceField.h"
 
-#include "Memory.h"
-#include "Parallel.h"
-#include "SignedDistanceField.h"
-#include "Validation.h"
+#include "support/Memory.h"
+#include "support/Parallel.h"
+#include "sdf/SignedDistanceField.h"
+#include "support/Validation.h"
 #include "vtkLeavenFieldCache.h"
 #include "vtkLeavenMeshConversion.h"
 

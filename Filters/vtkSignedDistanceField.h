@@ -4,7 +4,7 @@
  *
  * vtkSignedDistanceField builds the core's leaven::SignedDistanceField (an
  * octree of polynomial leaves fitted to exact distances, negative inside; see
- * Core/SignedDistanceField.h) for the input mesh, prepared as set by the
+ * Core/sdf/SignedDistanceField.h) for the input mesh, prepared as set by the
  * vtkLeavenAlgorithm properties (NormalizeMesh, Scale), and samples it on a
  * vtkImageData, so that the field the volume samplers work on, and its cost,
  * can be looked at.

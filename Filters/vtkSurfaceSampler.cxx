@@ -1,9 +1,9 @@
 #include "vtkSurfaceSampler.h"
 
-#include "Parallel.h"
-#include "ParticleVolume.h"
-#include "SurfaceSampler.h"
-#include "Validation.h"
+#include "support/Parallel.h"
+#include "sph/ParticleVolume.h"
+#include "sampling/SurfaceSampler.h"
+#include "support/Validation.h"
 #include "vtkLeavenMeshConversion.h"
 
 #include "vtkDataSet.h"

@@ -1,8 +1,8 @@
 #include "vtkVolumeBlueNoiseSampler.h"
 
-#include "ParticleVolume.h"
-#include "Validation.h"
-#include "VolumeBlueNoiseSampler.h"
+#include "sph/ParticleVolume.h"
+#include "support/Validation.h"
+#include "sampling/VolumeBlueNoiseSampler.h"
 #include "vtkLeavenFieldCache.h"
 #include "vtkLeavenMeshConversion.h"
 

@@ -1,7 +1,7 @@
 #include "vtkVolumeGridSampler.h"
 
-#include "ParticleVolume.h"
-#include "VolumeGridSampler.h"
+#include "sph/ParticleVolume.h"
+#include "sampling/VolumeGridSampler.h"
 #include "vtkLeavenFieldCache.h"
 #include "vtkLeavenMeshConversion.h"
 

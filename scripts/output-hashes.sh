@@ -14,7 +14,10 @@ run() { # name, output extension, then the subcommand with its options
   local name=$1 ext=$2
   shift 2
   "$cli" "$@" -o "$work/$name.$ext" -q
-  printf '%-28s %s\n' "$name" "$(sha256sum <"$work/$name.$ext" | cut -c1-16)"
+  # From POINT_DATA on: the image's field data holds the build's time.
+  printf '%-28s %s\n' "$name" "$(python3 -c 'import hashlib, sys
+data = open(sys.argv[1], "rb").read()
+print(hashlib.sha256(data[max(data.find(b"POINT_DATA"), 0):]).hexdigest()[:16])' "$work/$name.$ext")"
 }
 
 for mesh in bunny armadillo; do

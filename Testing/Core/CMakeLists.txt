@@ -20,3 +20,11 @@ add_executable(LeavenCoreTests
 target_link_libraries(LeavenCoreTests PRIVATE Leaven::Core GTest::gtest_main)
 target_compile_definitions(LeavenCoreTests PRIVATE LEAVEN_SHARED_MESHES="${LEAVEN_SHARED_MESHES}")
 gtest_discover_tests(LeavenCoreTests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
+
+# The layering of Core/ (its folders, in order) read from the #include lines.
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if (Python3_Interpreter_FOUND)
+  add_test(NAME Core.Layers
+    COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/CheckCoreLayers.py" "${CMAKE_SOURCE_DIR}/Core")
+  set_tests_properties(Core.Layers PROPERTIES LABELS "core")
+endif ()

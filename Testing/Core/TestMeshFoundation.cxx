@@ -1,17 +1,17 @@
 // Core foundation: mesh type and validation, preparation, exact distance,
 // random streams, parallel loops.
-#include "BallCover.h"
-#include "Errors.h"
-#include "MeshDistance.h"
-#include "MeshPreparation.h"
-#include "Parallel.h"
-#include "PoissonGrid.h"
-#include "RadixSort.h"
-#include "RandomStream.h"
-#include "Shapes.h"
+#include "sampling/BallCover.h"
+#include "support/Errors.h"
+#include "distance/MeshDistance.h"
+#include "mesh/MeshPreparation.h"
+#include "support/Parallel.h"
+#include "sampling/PoissonGrid.h"
+#include "support/RadixSort.h"
+#include "support/RandomStream.h"
+#include "mesh/Shapes.h"
 #include "TestUtilities.h"
-#include "TriangleMesh.h"
-#include "Uninitialized.h"
+#include "mesh/TriangleMesh.h"
+#include "support/Uninitialized.h"
 
 #include <gtest/gtest.h>
 

@@ -3,15 +3,15 @@
 // and sampled planes (Akinci's volume against the lattice sum and the
 // continuum value), a cube filled with blue noise (the volumes sum to the cube,
 // with and without an obstacle), frames, masses and errors.
-#include "Errors.h"
-#include "ParticleVolume.h"
-#include "Shapes.h"
-#include "SignedDistanceField.h"
-#include "SphDensity.h"
-#include "SurfaceSampler.h"
+#include "support/Errors.h"
+#include "sph/ParticleVolume.h"
+#include "mesh/Shapes.h"
+#include "sdf/SignedDistanceField.h"
+#include "sph/SphDensity.h"
+#include "sampling/SurfaceSampler.h"
 #include "TestUtilities.h"
-#include "VolumeBlueNoiseSampler.h"
-#include "VolumeGridSampler.h"
+#include "sampling/VolumeBlueNoiseSampler.h"
+#include "sampling/VolumeGridSampler.h"
 
 #include <gtest/gtest.h>
 

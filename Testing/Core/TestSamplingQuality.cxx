@@ -2,13 +2,13 @@
 // (spacing ratio 1, the lattice's density, largest gap = the cell centre's
 // distance), a hole cut into a packing, surface samples of a sphere, exact
 // signed distances of a cube, inverted sets, determinism and errors.
-#include "Errors.h"
-#include "SamplingQuality.h"
-#include "Shapes.h"
-#include "SignedDistanceField.h"
-#include "SurfaceSampler.h"
-#include "VolumeBlueNoiseSampler.h"
-#include "VolumeGridSampler.h"
+#include "support/Errors.h"
+#include "quality/SamplingQuality.h"
+#include "mesh/Shapes.h"
+#include "sdf/SignedDistanceField.h"
+#include "sampling/SurfaceSampler.h"
+#include "sampling/VolumeBlueNoiseSampler.h"
+#include "sampling/VolumeGridSampler.h"
 
 #include <gtest/gtest.h>
 

@@ -1,12 +1,12 @@
 // Tests of the hp-adaptive signed distance field and the winding number.
-#include "Errors.h"
-#include "MeshIO.h"
-#include "MeshPreparation.h"
-#include "RandomStream.h"
-#include "Shapes.h"
-#include "SignedDistanceField.h"
+#include "support/Errors.h"
+#include "mesh/MeshIO.h"
+#include "mesh/MeshPreparation.h"
+#include "support/RandomStream.h"
+#include "mesh/Shapes.h"
+#include "sdf/SignedDistanceField.h"
 #include "TestUtilities.h"
-#include "WindingNumber.h"
+#include "distance/WindingNumber.h"
 
 #include <gtest/gtest.h>
 

@@ -1,9 +1,9 @@
 // Surface Poisson-disk sampling: spacing, on-surface, determinism, coverage, errors.
-#include "Errors.h"
-#include "MeshDistance.h"
-#include "MeshIO.h"
-#include "Shapes.h"
-#include "SurfaceSampler.h"
+#include "support/Errors.h"
+#include "distance/MeshDistance.h"
+#include "mesh/MeshIO.h"
+#include "mesh/Shapes.h"
+#include "sampling/SurfaceSampler.h"
 #include "TestUtilities.h"
 
 #include <gtest/gtest.h>

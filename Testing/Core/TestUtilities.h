@@ -1,7 +1,7 @@
 #pragma once
 // Helpers shared by the core tests: the quality measures (SamplingQuality.h)
 // and the optional folder of real meshes.
-#include "SamplingQuality.h"
+#include "quality/SamplingQuality.h"
 
 #include <algorithm>
 #include <string>

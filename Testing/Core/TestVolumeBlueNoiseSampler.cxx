@@ -1,11 +1,11 @@
 // Blue-noise volume sampling: spacing, inside with clearance, maximal coverage,
 // determinism, obstacles, invert, relaxation, reuse of the field, errors.
-#include "Errors.h"
-#include "MeshDistance.h"
-#include "Shapes.h"
-#include "SignedDistanceField.h"
+#include "support/Errors.h"
+#include "distance/MeshDistance.h"
+#include "mesh/Shapes.h"
+#include "sdf/SignedDistanceField.h"
 #include "TestUtilities.h"
-#include "VolumeBlueNoiseSampler.h"
+#include "sampling/VolumeBlueNoiseSampler.h"
 
 #include <gtest/gtest.h>
 

@@ -1,11 +1,11 @@
 // Tests of leaven::VolumeDomain: exact point decisions, conservative box
 // classification, the sampling box, the volume and input errors.
 
-#include "Errors.h"
-#include "RandomStream.h"
-#include "Shapes.h"
-#include "SignedDistanceField.h"
-#include "VolumeDomain.h"
+#include "support/Errors.h"
+#include "support/RandomStream.h"
+#include "mesh/Shapes.h"
+#include "sdf/SignedDistanceField.h"
+#include "domain/VolumeDomain.h"
 
 #include <gtest/gtest.h>
 

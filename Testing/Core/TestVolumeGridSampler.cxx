@@ -2,16 +2,16 @@
 // enumeration of lattice points, spacing, clearance, invert, world anchoring,
 // obstacles, SDF reuse, determinism across thread counts and input errors.
 
-#include "Errors.h"
-#include "LatticeSlabs.h"
-#include "MeshDistance.h"
-#include "MeshIO.h"
-#include "MeshPreparation.h"
-#include "PointGrid.h"
-#include "Shapes.h"
-#include "SignedDistanceField.h"
+#include "support/Errors.h"
+#include "sampling/LatticeSlabs.h"
+#include "distance/MeshDistance.h"
+#include "mesh/MeshIO.h"
+#include "mesh/MeshPreparation.h"
+#include "support/PointGrid.h"
+#include "mesh/Shapes.h"
+#include "sdf/SignedDistanceField.h"
 #include "TestUtilities.h"
-#include "VolumeGridSampler.h"
+#include "sampling/VolumeGridSampler.h"
 
 #include <gtest/gtest.h>
 

@@ -1,55 +1,30 @@
-# C++ tests of the VTK filters (through their VTK interface only).
-add_executable(TestSurfaceSamplerFilter TestSurfaceSampler.cxx)
-target_link_libraries(TestSurfaceSamplerFilter PRIVATE
-  Leaven::Filters VTK::CommonCore VTK::CommonDataModel VTK::FiltersSources)
-vtk_module_autoinit(TARGETS TestSurfaceSamplerFilter
-  MODULES Leaven::Filters VTK::FiltersSources)
-add_test(NAME Filters.TestSurfaceSampler COMMAND TestSurfaceSamplerFilter)
-set_tests_properties(Filters.TestSurfaceSampler PROPERTIES LABELS "filters" TIMEOUT 300)
+# C++ tests of the VTK filters (through their VTK interface only): one
+# executable a filter, Test<Name>.cxx built as Test<Name>Filter and run as
+# the ctest test Filters.Test<Name>.
+set(leaven_filter_test_modules VTK::CommonCore VTK::CommonDataModel VTK::FiltersSources)
+set(leaven_filter_test_targets)
 
-add_executable(TestVolumeBlueNoiseSamplerFilter TestVolumeBlueNoiseSampler.cxx)
-target_link_libraries(TestVolumeBlueNoiseSamplerFilter PRIVATE
-  Leaven::Filters VTK::CommonCore VTK::CommonDataModel VTK::FiltersSources)
-vtk_module_autoinit(TARGETS TestVolumeBlueNoiseSamplerFilter
-  MODULES Leaven::Filters VTK::FiltersSources)
-add_test(NAME Filters.TestVolumeBlueNoiseSampler COMMAND TestVolumeBlueNoiseSamplerFilter)
-set_tests_properties(Filters.TestVolumeBlueNoiseSampler PROPERTIES LABELS "filters" TIMEOUT 300)
+function (leaven_filter_test name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "LIBRARIES;MODULES")
+  set(target Test${name}Filter)
+  add_executable(${target} Test${name}.cxx)
+  target_link_libraries(${target} PRIVATE Leaven::Filters ${leaven_filter_test_modules} ${arg_LIBRARIES} ${arg_MODULES})
+  vtk_module_autoinit(TARGETS ${target} MODULES Leaven::Filters ${arg_MODULES} VTK::FiltersSources)
+  add_test(NAME Filters.Test${name} COMMAND ${target})
+  set_tests_properties(Filters.Test${name} PROPERTIES LABELS "filters" TIMEOUT 300)
+  set(leaven_filter_test_targets ${leaven_filter_test_targets} ${target} PARENT_SCOPE)
+endfunction ()
 
-add_executable(TestSignedDistanceFieldFilter TestSignedDistanceField.cxx)
+leaven_filter_test(SurfaceSampler)
+leaven_filter_test(VolumeBlueNoiseSampler)
+leaven_filter_test(VolumeGridSampler)
+leaven_filter_test(SamplingQuality)
+leaven_filter_test(ParticleVolumeArrays)
 # Leaven::Core only for the size of leaven::SdfOptions (the cache-key canary).
-target_link_libraries(TestSignedDistanceFieldFilter PRIVATE
-  Leaven::Filters Leaven::Core VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore
-  VTK::FiltersSources)
-vtk_module_autoinit(TARGETS TestSignedDistanceFieldFilter
-  MODULES Leaven::Filters VTK::FiltersCore VTK::FiltersSources)
-add_test(NAME Filters.TestSignedDistanceField COMMAND TestSignedDistanceFieldFilter)
-set_tests_properties(Filters.TestSignedDistanceField PROPERTIES LABELS "filters" TIMEOUT 300)
-
-add_executable(TestVolumeGridSamplerFilter TestVolumeGridSampler.cxx)
-target_link_libraries(TestVolumeGridSamplerFilter PRIVATE
-  Leaven::Filters VTK::CommonCore VTK::CommonDataModel VTK::FiltersSources)
-vtk_module_autoinit(TARGETS TestVolumeGridSamplerFilter
-  MODULES Leaven::Filters VTK::FiltersSources)
-add_test(NAME Filters.TestVolumeGridSampler COMMAND TestVolumeGridSamplerFilter)
-set_tests_properties(Filters.TestVolumeGridSampler PROPERTIES LABELS "filters" TIMEOUT 300)
-
-add_executable(TestSamplingQualityFilter TestSamplingQuality.cxx)
-target_link_libraries(TestSamplingQualityFilter PRIVATE
-  Leaven::Filters VTK::CommonCore VTK::CommonDataModel VTK::FiltersSources)
-vtk_module_autoinit(TARGETS TestSamplingQualityFilter
-  MODULES Leaven::Filters VTK::FiltersSources)
-add_test(NAME Filters.TestSamplingQuality COMMAND TestSamplingQualityFilter)
-set_tests_properties(Filters.TestSamplingQuality PROPERTIES LABELS "filters" TIMEOUT 300)
-
-add_executable(TestParticleVolumeArraysFilter TestParticleVolumeArrays.cxx)
-target_link_libraries(TestParticleVolumeArraysFilter PRIVATE
-  Leaven::Filters VTK::CommonCore VTK::CommonDataModel VTK::FiltersSources)
-vtk_module_autoinit(TARGETS TestParticleVolumeArraysFilter
-  MODULES Leaven::Filters VTK::FiltersSources)
-add_test(NAME Filters.TestParticleVolumeArrays COMMAND TestParticleVolumeArraysFilter)
-set_tests_properties(Filters.TestParticleVolumeArrays PROPERTIES LABELS "filters" TIMEOUT 300)
+leaven_filter_test(SignedDistanceField
+  LIBRARIES Leaven::Core
+  MODULES VTK::CommonExecutionModel VTK::FiltersCore)
 
 # All of the above, for a build of only these tests (the sanitizer job).
-get_property(leaven_filter_test_targets DIRECTORY PROPERTY BUILDSYSTEM_TARGETS)
 add_custom_target(LeavenFilterTests)
 add_dependencies(LeavenFilterTests ${leaven_filter_test_targets})

@@ -7,7 +7,7 @@
 
 #include "vtkSignedDistanceField.h"
 
-#include "SignedDistanceField.h" // the core's field options, for the cache-key canary
+#include "sdf/SignedDistanceField.h" // the core's field options, for the cache-key canary
 
 #include "LeavenTestUtilities.h"
 

@@ -15,15 +15,15 @@
 // guarantee) aborts. Built with libFuzzer when the compiler has it; else
 // FuzzDriver.cxx feeds it seeded random inputs.
 
-#include "Errors.h"
-#include "MeshPreparation.h"
-#include "Shapes.h"
-#include "SignedDistanceField.h"
-#include "SurfaceSampler.h"
-#include "TriangleMesh.h"
-#include "VolumeBlueNoiseSampler.h"
-#include "VolumeDomain.h"
-#include "VolumeGridSampler.h"
+#include "support/Errors.h"
+#include "mesh/MeshPreparation.h"
+#include "mesh/Shapes.h"
+#include "sdf/SignedDistanceField.h"
+#include "sampling/SurfaceSampler.h"
+#include "mesh/TriangleMesh.h"
+#include "sampling/VolumeBlueNoiseSampler.h"
+#include "domain/VolumeDomain.h"
+#include "sampling/VolumeGridSampler.h"
 
 #include <algorithm>
 #include <cmath>

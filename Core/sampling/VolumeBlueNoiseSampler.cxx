@@ -1,0 +1,521 @@
+#include "sampling/VolumeBlueNoiseSampler.h"
+
+#include "sampling/BallCover.h"
+#include "support/Errors.h"
+#include "support/Memory.h"
+#include "support/Parallel.h"
+#include "support/PointGrid.h"
+#include "sampling/PoissonGrid.h"
+#include "support/RadixSort.h"
+#include "support/RandomStream.h"
+#include "sph/SphDensity.h"
+#include "sph/SphRelaxation.h"
+#include "support/Validation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+#include <cmath>
+#include <string>
+
+namespace leaven {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/// Bytes per cell the domain may reach: its brick's state (144 bytes for
+/// 27 cells), key and slots in the grid, the fill's pending list and gap.
+constexpr double kBytesPerCell = 48.0;
+/// Bytes per particle: the grid's copy (32), the result (24), the SPH
+/// statistics' bins and densities (24); relaxation adds its buffers (about
+/// 130) and its pair list (8 bytes for each of about 45 neighbours).
+constexpr double kBytesPerParticle = 80.0, kRelaxBytesPerParticle = 500.0;
+/// Relaxation runs in this many rounds, each followed by the fill (with Maximal).
+constexpr int kRelaxCycles = 3;
+
+/// Which cells of a brick the domain may reach, and which it holds entirely.
+struct BrickState {
+  std::uint64_t key;
+  std::uint32_t inside;  ///< bit l: cell l entirely in the domain (no per-candidate test)
+  std::uint32_t outside; ///< bit l: cell l entirely outside (never sampled)
+  std::uint32_t blocked = 0; ///< bit l: one particle covers all of cell l, so its later candidates would fail
+  /// The particle that rejected cell l's last candidate (brick index * 32 +
+  /// local cell, or ~0): tested first for the next one, it is most often in
+  /// the way again (a saved neighbourhood scan).
+  std::array<std::uint32_t, 27> rejectedBy{};
+  // The other cells are Mixed: a candidate there needs a point query. (Their
+  // octants are not classified ahead: measured, that costs more exact queries
+  // than it saves, now that only candidates clear of every particle are tested.)
+};
+
+constexpr std::uint32_t kAllCells = (1u << PoissonGrid::kPhases) - 1;
+
+/// Bricks of the grid the domain may reach, classified hierarchically: blocks
+/// of 4^3 bricks, then bricks, then the cells of bricks that are Mixed.
+/// O(bricks near the boundary * 27 + interior / 64) classifications.
+std::vector<BrickState> classifyBricks(const PoissonGrid& grid, const VolumeDomain& domain, const Progress& progress) {
+  const Box3& box = domain.samplingBox();
+  const auto lo = grid.cellCoordinates(box.min()), hi = grid.cellCoordinates(box.max());
+  std::array<std::int64_t, 3> blo{}, bcount{};
+  for (int a = 0; a < 3; ++a) {
+    blo[a] = lo[a] / 3;
+    bcount[a] = hi[a] / 3 - blo[a] + 1;
+  }
+  constexpr std::int64_t kBlock = 4;
+  const std::int64_t nb[3] = {(bcount[0] + kBlock - 1) / kBlock, (bcount[1] + kBlock - 1) / kBlock,
+                              (bcount[2] + kBlock - 1) / kBlock};
+  const std::size_t blocks = static_cast<std::size_t>(nb[0] * nb[1] * nb[2]);
+  const double h = grid.cellSize();
+  auto brickBox = [&](std::int64_t bi, std::int64_t bj, std::int64_t bk, std::int64_t n) {
+    const Box3 first = grid.cellBox(PoissonGrid::brickKeyOf({3 * bi, 3 * bj, 3 * bk}), 0);
+    return Box3(first.min(), first.min() + Vec3::Constant(3.0 * h * static_cast<double>(n)));
+  };
+  std::vector<std::vector<BrickState>> perBlock(blocks);
+  parallelForWithProgress(blocks, [&](std::size_t b0, std::size_t b1) {
+    for (std::size_t b = b0; b < b1; ++b) {
+      const std::int64_t I = static_cast<std::int64_t>(b) % nb[0], J = (static_cast<std::int64_t>(b) / nb[0]) % nb[1],
+                         K = static_cast<std::int64_t>(b) / (nb[0] * nb[1]);
+      const std::int64_t bi0 = blo[0] + I * kBlock, bj0 = blo[1] + J * kBlock, bk0 = blo[2] + K * kBlock;
+      VolumeDomain::SideMemo memo; // the boxes below are nested: sides carry over
+      const VolumeDomain::Region blockRegion = domain.classify(brickBox(bi0, bj0, bk0, kBlock), memo);
+      if (blockRegion == VolumeDomain::Region::Outside)
+        continue;
+      for (std::int64_t bk = bk0; bk < std::min(bk0 + kBlock, blo[2] + bcount[2]); ++bk)
+        for (std::int64_t bj = bj0; bj < std::min(bj0 + kBlock, blo[1] + bcount[1]); ++bj)
+          for (std::int64_t bi = bi0; bi < std::min(bi0 + kBlock, blo[0] + bcount[0]); ++bi) {
+            const std::uint64_t key = PoissonGrid::brickKeyOf({3 * bi, 3 * bj, 3 * bk});
+            VolumeDomain::Region region = blockRegion;
+            if (region == VolumeDomain::Region::Mixed)
+              region = domain.classify(brickBox(bi, bj, bk, 1), memo);
+            if (region == VolumeDomain::Region::Outside)
+              continue;
+            BrickState state{key, region == VolumeDomain::Region::Inside ? kAllCells : 0u, 0u};
+            state.rejectedBy.fill(~0u);
+            if (region == VolumeDomain::Region::Mixed)
+              for (int l = 0; l < PoissonGrid::kPhases; ++l) {
+                const VolumeDomain::Region cell = domain.classify(grid.cellBox(key, l), memo);
+                if (cell == VolumeDomain::Region::Inside)
+                  state.inside |= 1u << l;
+                else if (cell == VolumeDomain::Region::Outside)
+                  state.outside |= 1u << l;
+              }
+            if (state.outside != kAllCells)
+              perBlock[b].push_back(state);
+          }
+    }
+  }, progress, 1);
+  std::vector<BrickState> all;
+  for (auto& v : perBlock)
+    all.insert(all.end(), v.begin(), v.end());
+  parallelSort(all.begin(), all.end(), [](const BrickState& x, const BrickState& y) { return x.key < y.key; });
+  return all;
+}
+
+/// Draw t of cell (brick key, local): candidates of a cell are uniform in it.
+struct CellCandidates {
+  const PoissonGrid& grid;
+  std::uint64_t seed;
+  double density;
+
+  std::uint64_t streamOf(std::uint64_t key, int local) const { return key * PoissonGrid::kPhases + local; }
+  /// floor(density + u): rho_V on average.
+  int count(std::uint64_t key, int local) const {
+    RandomStream rng(seed, streamOf(key, local));
+    return static_cast<int>(std::floor(density + rng.uniform()));
+  }
+  /// \pre \p cell = grid.cellBox(key, local)
+  Vec3 draw(std::uint64_t key, int local, const Box3& cell, int t) const {
+    RandomStream rng(seed, streamOf(key, local));
+    rng.discard(1 + 3 * static_cast<std::uint64_t>(t));
+    const Vec3 u(rng.uniform(), rng.uniform(), rng.uniform());
+    return cell.min() + cell.sizes().cwiseProduct(u);
+  }
+};
+
+struct NearSample {
+  Vec3 p;
+};
+constexpr int kMaximumNear = 128; // > the 116 cells of a conflict stencil
+
+/// What findGap() knows of a box's place in the domain.
+enum class Known {
+  Inside,  ///< entirely in the domain: no domain test below
+  Mixed,   ///< classified Mixed already: its children are not
+  Unknown  ///< classify before going on
+};
+
+/// Squared distance from p to the farthest corner of \p box: a ball around p
+/// holds the box iff it holds that corner (per axis, the farther face).
+double farthestCorner2(const Box3& box, const Vec3& p) {
+  const Vec3 lo = box.min() - p, hi = box.max() - p;
+  return std::max(lo.x() * lo.x(), hi.x() * hi.x()) + std::max(lo.y() * lo.y(), hi.y() * hi.y()) +
+         std::max(lo.z() * lo.z(), hi.z() * hi.z());
+}
+
+/// Finds a point of \p box (a cell or part of one) that lies in the domain and
+/// that none of the \p count samples in \p near covers (closer than 2r). A
+/// box is covered when one sample is within 2r of its 8 corners (balls are
+/// convex), or (above the leaves) when the two samples nearest its centre
+/// cover it together (pairCovers() of BallCover.h, exact); otherwise it is split in 8, down
+/// to \p depth levels, where a box
+/// whose corners and centre are each covered, or outside the domain, is taken
+/// as covered (a hole inside would be a sliver between balls, deeper than 2r
+/// by a fraction of order (leaf / 2r)^2 only).
+bool findGap(const Box3& box, int depth, const NearSample* near, int count, double reach, const VolumeDomain& domain,
+             VolumeDomain::SideMemo& memo, Known known, Vec3& gap) {
+  const double r2 = reach * reach;
+  const Vec3 centre = box.center();
+  const double half = 0.5 * box.sizes().norm();
+  std::array<NearSample, kMaximumNear> relevant;
+  int kept = 0;
+  const double keep2 = (reach + half) * (reach + half);
+  Nearest<2> nearest; // the two relevant samples nearest to the centre
+  for (int i = 0; i < count; ++i) {
+    const double toCentre2 = (near[i].p - centre).squaredNorm();
+    if (toCentre2 >= keep2)
+      continue;
+    if (farthestCorner2(box, near[i].p) < r2)
+      return false;
+    nearest.offer(kept, toCentre2);
+    relevant[kept++] = near[i];
+  }
+  // Two balls often cover a box none covers alone (a box across the boundary
+  // of one ball, inside the other): decided here, not by the leaves below.
+  if (depth > 0 && nearest.full()) {
+    const Vec3 &a = relevant[nearest.item[0]].p, &b = relevant[nearest.item[1]].p;
+    std::array<Vec3, 8> corners;
+    for (int k = 0; k < 8; ++k)
+      corners[k] = box.corner(static_cast<Box3::CornerType>(k));
+    if (pairCovers(corners, kBoxEdges, a, b,
+                   [&](const Vec3& x, int side) { return (x - (side > 0 ? b : a)).squaredNorm() < r2; }))
+      return false;
+  }
+  if (known == Known::Unknown) {
+    const VolumeDomain::Region region = domain.classify(box, memo);
+    if (region == VolumeDomain::Region::Outside)
+      return false;
+    known = region == VolumeDomain::Region::Inside ? Known::Inside : Known::Mixed;
+  }
+  const bool mixed = known == Known::Mixed;
+  if (depth == 0) {
+    std::array<Vec3, 9> points;
+    points[0] = centre;
+    for (int k = 0; k < 8; ++k)
+      points[k + 1] = box.corner(static_cast<Box3::CornerType>(k));
+    for (const Vec3& x : points) {
+      bool covered = false;
+      for (int i = 0; i < kept && !covered; ++i)
+        covered = (x - relevant[i].p).squaredNorm() < r2;
+      if (!covered && (!mixed || domain.contains(x, memo))) {
+        gap = x;
+        return true;
+      }
+    }
+    return false;
+  }
+  for (int k = 0; k < 8; ++k) {
+    const Vec3 corner = box.corner(static_cast<Box3::CornerType>(k));
+    if (findGap(Box3(centre.cwiseMin(corner), centre.cwiseMax(corner)), depth - 1, relevant.data(), kept, reach, domain,
+                memo, mixed ? Known::Unknown : Known::Inside, gap))
+      return true;
+  }
+  return false;
+}
+
+} // namespace
+
+VolumeDomainOptions makeDomainOptions(const VolumeBlueNoiseOptions& options) {
+  VolumeDomainOptions domain;
+  domain.radius = options.radius;
+  domain.surfaceClearance = options.surfaceClearance;
+  domain.invert = options.invert;
+  domain.boxPadding = options.boxPadding;
+  domain.obstacles = options.obstacles;
+  return domain;
+}
+
+DensityStatistics sphDensity(const std::vector<Vec3>& positions, const VolumeDomain& domain, double restDensity) {
+  const SphMeasure measure{2.0 * domain.options().radius, restDensity};
+  const double support = measure.kernel().support();
+  const NeighbourBins bins(positions, support);
+  return densityStatistics(sphDensities(positions, bins, measure),
+                           interiorParticles(positions, domain, measure.interiorDepth()));
+}
+
+std::vector<std::string> validateOptions(const VolumeBlueNoiseOptions& o) {
+  std::vector<std::string> warnings;
+  VolumeDomainOptions domain;
+  domain.radius = o.radius;
+  domain.surfaceClearance = o.surfaceClearance;
+  domain.boxPadding = o.boxPadding;
+  domain.obstacles = o.obstacles;
+  validateOptions(domain);
+  requirePositive("Density", o.density);
+  requireAtLeast("Trials", o.trials, 1);
+  requireAtLeast("RelaxIterations", o.relaxIterations, 0);
+  requireNonNegative("RestDensity", o.restDensity); // 0: none given (relative densities, no Mass)
+  requireAtLeast("MaximumParticles", static_cast<long long>(std::min<std::uint64_t>(o.maximumParticles, 1ull << 62)), 1);
+  checkThreads("NumberOfThreads", o.threads, warnings);
+  validateOutputMapping(o.toPrepared, o.outputFrame);
+  return warnings;
+}
+
+VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, const VolumeBlueNoiseOptions& options,
+                                             const Progress& progress) {
+  validateOptions(options);
+  const VolumeDomain domain(field, makeDomainOptions(options));
+  const double r = options.radius, d = 2.0 * r;
+
+  VolumeBlueNoiseSamples result;
+  result.stats.volume = domain.volume();
+  // A random close packing holds fewer particles than a simple cubic lattice; refuse before trying.
+  const double estimate = result.stats.volume / (d * d * d);
+  const std::string what = describeLength("Radius", r, options.toPrepared) + " gives about " +
+                           formatNumber(estimate) + " particles in a volume of " + formatNumber(result.stats.volume) +
+                           " (prepared frame)";
+  if (estimate > static_cast<double>(options.maximumParticles))
+    throw LimitExceeded(what + ", above MaximumParticles " + std::to_string(options.maximumParticles) +
+                        "; raise the radius or the limit");
+  {
+    // Cells of side 2r / sqrt(3) over the sampling box, those the domain may reach.
+    const double cell = d / std::sqrt(3.0);
+    const Vec3 sizes = domain.samplingBox().sizes();
+    const double cells = std::min((sizes.x() / cell + 2) * (sizes.y() / cell + 2) * (sizes.z() / cell + 2),
+                                  2.0 * result.stats.volume / (cell * cell * cell) +
+                                      2.0 * domain.field().exact().mesh().area() / (cell * cell) * 2.0);
+    const double perParticle = kBytesPerParticle + (options.relax ? kRelaxBytesPerParticle : 0.0) +
+                               static_cast<double>(options.extraBytesPerParticle);
+    checkMemory(what + " and " + formatNumber(cells) + " cells, which", cells * kBytesPerCell + estimate * perParticle,
+                options.memoryLimit);
+  }
+
+  withThreads(options.threads, [&] {
+    const auto t0 = Clock::now();
+    PoissonGrid grid(domain.samplingBox(), d);
+    std::vector<BrickState> states = classifyBricks(grid, domain, progress.sub(0.0, 0.05));
+    std::vector<std::uint64_t> keys(states.size());
+    for (std::size_t b = 0; b < states.size(); ++b) {
+      keys[b] = states[b].key;
+      result.stats.cells += static_cast<std::size_t>(__builtin_popcount(~states[b].outside & kAllCells));
+      result.stats.insideCells += static_cast<std::size_t>(__builtin_popcount(states[b].inside));
+    }
+    grid.setBricks(keys); // states[b] now describes brick b of the grid
+    const CellCandidates candidates{grid, options.seed, options.density};
+    result.stats.secondsSetup = secondsSince(t0);
+    progress.report(0.05);
+
+    const auto t1 = Clock::now();
+    const double d2 = d * d;
+    const Progress trialProgress = progress.sub(0.05, options.maximal ? 0.5 : 0.9);
+    // A particle closer than 2r to the cell's farthest corner is closer than 2r
+    // to all of the cell: when it rejects a candidate, the cell is blocked and
+    // skips its later trials (it would reject them all), and the fill skips it.
+    for (int t = 0; t < options.trials; ++t) {
+      for (int local = 0; local < PoissonGrid::kPhases; ++local) {
+        // A trial takes about a second on a million particles: report (and answer an abort) per phase.
+        trialProgress.report((t + static_cast<double>(local) / PoissonGrid::kPhases) / options.trials);
+        parallelFor(0, states.size(), [&](std::size_t b0, std::size_t b1) {
+          VolumeDomain::SideMemo memo;
+          for (std::size_t b = b0; b < b1; ++b) {
+            BrickState& s = states[b]; // only this thread touches brick b in this phase
+            const PoissonGrid::Cell cell{static_cast<std::int32_t>(b), local};
+            if ((((s.outside | s.blocked) >> local) & 1u) || grid.occupied(cell) ||
+                t >= candidates.count(s.key, local))
+              continue;
+            const Box3 cellBox = grid.cellBox(s.key, local);
+            const Vec3 p = candidates.draw(s.key, local, cellBox, t);
+            // The conflict test first: it is cheap, and most late candidates fail it,
+            // which spares them the domain test (an exact query near the surface).
+            PoissonGrid::Cell blocker{-1, 0};
+            const std::uint32_t last = s.rejectedBy[local];
+            if (last != ~0u) {
+              const PoissonGrid::Cell c{static_cast<std::int32_t>(last >> 5), static_cast<int>(last & 31u)};
+              if ((p - grid.sample(c)).squaredNorm() < d2)
+                blocker = c;
+            }
+            if (blocker.brick < 0)
+              blocker = grid.firstNeighbour(cell, [&](const Vec3& q, std::int32_t) { return (p - q).squaredNorm() < d2; });
+            if (blocker.brick >= 0) {
+              s.rejectedBy[local] = static_cast<std::uint32_t>(blocker.brick) << 5 | static_cast<std::uint32_t>(blocker.local);
+              if (farthestCorner2(cellBox, grid.sample(blocker)) < d2)
+                s.blocked |= 1u << local;
+              continue;
+            }
+            if (((s.inside >> local) & 1u) || domain.contains(p, memo))
+              grid.place(cell, p, 0);
+          }
+        }, 256);
+      }
+      trialProgress.report(static_cast<double>(t + 1) / options.trials);
+    }
+    result.stats.afterTrials = grid.sampleCount();
+    result.stats.secondsTrials = secondsSince(t1);
+
+    // Rounds: find one uncovered domain point in every empty cell, throw it
+    // as a dart (27 phases), again with the cells that had a gap. After the
+    // trials, and again after relaxation (its moves may open gaps).
+    const auto fillGaps = [&](int& rounds, const Progress& fillProgress) {
+      std::vector<PoissonGrid::Cell> pending;
+      for (std::size_t b = 0; b < states.size(); ++b)
+        for (int l = 0; l < PoissonGrid::kPhases; ++l)
+          if (!((states[b].outside >> l) & 1u))
+            pending.push_back({static_cast<std::int32_t>(b), l});
+      constexpr int kMaximumRounds = 64;
+      constexpr int kDepth = 3; // leaves of an eighth of a cell
+      while (!pending.empty() && rounds < kMaximumRounds) {
+        ++rounds;
+        std::vector<Vec3> gaps(pending.size());
+        std::vector<char> hasGap(pending.size(), 0);
+        // The search is most of a round: report (and answer an abort) within it.
+        const auto fillFraction = [](int done) { return std::min(1.0, done / 4.0); };
+        const Progress searchProgress = fillProgress.sub(fillFraction(rounds - 1), fillFraction(rounds));
+        parallelForWithProgress(pending.size(), [&](std::size_t i0, std::size_t i1) {
+          std::array<NearSample, kMaximumNear> near;
+          VolumeDomain::SideMemo memo;
+          for (std::size_t i = i0; i < i1; ++i) {
+            const PoissonGrid::Cell& c = pending[i];
+            if (grid.occupied(c) || ((states[c.brick].blocked >> c.local) & 1u))
+              continue; // its own particle, or another one, covers all of it
+            int n = 0;
+            grid.anyNeighbour(c, [&](const Vec3& q, std::int32_t) {
+              near[n++] = {q};
+              return false;
+            });
+            // The setup classified this cell: start from there.
+            const bool inside = (states[c.brick].inside >> c.local) & 1u;
+            hasGap[i] = findGap(grid.cellBox(c), kDepth, near.data(), n, d, domain, memo,
+                                inside ? Known::Inside : Known::Mixed, gaps[i]);
+          }
+        }, searchProgress, 256);
+        std::array<std::vector<std::size_t>, PoissonGrid::kPhases> byPhase;
+        std::size_t found = 0;
+        for (std::size_t i = 0; i < pending.size(); ++i)
+          if (hasGap[i]) {
+            byPhase[pending[i].local].push_back(i);
+            ++found;
+          }
+        if (found == 0)
+          break;
+        for (const auto& phase : byPhase)
+          parallelFor(0, phase.size(), [&](std::size_t k0, std::size_t k1) {
+            for (std::size_t k = k0; k < k1; ++k) {
+              const std::size_t i = phase[k];
+              const Vec3& p = gaps[i];
+              const bool conflict = grid.anyNeighbour(
+                  pending[i], [&](const Vec3& q, std::int32_t) { return (p - q).squaredNorm() < d2; });
+              if (!conflict)
+                grid.place(pending[i], p, 0);
+            }
+          }, 256);
+        std::vector<PoissonGrid::Cell> next;
+        next.reserve(found);
+        for (std::size_t i = 0; i < pending.size(); ++i)
+          if (hasGap[i])
+            next.push_back(pending[i]);
+        pending.swap(next);
+        fillProgress.report(fillFraction(rounds));
+      }
+    };
+    if (options.maximal) {
+      const auto t2 = Clock::now();
+      fillGaps(result.stats.fillRounds, progress.sub(0.5, 0.9));
+      result.stats.secondsFill = secondsSince(t2);
+    }
+    result.stats.afterFill = grid.sampleCount();
+    result.positions.reserve(result.stats.afterFill);
+    grid.forEachSample([&](const Vec3& p, std::int32_t) { result.positions.push_back(p); });
+
+    const SphMeasure measure{d, options.restDensity};
+    const bool relaxing = options.relax && options.relaxIterations > 0 && !result.positions.empty();
+    if (relaxing) {
+      // Relaxation and refill alternate: each fill closes the gaps the moves
+      // opened, and the next relaxation takes its particles in; the last fill
+      // leaves the packing maximal.
+      const int cycles = options.maximal ? std::min(kRelaxCycles, options.relaxIterations) : 1;
+      for (int cycle = 0; cycle < cycles; ++cycle) {
+        const auto t3 = Clock::now();
+        SphRelaxationOptions ro;
+        ro.iterations = options.relaxIterations * (cycle + 1) / cycles - options.relaxIterations * cycle / cycles;
+        const SphRelaxationStats rs = relaxSphDensity(
+            result.positions, domain, measure, ro,
+            progress.sub(0.9 + 0.09 * cycle / cycles, 0.9 + 0.09 * (cycle + 0.8) / cycles));
+        if (cycle == 0)
+          result.stats.before = rs.before;
+        result.stats.relaxIterations += rs.iterations;
+        result.stats.secondsRelax += secondsSince(t3);
+        if (options.maximal) {
+          // The moved particles go back into the grid (a cell's diagonal is 2r:
+          // still one per cell), and the fill closes the gaps the moves opened.
+          const auto t4 = Clock::now();
+          const Progress refillProgress =
+              progress.sub(0.9 + 0.09 * (cycle + 0.8) / cycles, 0.9 + 0.09 * (cycle + 1) / cycles);
+          grid.clearSamples();
+          for (BrickState& s : states)
+            s.blocked = 0; // their blockers moved
+          std::size_t placed = 0;
+          for (const Vec3& p : result.positions) {
+            if ((++placed & 0xffffu) == 0) // seconds on a million particles: answer an abort within
+              refillProgress.report(0.2 * static_cast<double>(placed) / static_cast<double>(result.positions.size()));
+            const auto c = grid.cellCoordinates(p);
+            const std::int32_t b = grid.findBrick(PoissonGrid::brickKeyOf(c));
+            const PoissonGrid::Cell cell{b, PoissonGrid::localOf(c)};
+            if (b < 0 || grid.occupied(cell))
+              throw std::logic_error("relaxation: a particle left the sampled cells, or two share a cell");
+            grid.place(cell, p, 0);
+            // The cells next to it that it covers entirely are blocked again: the fill skips them.
+            for (int k = -1; k <= 1; ++k)
+              for (int j = -1; j <= 1; ++j)
+                for (int i = -1; i <= 1; ++i) {
+                  const std::array<std::int64_t, 3> n{c[0] + i, c[1] + j, c[2] + k};
+                  const std::uint64_t key = PoissonGrid::brickKeyOf(n);
+                  const int local = PoissonGrid::localOf(n);
+                  if (farthestCorner2(grid.cellBox(key, local), p) >= d2)
+                    continue;
+                  const std::int32_t nb = grid.findBrick(key);
+                  if (nb >= 0)
+                    states[nb].blocked |= 1u << local;
+                }
+          }
+          fillGaps(result.stats.refillRounds, refillProgress.sub(0.2, 1.0));
+          result.stats.refilled += grid.sampleCount() - result.positions.size();
+          result.positions.clear();
+          grid.forEachSample([&](const Vec3& p, std::int32_t) { result.positions.push_back(p); });
+          result.stats.secondsRefill += secondsSince(t4);
+        }
+      }
+      result.stats.minimumDistanceAfterRelax = PointGrid(result.positions, 2 * d).minimumPairDistance(2 * d) / d; // cells of 2d: 27 to search
+      progress.report(0.993);
+    }
+    if (relaxing || options.computeDensityStatistics) {
+      const auto t5 = Clock::now();
+      const NeighbourBins bins(result.positions, measure.kernel().support());
+      const std::vector<double> densities = sphDensities(result.positions, bins, measure);
+      progress.report(0.996); // the statistics take seconds on a million particles: answer an abort between
+      result.stats.after =
+          densityStatistics(densities, interiorParticles(result.positions, domain, measure.interiorDepth(),
+                                                         progress.sub(0.996, 1.0)));
+      if (!relaxing)
+        result.stats.before = result.stats.after;
+      // The volume per particle that puts the interior at rest density by this
+      // measure: m / mean rho = 1 / mean sum_j W.
+      if (result.stats.after.mean > 0.0)
+        result.stats.restVolume = measure.mass() / result.stats.after.mean;
+      result.stats.secondsStatistics = secondsSince(t5);
+    }
+  });
+
+  const std::size_t count = result.positions.size();
+  result.stats.latticeRatio = result.stats.volume > 0 ? count * d * d * d / result.stats.volume : 0.0;
+  if (options.outputFrame == OutputFrame::InputUnits) // a prepared volume over scale_x scale_y scale_z
+    result.stats.restVolume /= options.toPrepared.scale.prod();
+  result.stats.suggestedMass = options.restDensity * result.stats.restVolume;
+  mapToFrame(result.positions, options.toPrepared, options.outputFrame);
+  const bool prepared = options.outputFrame == OutputFrame::Prepared;
+  result.radius = prepared ? r : r / options.toPrepared.scale.maxCoeff();
+  progress.report(1.0);
+  return result;
+}
+
+} // namespace leaven
