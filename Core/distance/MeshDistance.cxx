@@ -1,5 +1,6 @@
 #include "distance/MeshDistance.h"
 
+#include "distance/ClosestPoint.h"
 #include "support/Errors.h"
 
 #include <CGAL/AABB_traits.h>
@@ -24,36 +25,8 @@ using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
 Point toCgal(const Vec3& p) { return Point(p.x(), p.y(), p.z()); }
 Vec3 fromCgal(const Point& p) { return Vec3(p.x(), p.y(), p.z()); }
 
-/// The point of triangle (a, b, c) closest to p (Ericson, Real-Time Collision
-/// Detection, 5.1.5: by the Voronoi region of p).
-Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0.0 && d2 <= 0.0)
-    return a;
-  const Vec3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0.0 && d4 <= d3)
-    return b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0)
-    return a + (d1 / (d1 - d3)) * ab;
-  const Vec3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0.0 && d5 <= d6)
-    return c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0)
-    return a + (d2 / (d2 - d6)) * ac;
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0)
-    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
-  const double denominator = 1.0 / (va + vb + vc);
-  return a + ab * (vb * denominator) + ac * (vc * denominator);
-}
-
 Vec3 closestOnTriangle(const Vec3& p, const Triangle& t) {
-  return closestOnTriangle(p, fromCgal(t.vertex(0)), fromCgal(t.vertex(1)), fromCgal(t.vertex(2)));
+  return leaven::closestOnTriangle(p, fromCgal(t.vertex(0)), fromCgal(t.vertex(1)), fromCgal(t.vertex(2))).point;
 }
 
 /// CGAL traversal traits of the closest-point query, in place of CGAL's own
@@ -138,7 +111,7 @@ MeshDistance::MeshDistance(const TriangleMesh& mesh) : impl_(std::make_unique<Im
   impl_->mesh = mesh;
   impl_->triangles.reserve(mesh.triangles.size());
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-    if (!(mesh.areaVector(t).squaredNorm() > 0.0))
+    if (mesh.isDegenerate(t))
       continue;
     impl_->triangles.emplace_back(toCgal(mesh.corner(t, 0)), toCgal(mesh.corner(t, 1)), toCgal(mesh.corner(t, 2)));
     impl_->meshId.push_back(static_cast<std::int32_t>(t));

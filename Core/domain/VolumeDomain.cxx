@@ -22,32 +22,6 @@ constexpr double kTouchSlack = 1e-9;
 
 enum class Verdict { Pass, Fail, Undecided };
 
-double enclosedVolume(const TriangleMesh& mesh) {
-  double sum = 0.0;
-  for (const auto& tri : mesh.triangles) {
-    const Vec3& a = mesh.vertices[tri[0]];
-    sum += a.dot(mesh.vertices[tri[1]].cross(mesh.vertices[tri[2]]));
-  }
-  return std::abs(sum) / 6.0;
-}
-
-Box3 grown(const Box3& box, double by) {
-  return Box3(box.min().array() - by, box.max().array() + by);
-}
-
-/// Closed box containment that treats an empty box (min > max) as empty.
-bool containsPoint(const Box3& box, const Vec3& p) {
-  return (box.min().array() <= p.array()).all() && (p.array() <= box.max().array()).all();
-}
-bool containsBox(const Box3& outer, const Box3& inner) {
-  return !outer.isEmpty() && (outer.min().array() <= inner.min().array()).all() &&
-         (inner.max().array() <= outer.max().array()).all();
-}
-bool intersects(const Box3& a, const Box3& b) {
-  return !a.isEmpty() && !b.isEmpty() && (a.min().array() <= b.max().array()).all() &&
-         (b.min().array() <= a.max().array()).all();
-}
-
 /// One closed surface a point must be inside of (the mesh, normal mode) or
 /// outside of (the mesh inverted, an obstacle), with the clearance.
 struct SurfaceConstraint {
@@ -266,7 +240,7 @@ VolumeDomain::VolumeDomain(const SignedDistanceField& field, const VolumeDomainO
   for (const auto& o : options.obstacles)
     d.surfaces.push_back({o.get(), false, grown(o->meshBounds(), d.t), !o->stats().signJumpsOffSurface});
 
-  const double meshVolume = enclosedVolume(field.exact().mesh());
+  const double meshVolume = field.exact().mesh().enclosedVolume();
   d.volume = options.invert ? d.samplingBox.volume() - meshVolume : meshVolume;
 }
 

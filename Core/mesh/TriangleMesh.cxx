@@ -63,6 +63,13 @@ Vec3 TriangleMesh::unitNormal(std::size_t t) const {
   return len > 0.0 ? Vec3(n / len) : Vec3::Zero();
 }
 
+double TriangleMesh::signedVolume() const {
+  double six = 0.0;
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+    six += corner(t, 0).dot(corner(t, 1).cross(corner(t, 2)));
+  return six / 6.0;
+}
+
 double TriangleMesh::area() const {
   double sum = 0.0;
   for (std::size_t t = 0; t < triangles.size(); ++t)
@@ -229,13 +236,11 @@ MeshReport validateMesh(const TriangleMesh& mesh) {
   report.triangleCount = mesh.triangles.size();
 
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-    const auto& tri = mesh.triangles[t];
     if (mesh.isDegenerate(t))
       ++report.degenerateTriangles;
     report.area += mesh.triangleArea(t);
-    const Vec3& a = mesh.vertices[tri[0]];
-    report.signedVolume += a.dot(mesh.vertices[tri[1]].cross(mesh.vertices[tri[2]])) / 6.0;
   }
+  report.signedVolume = mesh.signedVolume();
 
   // Duplicates: sort each triangle's indices, then the list of triples.
   std::vector<TriangleMesh::Triangle> sorted(mesh.triangles);

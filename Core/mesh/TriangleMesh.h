@@ -6,6 +6,7 @@
 #include "support/Geometry.h"
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -33,11 +34,17 @@ struct TriangleMesh {
   Vec3 areaVector(std::size_t t) const;
   double triangleArea(std::size_t t) const { return 0.5 * areaVector(t).norm(); }
   /// A repeated corner, or an area negligible against the longest edge squared.
+  /// The one degeneracy rule: a degenerate triangle is no part of the surface
+  /// (not in the distance tree, no pseudonormal weight, counted by validateMesh()).
   bool isDegenerate(std::size_t t) const;
   /// Unit normal, or zero for a degenerate triangle.
   Vec3 unitNormal(std::size_t t) const;
   double area() const;
   Box3 bounds() const;
+  /// Sum of the signed volumes of the tetrahedra (origin, a, b, c): the volume
+  /// enclosed by a closed mesh, negative when it is wound inward. O(T).
+  double signedVolume() const;
+  double enclosedVolume() const { return std::abs(signedVolume()); }
 };
 
 /// The weld tolerance of cleanMesh(), relative to the bounding-box diagonal.

@@ -226,7 +226,7 @@ std::vector<Vec3> volumeProbes(const ProbeDomain& domain, const SignedDistanceFi
                                std::uint64_t seed, double cell) {
   std::vector<Vec3> out;
   // A first batch for the acceptance the mesh's volume predicts, with a margin.
-  const double mesh = enclosedVolume(field.exact().mesh()), box = domain.box.volume();
+  const double mesh = field.exact().mesh().enclosedVolume(), box = domain.box.volume();
   const double inside = domain.inverted ? box - mesh : mesh;
   const double expected = inside > 0.0 && box > 0.0 ? std::clamp(inside / box, 0.01, 1.0) : 1.0;
   std::size_t drawn = 0, batch = static_cast<std::size_t>(1.1 * static_cast<double>(n) / expected) + 256;

@@ -4,6 +4,7 @@
 #include "sampling/LatticeSlabs.h"
 #include "support/Memory.h"
 #include "support/Parallel.h"
+#include "distance/ClosestPoint.h"
 #include "distance/SdfSign.h"
 #include "sdf/SignedDistanceField.h"
 #include "support/Validation.h"
@@ -105,24 +106,6 @@ Box3 cellBox(const LatticeLayout& L, const Block& b) {
               Vec3(L.coordinate(0, b.hi[0], 0.0), L.coordinate(1, b.hi[1], 0.0), L.coordinate(2, b.hi[2], 0.0)));
 }
 
-bool intersects(const Box3& a, const Box3& b) {
-  return !a.isEmpty() && !b.isEmpty() && (a.min().array() <= b.max().array()).all() &&
-         (b.min().array() <= a.max().array()).all();
-}
-bool containsBox(const Box3& outer, const Box3& inner) {
-  return !outer.isEmpty() && (outer.min().array() <= inner.min().array()).all() &&
-         (inner.max().array() <= outer.max().array()).all();
-}
-bool containsPoint(const Box3& box, const Vec3& p) {
-  return (box.min().array() <= p.array()).all() && (p.array() <= box.max().array()).all();
-}
-Box3 grown(const Box3& box, double by) { return Box3(box.min().array() - by, box.max().array() + by); }
-double squaredDistance(const Box3& box, const Vec3& p) {
-  return (box.min() - p).cwiseMax(p - box.max()).cwiseMax(0.0).squaredNorm();
-}
-double squaredDistance(const Box3& a, const Box3& b) {
-  return (a.min() - b.max()).cwiseMax(b.min() - a.max()).cwiseMax(0.0).squaredNorm();
-}
 
 // ------------------------------------------------------------ the surfaces
 
@@ -135,51 +118,8 @@ struct Triangle {
   std::int32_t id; // mesh triangle
 };
 
-/// The closest point to p on triangle (a, b, c) by its Voronoi regions
-/// (vertices, edges, face); returns the squared distance. \p interior says
-/// that q lies inside the face, every barycentric coordinate above 1e-6
-/// (there the field's pseudonormal is the face normal).
-double closestPoint(const Vec3& p, const Triangle& t, Vec3& q, bool& interior) {
-  interior = false;
-  const Vec3 ab = t.b - t.a, ac = t.c - t.a, ap = p - t.a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0.0 && d2 <= 0.0) {
-    q = t.a;
-    return ap.squaredNorm();
-  }
-  const Vec3 bp = p - t.b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0.0 && d4 <= d3) {
-    q = t.b;
-    return bp.squaredNorm();
-  }
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) {
-    q = t.a + (d1 / (d1 - d3)) * ab;
-    return (p - q).squaredNorm();
-  }
-  const Vec3 cp = p - t.c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0.0 && d5 <= d6) {
-    q = t.c;
-    return cp.squaredNorm();
-  }
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) {
-    q = t.a + (d2 / (d2 - d6)) * ac;
-    return (p - q).squaredNorm();
-  }
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0) {
-    q = t.b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (t.c - t.b);
-    return (p - q).squaredNorm();
-  }
-  const double inv = 1.0 / (va + vb + vc);
-  const double v = vb * inv, w = vc * inv;
-  q = t.a + ab * v + ac * w;
-  interior = std::min({v, w, 1.0 - v - w}) > 1e-6;
-  return (p - q).squaredNorm();
-}
+/// The closest point of triangle t to p (the shared ClosestPoint.h).
+ClosestOnTriangle closest(const Vec3& p, const Triangle& t) { return closestOnTriangle(p, t.a, t.b, t.c); }
 
 /// A lower bound of the distance between a box and a triangle: that of the
 /// triangle's bounding box, and that of its plane.
@@ -209,7 +149,7 @@ std::shared_ptr<const MeshData> meshData(const SignedDistanceField& field) {
   data->triangles.reserve(field.exact().entryCount());
   for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
     const Vec3 area = mesh.areaVector(i);
-    if (!(area.squaredNorm() > 0.0)) // as MeshDistance: degenerate triangles are not part of the surface
+    if (mesh.isDegenerate(i)) // no part of the surface, nor of the distance tree
       continue;
     Triangle tri;
     tri.a = mesh.corner(i, 0);
@@ -410,10 +350,9 @@ private:
       v->resize(std::max(v->size(), ce));
     std::size_t nearest = cb;
     for (std::size_t k = cb; k < ce; ++k) {
-      Vec3 q;
-      bool interior;
-      const double d = std::sqrt(closestPoint(c, tris_[cand_[k]], q, interior));
-      const Vec3 g = d > 0.0 ? Vec3((c - q) / d) : Vec3::Zero();
+      const ClosestOnTriangle q = closest(c, tris_[cand_[k]]);
+      const double d = std::sqrt(q.squaredDistance);
+      const Vec3 g = d > 0.0 ? Vec3((c - q.point) / d) : Vec3::Zero();
       d_[k] = d;
       inv2d_[k] = d > 0.0 ? 0.5 / d : std::numeric_limits<double>::infinity();
       gx_[k] = g.x();
@@ -523,9 +462,7 @@ private:
         first = k;
       }
     }
-    Vec3 q;
-    bool interior;
-    double best2 = closestPoint(p, tris_[cand_[first]], q, interior);
+    double best2 = closest(p, tris_[cand_[first]]).squaredDistance;
     double best = std::sqrt(best2);
     ++evaluations_;
     for (const auto& [d, k] : order_) {
@@ -533,7 +470,7 @@ private:
         break;
       if (k == first || linear(k) > best + eps)
         continue;
-      const double d2 = closestPoint(p, tris_[cand_[k]], q, interior);
+      const double d2 = closest(p, tris_[cand_[k]]).squaredDistance;
       ++evaluations_;
       if (d2 < best2) {
         best2 = d2;
@@ -879,15 +816,13 @@ private:
       ++n.evaluated;
       double best = rho_ * rho_;
       std::int32_t bestTri = -1;
-      Vec3 bestPoint = Vec3::Zero(), q;
-      bool bestInterior = false, interior = false;
+      ClosestOnTriangle bestPoint;
       if (previous >= 0 && squaredDistance(tris[previous].box, p) <= best) {
-        const double d2 = closestPoint(p, tris[previous], q, interior);
-        if (d2 <= best) {
-          best = d2;
+        const ClosestOnTriangle c = closest(p, tris[previous]);
+        if (c.squaredDistance <= best) {
+          best = c.squaredDistance;
           bestTri = previous;
-          bestPoint = q;
-          bestInterior = interior;
+          bestPoint = c;
         }
       }
       for (const LeafCandidate& c : leaf_) {
@@ -899,13 +834,12 @@ private:
           continue;
         if (c.triangle == previous)
           continue;
-        const double d2 = closestPoint(p, tris[c.triangle], q, interior);
+        const ClosestOnTriangle q = closest(p, tris[c.triangle]);
         // Ties keep the earlier triangle: the order is fixed, so is the result.
-        if (d2 < best || (bestTri < 0 && d2 <= best)) {
-          best = d2;
+        if (q.squaredDistance < best || (bestTri < 0 && q.squaredDistance <= best)) {
+          best = q.squaredDistance;
           bestTri = c.triangle;
           bestPoint = q;
-          bestInterior = interior;
         }
       }
       previous = bestTri;
@@ -922,8 +856,8 @@ private:
         return;
       }
       tri_[idx] = bestTri;
-      closest_[idx] = bestPoint;
-      interior_[idx] = bestInterior;
+      closest_[idx] = bestPoint.point;
+      interior_[idx] = bestPoint.faceInterior;
       // With winding-number signs a point whose side matters finds it from neighbours.
       if (!s.pseudoNormals())
         groups_.push_back({b, true, dist_[idx], idx, p});

@@ -89,13 +89,6 @@ std::vector<char> firstLayer(const std::vector<Vec3>& prepared, const SignedDist
 
 } // namespace
 
-double enclosedVolume(const TriangleMesh& mesh) {
-  double six = 0.0;
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
-    six += mesh.corner(t, 0).dot(mesh.corner(t, 1).cross(mesh.corner(t, 2)));
-  return std::abs(six) / 6.0;
-}
-
 ParticleVolumes latticeVolumes(std::size_t count, double volumePerPoint, const AxisAlignedMap& toPrepared,
                                OutputFrame frame) {
   checkLength(volumePerPoint, "the lattice's volume per point");
@@ -114,7 +107,7 @@ ParticleVolumes blueNoiseVolumes(const std::vector<Vec3>& positions, const Signe
   const VolumeDomain domain(field, domainOptions);
   double target = domain.volume();
   for (const auto& obstacle : domainOptions.obstacles)
-    target -= enclosedVolume(obstacle->exact().mesh());
+    target -= obstacle->exact().mesh().enclosedVolume();
   ParticleVolumes out;
   out.method = "SphNumberDensity";
   out.kernel = "CubicSplineM4";

@@ -94,7 +94,4 @@ ParticleVolumes boundaryVolumes(const std::vector<Vec3>& positions, double spaci
 /// rho_0 * volume, per particle. \throw InvalidInput for a rest density that is not finite and positive.
 std::vector<double> particleMasses(const std::vector<double>& volume, double restDensity);
 
-/// The volume a closed mesh encloses (absolute value of the sum of signed tetrahedra). O(T).
-double enclosedVolume(const TriangleMesh& mesh);
-
 } // namespace leaven

@@ -232,7 +232,7 @@ TEST(ParticleVolume, BlueNoiseVolumesLeaveOutTheObstacles) {
   o.obstacles = {fieldOf(ball)};
   const VolumeBlueNoiseSamples s = sampleVolumeBlueNoise(*field, o);
   const ParticleVolumes v = blueNoiseVolumes(s.positions, *field, makeDomainOptions(o), o.toPrepared, o.outputFrame);
-  const double ballVolume = enclosedVolume(ball);
+  const double ballVolume = ball.enclosedVolume();
   EXPECT_NEAR(ballVolume, 4.0 / 3.0 * kPi * std::pow(0.25, 3), 0.02 * ballVolume); // the icosphere is inscribed
   EXPECT_NEAR(v.sum, 1.0 - ballVolume, 1e-12);
   EXPECT_GT(v.scale, 1.05);
@@ -275,5 +275,5 @@ TEST(ParticleVolume, BlueNoiseVolumesLeaveOutTheObstacles) {
 }
 
 TEST(ParticleVolume, EnclosedVolumeOfABox) {
-  EXPECT_NEAR(enclosedVolume(shapes::box(Vec3(-1, 0, 2), Vec3(2, 0.5, 2.25), 3)), 3 * 0.5 * 0.25, 1e-14);
+  EXPECT_NEAR(shapes::box(Vec3(-1, 0, 2), Vec3(2, 0.5, 2.25), 3).enclosedVolume(), 3 * 0.5 * 0.25, 1e-14);
 }
