@@ -17,7 +17,9 @@ add_library(LeavenCore STATIC
   distance/MeshDistance.cxx
   distance/SdfSign.cxx
   distance/WindingNumber.cxx
+  sdf/SdfBuilder.cxx
   sdf/SdfContinuity.cxx
+  sdf/SdfFile.cxx
   sdf/SignedDistanceField.cxx
   domain/VolumeDomain.cxx
   sph/ParticleVolume.cxx

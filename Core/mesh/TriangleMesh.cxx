@@ -345,4 +345,22 @@ std::string MeshReport::summary() const {
   return out.str();
 }
 
+std::uint64_t hashMesh(const TriangleMesh& mesh) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  auto bytes = [&](const void* data, std::size_t n) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < n; ++i) {
+      h ^= p[i];
+      h *= 0x100000001b3ULL;
+    }
+  };
+  const std::uint64_t counts[2] = {mesh.vertices.size(), mesh.triangles.size()};
+  bytes(counts, sizeof counts);
+  for (const Vec3& v : mesh.vertices)
+    bytes(v.data(), 3 * sizeof(double));
+  for (const auto& t : mesh.triangles)
+    bytes(t.data(), 3 * sizeof(std::int32_t));
+  return h;
+}
+
 } // namespace leaven

@@ -47,6 +47,10 @@ struct TriangleMesh {
   double enclosedVolume() const { return std::abs(signedVolume()); }
 };
 
+/// A hash of the mesh's vertices and triangles (FNV-1a over the raw data): the
+/// key of the fields cached and saved for a mesh.
+std::uint64_t hashMesh(const TriangleMesh& mesh);
+
 /// The weld tolerance of cleanMesh(), relative to the bounding-box diagonal.
 /// 1e-9: far above the rounding of double coordinates (1e-16 relative, so
 /// vertices a reader split or a transform rounded differently are merged),

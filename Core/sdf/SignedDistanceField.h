@@ -196,7 +196,4 @@ private:
   std::unique_ptr<Impl> impl_;
 };
 
-/// A hash of the mesh's vertices and triangles (FNV-1a over the raw data).
-std::uint64_t hashMesh(const TriangleMesh& mesh);
-
 } // namespace leaven
