@@ -71,12 +71,12 @@ struct BlockSplit {
   bool exists[8];
   bool split[3];
 
-  BlockSplit(const LatticeLayout& L, const Block& b) {
+  BlockSplit(const LatticeLayout& lattice, const Block& b) {
     double longest = 0.0;
     for (int a = 0; a < 3; ++a)
-      longest = std::max(longest, static_cast<double>(b.cells(a)) * L.geometry.cell[a]);
+      longest = std::max(longest, static_cast<double>(b.cells(a)) * lattice.geometry.cell[a]);
     for (int a = 0; a < 3; ++a)
-      split[a] = b.cells(a) > 1 && 2.0 * static_cast<double>(b.cells(a)) * L.geometry.cell[a] >= longest;
+      split[a] = b.cells(a) > 1 && 2.0 * static_cast<double>(b.cells(a)) * lattice.geometry.cell[a] >= longest;
     for (int c = 0; c < 8; ++c) {
       child[c] = b;
       exists[c] = true;
@@ -94,16 +94,16 @@ struct BlockSplit {
 };
 
 /// The box spanned by a block's lattice points (contains every computed position).
-Box3 siteBox(const LatticeLayout& L, const Block& b) {
-  return Box3(Vec3(L.coordinate(0, b.lo[0], L.siteMin.x()), L.coordinate(1, b.lo[1], L.siteMin.y()),
-                   L.coordinate(2, b.lo[2], L.siteMin.z())),
-              Vec3(L.coordinate(0, b.hi[0] - 1, L.siteMax.x()), L.coordinate(1, b.hi[1] - 1, L.siteMax.y()),
-                   L.coordinate(2, b.hi[2] - 1, L.siteMax.z())));
+Box3 siteBox(const LatticeLayout& lattice, const Block& b) {
+  return Box3(Vec3(lattice.coordinate(0, b.lo[0], lattice.siteMin.x()), lattice.coordinate(1, b.lo[1], lattice.siteMin.y()),
+                   lattice.coordinate(2, b.lo[2], lattice.siteMin.z())),
+              Vec3(lattice.coordinate(0, b.hi[0] - 1, lattice.siteMax.x()), lattice.coordinate(1, b.hi[1] - 1, lattice.siteMax.y()),
+                   lattice.coordinate(2, b.hi[2] - 1, lattice.siteMax.z())));
 }
 /// The box of a block's cells (contains its site box).
-Box3 cellBox(const LatticeLayout& L, const Block& b) {
-  return Box3(Vec3(L.coordinate(0, b.lo[0], 0.0), L.coordinate(1, b.lo[1], 0.0), L.coordinate(2, b.lo[2], 0.0)),
-              Vec3(L.coordinate(0, b.hi[0], 0.0), L.coordinate(1, b.hi[1], 0.0), L.coordinate(2, b.hi[2], 0.0)));
+Box3 cellBox(const LatticeLayout& lattice, const Block& b) {
+  return Box3(Vec3(lattice.coordinate(0, b.lo[0], 0.0), lattice.coordinate(1, b.lo[1], 0.0), lattice.coordinate(2, b.lo[2], 0.0)),
+              Vec3(lattice.coordinate(0, b.hi[0], 0.0), lattice.coordinate(1, b.hi[1], 0.0), lattice.coordinate(2, b.hi[2], 0.0)));
 }
 
 
@@ -123,12 +123,12 @@ ClosestOnTriangle closest(const Vec3& p, const Triangle& t) { return closestOnTr
 
 /// A lower bound of the distance between a box and a triangle: that of the
 /// triangle's bounding box, and that of its plane.
-bool mayComeWithin(const Triangle& t, const Box3& box, double rho) {
-  if (squaredDistance(t.box, box) > rho * rho)
+bool mayComeWithin(const Triangle& t, const Box3& box, double band) {
+  if (squaredDistance(t.box, box) > band * band)
     return false;
   const Vec3 c = box.center(), h = 0.5 * box.sizes();
   const double plane = std::abs(t.normal.dot(c) - t.offset) - t.absNormal.dot(h);
-  return plane <= rho;
+  return plane <= band;
 }
 
 /// What the sampler derives from a mesh for one run: its triangles as the
@@ -196,27 +196,27 @@ struct BrickGrid {
   std::size_t index(std::int64_t i, std::int64_t j, std::int64_t k) const {
     return static_cast<std::size_t>((k * n[1] + j) * n[0] + i);
   }
-  Block block(const LatticeLayout& L, std::size_t id) const {
+  Block block(const LatticeLayout& lattice, std::size_t id) const {
     const std::int64_t b = static_cast<std::int64_t>(id);
     const std::int64_t bi = b % n[0], bj = (b / n[0]) % n[1], bk = b / (n[0] * n[1]);
     return Block{{bi * kBrickCells, bj * kBrickCells, bk * kBrickCells},
-                 {std::min(L.count[0], (bi + 1) * kBrickCells), std::min(L.count[1], (bj + 1) * kBrickCells),
-                  std::min(L.count[2], (bk + 1) * kBrickCells)}};
+                 {std::min(lattice.count[0], (bi + 1) * kBrickCells), std::min(lattice.count[1], (bj + 1) * kBrickCells),
+                  std::min(lattice.count[2], (bk + 1) * kBrickCells)}};
   }
 };
 
-/// Lists, for each brick, the triangles that may come within rho of its cells.
-void binTriangles(Surface& s, const LatticeLayout& L, const BrickGrid& G, double rho) {
+/// Lists, for each brick, the triangles that may come within band of its cells.
+void binTriangles(Surface& s, const LatticeLayout& lattice, const BrickGrid& bricks, double band) {
   const std::vector<Triangle>& triangles = *s.triangles;
   const std::size_t nt = triangles.size();
   auto brickRange = [&](const Triangle& t, std::int64_t lo[3], std::int64_t hi[3]) {
     for (int a = 0; a < 3; ++a) {
-      const double first = static_cast<double>(L.first[a]); // |first| < 2^52: exact
-      const double c0 = std::floor((t.box.min()[a] - rho - L.anchor[a]) / L.geometry.cell[a]) - first;
-      const double c1 = std::floor((t.box.max()[a] + rho - L.anchor[a]) / L.geometry.cell[a]) - first;
+      const double first = static_cast<double>(lattice.first[a]); // |first| < 2^52: exact
+      const double c0 = std::floor((t.box.min()[a] - band - lattice.anchor[a]) / lattice.geometry.cell[a]) - first;
+      const double c1 = std::floor((t.box.max()[a] + band - lattice.anchor[a]) / lattice.geometry.cell[a]) - first;
       const double b0 = std::floor(c0 / kBrickCells), b1 = std::floor(c1 / kBrickCells);
-      lo[a] = static_cast<std::int64_t>(std::clamp(b0, 0.0, static_cast<double>(G.n[a])));
-      hi[a] = static_cast<std::int64_t>(std::clamp(b1 + 1.0, 0.0, static_cast<double>(G.n[a])));
+      lo[a] = static_cast<std::int64_t>(std::clamp(b0, 0.0, static_cast<double>(bricks.n[a])));
+      hi[a] = static_cast<std::int64_t>(std::clamp(b1 + 1.0, 0.0, static_cast<double>(bricks.n[a])));
     }
   };
   auto forBricks = [&](std::size_t t, auto&& f) {
@@ -225,28 +225,28 @@ void binTriangles(Surface& s, const LatticeLayout& L, const BrickGrid& G, double
     for (std::int64_t k = lo[2]; k < hi[2]; ++k)
       for (std::int64_t j = lo[1]; j < hi[1]; ++j)
         for (std::int64_t i = lo[0]; i < hi[0]; ++i) {
-          const std::size_t id = G.index(i, j, k);
-          if (mayComeWithin(triangles[t], cellBox(L, G.block(L, id)), rho))
+          const std::size_t id = bricks.index(i, j, k);
+          if (mayComeWithin(triangles[t], cellBox(lattice, bricks.block(lattice, id)), band))
             f(id);
         }
   };
-  std::vector<std::atomic<std::uint32_t>> counts(G.size());
+  std::vector<std::atomic<std::uint32_t>> counts(bricks.size());
   for (auto& c : counts)
     c.store(0, std::memory_order_relaxed);
   parallelFor(0, nt, [&](std::size_t begin, std::size_t end) {
     for (std::size_t t = begin; t < end; ++t)
       forBricks(t, [&](std::size_t id) { counts[id].fetch_add(1, std::memory_order_relaxed); });
   }, 256);
-  s.binStart.assign(G.size() + 1, 0);
+  s.binStart.assign(bricks.size() + 1, 0);
   std::uint64_t total = 0;
-  for (std::size_t b = 0; b < G.size(); ++b) {
+  for (std::size_t b = 0; b < bricks.size(); ++b) {
     s.binStart[b] = static_cast<std::uint32_t>(total);
     total += counts[b].load(std::memory_order_relaxed);
     if (total > std::numeric_limits<std::uint32_t>::max())
       throw InvalidInput("too many triangle-brick pairs for the lattice; use a larger radius");
     counts[b].store(static_cast<std::uint32_t>(s.binStart[b]), std::memory_order_relaxed);
   }
-  s.binStart[G.size()] = static_cast<std::uint32_t>(total);
+  s.binStart[bricks.size()] = static_cast<std::uint32_t>(total);
   s.bins.resize(static_cast<std::size_t>(total));
   parallelFor(0, nt, [&](std::size_t begin, std::size_t end) {
     for (std::size_t t = begin; t < end; ++t)
@@ -255,13 +255,13 @@ void binTriangles(Surface& s, const LatticeLayout& L, const BrickGrid& G, double
       });
   }, 256);
   // Sorted, so ties between equidistant triangles break the same way every run.
-  parallelFor(0, G.size(), [&](std::size_t begin, std::size_t end) {
+  parallelFor(0, bricks.size(), [&](std::size_t begin, std::size_t end) {
     for (std::size_t b = begin; b < end; ++b)
       std::sort(s.bins.begin() + s.binStart[b], s.bins.begin() + s.binStart[b + 1]);
   }, 64);
 }
 
-Surface makeSurface(const SignedDistanceField& field, bool wantInside, double t) {
+Surface makeSurface(const SignedDistanceField& field, bool wantInside, double clearance) {
   Surface s;
   s.field = &field;
   s.mesh = &field.exact().mesh();
@@ -269,14 +269,14 @@ Surface makeSurface(const SignedDistanceField& field, bool wantInside, double t)
   s.data = meshData(field);
   s.triangles = &s.data->triangles;
   s.bounds = field.meshBounds();
-  s.quick = grown(s.bounds, wantInside ? -t : t);
+  s.quick = grown(s.bounds, wantInside ? -clearance : clearance);
   return s;
 }
 
 // ------------------------------------------- exact distances off the band
 
 /// Exact distances from a brick's lattice points to a mesh, for the points
-/// the classification left farther than rho from it (the SignedDistance
+/// the classification left farther than band from it (the SignedDistance
 /// output). The brick is cut into top blocks of about 64 points; each gets
 /// from the distance tree the triangles whose box lies within d(c) + h of it
 /// (c its centre, d(c) from one closest-point query, h its half diagonal):
@@ -295,9 +295,9 @@ Surface makeSurface(const SignedDistanceField& field, bool wantInside, double t)
 /// tree query and list (hundreds of triangles on dense meshes) the rest.
 class FarDistances {
 public:
-  FarDistances(const LatticeLayout& L, const std::vector<Triangle>& triangles, const MeshDistance& tree)
-      : L_(L), tris_(triangles), tree_(tree),
-        top_(std::max<std::int64_t>(1, static_cast<std::int64_t>(std::cbrt(64.0 / L.sites + 1e-9)))) {}
+  FarDistances(const LatticeLayout& lattice, const std::vector<Triangle>& triangles, const MeshDistance& tree)
+      : lattice_(lattice), tris_(triangles), tree_(tree),
+        top_(std::max<std::int64_t>(1, static_cast<std::int64_t>(std::cbrt(64.0 / lattice.sites + 1e-9)))) {}
 
   /// dist[idx] = exact distance for every point of \p brick with need[idx]
   /// != 0, idx its local index (k, j, i, m order within the brick).
@@ -312,7 +312,7 @@ public:
                         {std::min(i + top_, brick.hi[0]), std::min(j + top_, brick.hi[1]), std::min(k + top_, brick.hi[2])}};
           if (!needed(b))
             continue;
-          const Box3 box = siteBox(L_, b);
+          const Box3 box = siteBox(lattice_, b);
           const Vec3 c = box.center();
           hint_ = tree_.closest(c, hint_);
           const double reach = (std::sqrt(hint_.squaredDistance) + 0.5 * box.diagonal().norm()) * (1.0 + 1e-9);
@@ -331,14 +331,14 @@ private:
 
   std::size_t index(std::int64_t i, std::int64_t j, std::int64_t k, int m) const {
     return static_cast<std::size_t>((((k - brick_.lo[2]) * brick_.cells(1) + (j - brick_.lo[1])) * brick_.cells(0) +
-                                     (i - brick_.lo[0])) * L_.sites + m);
+                                     (i - brick_.lo[0])) * lattice_.sites + m);
   }
 
   bool needed(const Block& b) const {
     for (std::int64_t k = b.lo[2]; k < b.hi[2]; ++k)
       for (std::int64_t j = b.lo[1]; j < b.hi[1]; ++j)
         for (std::int64_t i = b.lo[0]; i < b.hi[0]; ++i)
-          for (int m = 0; m < L_.sites; ++m)
+          for (int m = 0; m < lattice_.sites; ++m)
             if ((*need_)[index(i, j, k, m)])
               return true;
     return false;
@@ -346,19 +346,19 @@ private:
 
   /// The candidates' distance and gradient at c (arrays beside cand_); returns the nearest one's place.
   std::size_t centreData(const Vec3& c, std::size_t cb, std::size_t ce) {
-    for (auto* v : {&d_, &gx_, &gy_, &gz_, &inv2d_})
+    for (auto* v : {&distance_, &gx_, &gy_, &gz_, &inv2d_})
       v->resize(std::max(v->size(), ce));
     std::size_t nearest = cb;
     for (std::size_t k = cb; k < ce; ++k) {
       const ClosestOnTriangle q = closest(c, tris_[cand_[k]]);
       const double d = std::sqrt(q.squaredDistance);
       const Vec3 g = d > 0.0 ? Vec3((c - q.point) / d) : Vec3::Zero();
-      d_[k] = d;
+      distance_[k] = d;
       inv2d_[k] = d > 0.0 ? 0.5 / d : std::numeric_limits<double>::infinity();
       gx_[k] = g.x();
       gy_[k] = g.y();
       gz_[k] = g.z();
-      if (d < d_[nearest])
+      if (d < distance_[nearest])
         nearest = k;
     }
     evaluations_ += ce - cb;
@@ -369,9 +369,9 @@ private:
   void visit(const Block& b, std::size_t cb, std::size_t ce) {
     if (ce == cb || !needed(b))
       return;
-    const Vec3 c = siteBox(L_, b).center();
+    const Vec3 c = siteBox(lattice_, b).center();
     const std::size_t nearest = centreData(c, cb, ce);
-    if (b.cellCount() * L_.sites <= kLeafPoints || b.cellCount() == 1) {
+    if (b.cellCount() * lattice_.sites <= kLeafPoints || b.cellCount() == 1) {
       leaf(b, c, cb, ce, nearest);
       return;
     }
@@ -389,13 +389,13 @@ private:
   std::size_t reference(const Vec3& offset, std::size_t cb, std::size_t ce, std::size_t nearest) const {
     const double offset2 = offset.squaredNorm(), offsetNorm = std::sqrt(offset2);
     auto upper = [&](std::size_t k) {
-      return std::min(d_[k] + gx_[k] * offset.x() + gy_[k] * offset.y() + gz_[k] * offset.z() + offset2 * inv2d_[k],
-                      d_[k] + offsetNorm);
+      return std::min(distance_[k] + gx_[k] * offset.x() + gy_[k] * offset.y() + gz_[k] * offset.z() + offset2 * inv2d_[k],
+                      distance_[k] + offsetNorm);
     };
     std::size_t best = nearest;
     double least = upper(nearest);
     for (std::size_t k = cb; k < ce; ++k)
-      if (d_[k] - offsetNorm <= least) {
+      if (distance_[k] - offsetNorm <= least) {
         const double u = upper(k);
         if (u < least) {
           least = u;
@@ -407,21 +407,21 @@ private:
 
   /// Appends to cand_ the candidates of [cb, ce) that may be the closest somewhere in \p child.
   void keepFor(const Block& child, const Vec3& c, std::size_t cb, std::size_t ce, std::size_t nearest) {
-    const Box3 box = siteBox(L_, child);
+    const Box3 box = siteBox(lattice_, child);
     const Vec3 offset = box.center() - c, half = 0.5 * box.sizes();
     const double far = (offset.cwiseAbs() + half).norm(); // the largest |delta| in the child
     const std::size_t ref = reference(offset, cb, ce, nearest);
-    const double d0 = d_[ref], g0x = gx_[ref], g0y = gy_[ref], g0z = gz_[ref];
+    const double d0 = distance_[ref], g0x = gx_[ref], g0y = gy_[ref], g0z = gz_[ref];
     const double quadratic = far * far * inv2d_[ref], eps = slack(c, d0 + far);
     for (std::size_t k = cb; k < ce; ++k) {
       // min over the child of (the lower bound of k) - (each upper bound of the nearest) must not be positive
       const double ax = gx_[k] - g0x, ay = gy_[k] - g0y, az = gz_[k] - g0z;
-      const double belowQuadratic = (d_[k] - d0) + ax * offset.x() + ay * offset.y() + az * offset.z() -
+      const double belowQuadratic = (distance_[k] - d0) + ax * offset.x() + ay * offset.y() + az * offset.z() -
                                     std::abs(ax) * half.x() - std::abs(ay) * half.y() - std::abs(az) * half.z() -
                                     quadratic;
       if (belowQuadratic > eps)
         continue;
-      const double belowLipschitz = d_[k] + gx_[k] * offset.x() + gy_[k] * offset.y() + gz_[k] * offset.z() -
+      const double belowLipschitz = distance_[k] + gx_[k] * offset.x() + gy_[k] * offset.y() + gz_[k] * offset.z() -
                                     std::abs(gx_[k]) * half.x() - std::abs(gy_[k]) * half.y() -
                                     std::abs(gz_[k]) * half.z() - d0 - far;
       if (belowLipschitz <= eps)
@@ -432,16 +432,16 @@ private:
   void leaf(const Block& b, const Vec3& c, std::size_t cb, std::size_t ce, std::size_t nearest) {
     order_.clear();
     for (std::size_t k = cb; k < ce; ++k)
-      order_.push_back({d_[k], k});
+      order_.push_back({distance_[k], k});
     std::sort(order_.begin(), order_.end());
-    const double eps = slack(c, d_[nearest] + 0.5 * siteBox(L_, b).diagonal().norm());
+    const double eps = slack(c, distance_[nearest] + 0.5 * siteBox(lattice_, b).diagonal().norm());
     for (std::int64_t k = b.lo[2]; k < b.hi[2]; ++k)
       for (std::int64_t j = b.lo[1]; j < b.hi[1]; ++j)
         for (std::int64_t i = b.lo[0]; i < b.hi[0]; ++i)
-          for (int m = 0; m < L_.sites; ++m) {
+          for (int m = 0; m < lattice_.sites; ++m) {
             const std::size_t idx = index(i, j, k, m);
             if ((*need_)[idx])
-              (*dist_)[idx] = pointDistance(L_.position(i, j, k, m), c, eps);
+              (*dist_)[idx] = pointDistance(lattice_.position(i, j, k, m), c, eps);
           }
   }
 
@@ -449,7 +449,7 @@ private:
   double pointDistance(const Vec3& p, const Vec3& c, double eps) {
     const Vec3 delta = p - c;
     const double delta2 = delta.squaredNorm(), deltaNorm = std::sqrt(delta2);
-    auto linear = [&](std::size_t k) { return d_[k] + gx_[k] * delta.x() + gy_[k] * delta.y() + gz_[k] * delta.z(); };
+    auto linear = [&](std::size_t k) { return distance_[k] + gx_[k] * delta.x() + gy_[k] * delta.y() + gz_[k] * delta.z(); };
     // The least upper bound: candidates with d - |delta| above it cannot have it (upper >= exact >= d - |delta|).
     std::size_t first = order_.front().second;
     double leastUpper = std::numeric_limits<double>::infinity();
@@ -482,13 +482,13 @@ private:
 
   /// Calls f for each child of b, split as BrickWorker::visit() splits (BlockSplit).
   template <class F> void forEachChild(const Block& b, F&& f) const {
-    const BlockSplit split(L_, b);
+    const BlockSplit split(lattice_, b);
     for (int c = 0; c < 8; ++c)
       if (split.exists[c])
         f(split.child[c]);
   }
 
-  const LatticeLayout& L_;
+  const LatticeLayout& lattice_;
   const std::vector<Triangle>& tris_;
   const MeshDistance& tree_;
   const std::int64_t top_; // top block edge, in cells: about 64 points
@@ -497,7 +497,7 @@ private:
   Block brick_{};
   MeshDistance::Closest hint_;
   std::vector<std::int32_t> cand_;                 // a stack of candidate lists, one per open block
-  std::vector<double> d_, gx_, gy_, gz_, inv2d_;  // beside cand_: the data at the block centre
+  std::vector<double> distance_, gx_, gy_, gz_, inv2d_;  // beside cand_: the data at the block centre
   std::vector<std::pair<double, std::size_t>> order_;
   std::uint64_t evaluations_ = 0;
 };
@@ -525,8 +525,8 @@ struct Neighbour {
 
 /// The nearest neighbours (distance 2r) of each site, found by brute force
 /// over the surrounding cells.
-std::vector<std::vector<Neighbour>> nearestNeighbours(const LatticeLayout& L) {
-  const auto& g = L.geometry;
+std::vector<std::vector<Neighbour>> nearestNeighbours(const LatticeLayout& lattice) {
+  const auto& g = lattice.geometry;
   std::vector<std::vector<Neighbour>> out(g.sites.size());
   for (std::size_t m = 0; m < g.sites.size(); ++m) {
     const Vec3 p = g.sites[m].cwiseProduct(g.cell);
@@ -547,12 +547,12 @@ class BrickWorker {
 public:
   /// With \p distances, run() also gives the mesh's exact signed distance of
   /// the points that pass (distances()).
-  BrickWorker(const LatticeLayout& L, const BrickGrid& G, const std::vector<Surface>& surfaces,
-              const VolumeDomain& domain, const std::vector<std::vector<Neighbour>>& neighbours, double t, double rho,
+  BrickWorker(const LatticeLayout& lattice, const BrickGrid& bricks, const std::vector<Surface>& surfaces,
+              const VolumeDomain& domain, const std::vector<std::vector<Neighbour>>& neighbours, double clearance, double band,
               bool signOnly, bool distances)
-      : L_(L), G_(G), surfaces_(surfaces), domain_(domain), neighbours_(neighbours), t_(t), rho_(rho),
+      : lattice_(lattice), bricks_(bricks), surfaces_(surfaces), domain_(domain), neighbours_(neighbours), clearance_(clearance), band_(band),
         signOnly_(signOnly), distances_(distances),
-        far_(L, *surfaces.front().triangles, surfaces.front().field->exact()) {}
+        far_(lattice, *surfaces.front().triangles, surfaces.front().field->exact()) {}
 
   /// Fills alive() (one byte per point of the brick) with the decisions.
   /// Returns false when no point of the brick passes.
@@ -573,17 +573,17 @@ public:
   const Block& brick() const { return brick_; }
   std::size_t localIndex(std::int64_t i, std::int64_t j, std::int64_t k, int m) const {
     return static_cast<std::size_t>((((k - brick_.lo[2]) * dims_[1] + (j - brick_.lo[1])) * dims_[0] +
-                                     (i - brick_.lo[0])) * L_.sites + m);
+                                     (i - brick_.lo[0])) * lattice_.sites + m);
   }
 
 private:
   bool classify(std::size_t brickId, Counters& n) {
-    brick_ = G_.block(L_, brickId);
+    brick_ = bricks_.block(lattice_, brickId);
     brickId_ = brickId;
     for (int a = 0; a < 3; ++a)
       dims_[a] = brick_.cells(a);
-    points_ = static_cast<std::size_t>(brick_.cellCount()) * static_cast<std::size_t>(L_.sites);
-    const Box3 box = siteBox(L_, brick_);
+    points_ = static_cast<std::size_t>(brick_.cellCount()) * static_cast<std::size_t>(lattice_.sites);
+    const Box3 box = siteBox(lattice_, brick_);
     const bool invert = domain_.options().invert;
     if (invert && !intersects(domain_.wallBox(), box))
       return false;
@@ -631,14 +631,14 @@ private:
         sd_.push_back(sign * meshDistance_[idx]);
   }
 
-  enum : std::uint8_t { kFar = 1, kNear = 2 }; // d > rho / d <= rho known exactly
+  enum : std::uint8_t { kFar = 1, kNear = 2 }; // d > band / d <= band known exactly
 
   template <class F> void forEachPoint(const Block& b, F&& f) const {
     for (std::int64_t k = b.lo[2]; k < b.hi[2]; ++k)
       for (std::int64_t j = b.lo[1]; j < b.hi[1]; ++j)
         for (std::int64_t i = b.lo[0]; i < b.hi[0]; ++i)
-          for (int m = 0; m < L_.sites; ++m)
-            f(localIndex(i, j, k, m), L_.position(i, j, k, m));
+          for (int m = 0; m < lattice_.sites; ++m)
+            f(localIndex(i, j, k, m), lattice_.position(i, j, k, m));
   }
 
   bool passes(const Surface& s, int sign) const { return s.wantInside ? sign < 0 : sign > 0; }
@@ -687,7 +687,7 @@ private:
     if (!s.wantInside && !intersects(s.quick, box))
       return true;
     const std::uint32_t b0 = s.binStart[brickId_], b1 = s.binStart[brickId_ + 1];
-    if (b0 == b1) // the brick and rho around it are free of this surface: one side
+    if (b0 == b1) // the brick and band around it are free of this surface: one side
       return passes(s, freeSign(s, box.center(), n));
     ++n.bandBricks;
     materialize();
@@ -708,39 +708,39 @@ private:
         return;
       if (mesh && state_[idx] == kNear)
         meshDistance_[idx] = dist_[idx]; // exact: the point's candidate list was complete
-      const bool distanceOk = signOnly_ || state_[idx] == kFar || dist_[idx] >= t_;
-      alive_[idx] = distanceOk && passes(s, sign_[idx] != 0 ? sign_[idx] : closestSign(s, idx, L_.position(i, j, k, m)));
+      const bool distanceOk = signOnly_ || state_[idx] == kFar || dist_[idx] >= clearance_;
+      alive_[idx] = distanceOk && passes(s, sign_[idx] != 0 ? sign_[idx] : closestSign(s, idx, lattice_.position(i, j, k, m)));
       any |= alive_[idx] != 0;
     });
     return any;
   }
 
-  /// Candidates cand_[cb, ce) are those that may come within rho of block b's points.
+  /// Candidates cand_[cb, ce) are those that may come within band of block b's points.
   void visit(const Surface& s, const Block& b, std::size_t cb, std::size_t ce, Counters& n) {
-    if (ce == cb) { // no triangle within rho of the block: one side, to be found
+    if (ce == cb) { // no triangle within band of the block: one side, to be found
       forEachIndex(b, [&](std::size_t idx, std::int64_t, std::int64_t, std::int64_t, int) {
         state_[idx] = kFar;
-        dist_[idx] = rho_;
+        dist_[idx] = band_;
       });
-      groups_.push_back({b, false, rho_, 0, Vec3::Zero()});
+      groups_.push_back({b, false, band_, 0, Vec3::Zero()});
       return;
     }
-    if (b.cellCount() * L_.sites <= kLeafPoints || b.cellCount() == 1) {
+    if (b.cellCount() * lattice_.sites <= kLeafPoints || b.cellCount() == 1) {
       evaluateLeaf(s, b, cb, ce, n);
       return;
     }
     // Split the axes at least half as long as the longest (physically).
-    const BlockSplit halves(L_, b);
+    const BlockSplit halves(lattice_, b);
     const Block (&child)[8] = halves.child;
     const bool (&exists)[8] = halves.exists;
     const bool (&split)[3] = halves.split;
     Box3 childBox[8];
     for (int c = 0; c < 8; ++c)
       if (exists[c])
-        childBox[c] = siteBox(L_, child[c]);
+        childBox[c] = siteBox(lattice_, child[c]);
     // One pass over the candidates hands each to the children it may reach.
     const std::vector<Triangle>& tris = *s.triangles;
-    const double rho2 = rho_ * rho_;
+    const double band2 = band_ * band_;
     const std::size_t base = cand_.size();
     std::size_t count[8] = {0, 0, 0, 0, 0, 0, 0, 0};
     mask_.resize(std::max(mask_.size(), ce));
@@ -758,10 +758,10 @@ private:
         if (!exists[c])
           continue;
         const double d2 = gap[0][c & 1] + gap[1][(c >> 1) & 1] + gap[2][(c >> 2) & 1];
-        if (d2 > rho2)
+        if (d2 > band2)
           continue;
         const Vec3 centre = childBox[c].center(), half = 0.5 * childBox[c].sizes();
-        if (std::abs(tri.normal.dot(centre) - tri.offset) - tri.absNormal.dot(half) > rho_)
+        if (std::abs(tri.normal.dot(centre) - tri.offset) - tri.absNormal.dot(half) > band_)
           continue;
         m |= std::uint8_t(1u << c);
         ++count[c];
@@ -792,7 +792,7 @@ private:
     for (std::int64_t k = b.lo[2]; k < b.hi[2]; ++k)
       for (std::int64_t j = b.lo[1]; j < b.hi[1]; ++j)
         for (std::int64_t i = b.lo[0]; i < b.hi[0]; ++i)
-          for (int m = 0; m < L_.sites; ++m)
+          for (int m = 0; m < lattice_.sites; ++m)
             f(localIndex(i, j, k, m), i, j, k, m);
   }
 
@@ -800,7 +800,7 @@ private:
   /// nearest candidates (by bounding box) first so the others are skipped.
   void evaluateLeaf(const Surface& s, const Block& b, std::size_t cb, std::size_t ce, Counters& n) {
     const std::vector<Triangle>& tris = *s.triangles;
-    const Box3 box = siteBox(L_, b);
+    const Box3 box = siteBox(lattice_, b);
     order_.clear();
     for (std::size_t k = cb; k < ce; ++k)
       order_.push_back({squaredDistance(tris[cand_[k]].box, box), cand_[k]});
@@ -810,11 +810,11 @@ private:
     for (const auto& o : order_)
       leaf_.push_back({o.first, tris[o.second].box, o.second});
     // A point closer than the clearance fails whatever its side: stop at the first such triangle.
-    const double failBelow = signOnly_ ? -1.0 : t_ * t_;
+    const double failBelow = signOnly_ ? -1.0 : clearance_ * clearance_;
     std::int32_t previous = -1; // the last point's closest triangle: usually this one's too
     forEachPoint(b, [&](std::size_t idx, const Vec3& p) {
       ++n.evaluated;
-      double best = rho_ * rho_;
+      double best = band_ * band_;
       std::int32_t bestTri = -1;
       ClosestOnTriangle bestPoint;
       if (previous >= 0 && squaredDistance(tris[previous].box, p) <= best) {
@@ -843,10 +843,10 @@ private:
         }
       }
       previous = bestTri;
-      if (bestTri < 0) { // farther than rho from the surface
+      if (bestTri < 0) { // farther than band from the surface
         state_[idx] = kFar;
-        dist_[idx] = rho_;
-        groups_.push_back({b, true, rho_, idx, p});
+        dist_[idx] = band_;
+        groups_.push_back({b, true, band_, idx, p});
         return;
       }
       state_[idx] = kNear;
@@ -905,7 +905,7 @@ private:
     for (std::size_t g = 0; g < groups_.size(); ++g)
       if (!done_[g]) {
         const Group& gr = groups_[g];
-        assign(gr, freeSign(s, gr.single ? gr.position : siteBox(L_, gr.block).center(), n));
+        assign(gr, freeSign(s, gr.single ? gr.position : siteBox(lattice_, gr.block).center(), n));
         done_[g] = 1;
         propagate();
       }
@@ -928,7 +928,7 @@ private:
     const std::size_t idx = localIndex(i, j, k, m);
     if (state_[idx] == 0)
       return 0;
-    const Vec3 p = L_.position(i, j, k, m);
+    const Vec3 p = lattice_.position(i, j, k, m);
     const double reach = radius + dist_[idx];
     if (!(squaredDistance(box, p) < reach * reach))
       return 0;
@@ -936,8 +936,8 @@ private:
   }
 
   int pointNeighbourSign(const Surface& s, const Group& g) {
-    const std::size_t cell = g.point / static_cast<std::size_t>(L_.sites);
-    const int m = static_cast<int>(g.point % static_cast<std::size_t>(L_.sites));
+    const std::size_t cell = g.point / static_cast<std::size_t>(lattice_.sites);
+    const int m = static_cast<int>(g.point % static_cast<std::size_t>(lattice_.sites));
     const std::int64_t i = brick_.lo[0] + static_cast<std::int64_t>(cell % static_cast<std::size_t>(dims_[0]));
     const std::int64_t j =
       brick_.lo[1] + static_cast<std::int64_t>((cell / static_cast<std::size_t>(dims_[0])) % static_cast<std::size_t>(dims_[1]));
@@ -951,7 +951,7 @@ private:
 
   /// Scans the layer of cells just outside each face of the block.
   int blockNeighbourSign(const Surface& s, const Group& g) {
-    const Box3 box = siteBox(L_, g.block);
+    const Box3 box = siteBox(lattice_, g.block);
     for (int a = 0; a < 3; ++a)
       for (int side = 0; side < 2; ++side) {
         Block layer = g.block;
@@ -960,19 +960,19 @@ private:
         for (std::int64_t k = layer.lo[2]; k < layer.hi[2]; ++k)
           for (std::int64_t j = layer.lo[1]; j < layer.hi[1]; ++j)
             for (std::int64_t i = layer.lo[0]; i < layer.hi[0]; ++i)
-              for (int m = 0; m < L_.sites; ++m)
+              for (int m = 0; m < lattice_.sites; ++m)
                 if (const int found = signIfReaching(s, i, j, k, m, box, g.radius))
                   return found;
       }
     return 0;
   }
 
-  const LatticeLayout& L_;
-  const BrickGrid& G_;
+  const LatticeLayout& lattice_;
+  const BrickGrid& bricks_;
   const std::vector<Surface>& surfaces_;
   const VolumeDomain& domain_;
   const std::vector<std::vector<Neighbour>>& neighbours_;
-  const double t_, rho_;
+  const double clearance_, band_;
   const bool signOnly_, distances_;
   FarDistances far_;
   std::vector<double> meshDistance_; // distances only: per point, the exact distance to the mesh or -1
@@ -1011,15 +1011,15 @@ void setBits(std::uint64_t* row, std::int64_t from, std::int64_t to) {
 }
 
 /// Writes a brick's decisions into the bitset (atomic OR: words are shared).
-void storeBrick(const LatticeLayout& L, const BrickWorker& worker, std::vector<std::uint64_t>& bits) {
+void storeBrick(const LatticeLayout& lattice, const BrickWorker& worker, std::vector<std::uint64_t>& bits) {
   const Block& b = worker.brick();
   auto row = [&](std::int64_t j, std::int64_t k) {
-    return bits.data() + static_cast<std::size_t>(k * L.count[1] + j) * L.wordsPerRow;
+    return bits.data() + static_cast<std::size_t>(k * lattice.count[1] + j) * lattice.wordsPerRow;
   };
   if (worker.all()) { // whole rows of bits [lo * M, hi * M)
     for (std::int64_t k = b.lo[2]; k < b.hi[2]; ++k)
       for (std::int64_t j = b.lo[1]; j < b.hi[1]; ++j)
-        setBits(row(j, k), b.lo[0] * L.sites, b.hi[0] * L.sites);
+        setBits(row(j, k), b.lo[0] * lattice.sites, b.hi[0] * lattice.sites);
     return;
   }
   const auto& alive = worker.alive();
@@ -1029,10 +1029,10 @@ void storeBrick(const LatticeLayout& L, const BrickWorker& worker, std::vector<s
       std::uint64_t word = 0;
       std::int64_t wordIndex = -1;
       for (std::int64_t i = b.lo[0]; i < b.hi[0]; ++i)
-        for (int m = 0; m < L.sites; ++m) {
+        for (int m = 0; m < lattice.sites; ++m) {
           if (!alive[worker.localIndex(i, j, k, m)])
             continue;
-          const std::int64_t bit = i * L.sites + m;
+          const std::int64_t bit = i * lattice.sites + m;
           if (bit / 64 != wordIndex) {
             if (wordIndex >= 0)
               __atomic_fetch_or(r + wordIndex, word, __ATOMIC_RELAXED);
@@ -1047,19 +1047,19 @@ void storeBrick(const LatticeLayout& L, const BrickWorker& worker, std::vector<s
 }
 
 /// Every lattice point by VolumeDomain::contains(): for fields whose sign may jump off the surface.
-void classifyPointByPoint(const LatticeLayout& L, const VolumeDomain& domain, std::vector<std::uint64_t>& bits,
+void classifyPointByPoint(const LatticeLayout& lattice, const VolumeDomain& domain, std::vector<std::uint64_t>& bits,
                           const Progress& progress) {
   parallelForWithProgress(
-      static_cast<std::size_t>(L.rows()),
+      static_cast<std::size_t>(lattice.rows()),
       [&](std::size_t begin, std::size_t end) {
         for (std::size_t r = begin; r < end; ++r) {
-          const std::int64_t j = static_cast<std::int64_t>(r) % L.count[1];
-          const std::int64_t k = static_cast<std::int64_t>(r) / L.count[1];
-          std::uint64_t* row = bits.data() + r * static_cast<std::size_t>(L.wordsPerRow);
-          for (std::int64_t i = 0; i < L.count[0]; ++i)
-            for (int m = 0; m < L.sites; ++m)
-              if (domain.contains(L.position(i, j, k, m))) {
-                const std::int64_t bit = i * L.sites + m;
+          const std::int64_t j = static_cast<std::int64_t>(r) % lattice.count[1];
+          const std::int64_t k = static_cast<std::int64_t>(r) / lattice.count[1];
+          std::uint64_t* row = bits.data() + r * static_cast<std::size_t>(lattice.wordsPerRow);
+          for (std::int64_t i = 0; i < lattice.count[0]; ++i)
+            for (int m = 0; m < lattice.sites; ++m)
+              if (domain.contains(lattice.position(i, j, k, m))) {
+                const std::int64_t bit = i * lattice.sites + m;
                 row[bit / 64] |= std::uint64_t(1) << (bit % 64);
               }
         }
@@ -1069,22 +1069,22 @@ void classifyPointByPoint(const LatticeLayout& L, const VolumeDomain& domain, st
 
 /// Decides every brick into the bitset; with \p distances, also keeps each
 /// brick's signed distances (of its passing points, in local order).
-void classifyBricks(const LatticeLayout& L, const BrickGrid& G, const std::vector<Surface>& surfaces,
-                    const VolumeDomain& domain, double t, double rho, bool signOnly, std::vector<std::uint64_t>& bits,
+void classifyBricks(const LatticeLayout& lattice, const BrickGrid& bricks, const std::vector<Surface>& surfaces,
+                    const VolumeDomain& domain, double clearance, double band, bool signOnly, std::vector<std::uint64_t>& bits,
                     std::vector<std::vector<double>>* distances, VolumeGridSamples::Stats& st,
                     const Progress& progress) {
-  const auto neighbours = nearestNeighbours(L);
+  const auto neighbours = nearestNeighbours(lattice);
   std::mutex mutex;
   Counters total;
   parallelForWithProgress(
-      G.size(),
+      bricks.size(),
       [&](std::size_t begin, std::size_t end) {
-        BrickWorker worker(L, G, surfaces, domain, neighbours, t, rho, signOnly, distances != nullptr);
+        BrickWorker worker(lattice, bricks, surfaces, domain, neighbours, clearance, band, signOnly, distances != nullptr);
         Counters n;
         for (std::size_t id = begin; id < end; ++id) {
           if (!worker.run(id, n))
             continue;
-          storeBrick(L, worker, bits);
+          storeBrick(lattice, worker, bits);
           if (distances)
             (*distances)[id] = std::move(worker.distances());
         }
@@ -1092,7 +1092,7 @@ void classifyBricks(const LatticeLayout& L, const BrickGrid& G, const std::vecto
         total.add(n);
       },
       progress, 8); // a chunk of bricks shares one worker's scratch
-  st.bricks = G.size();
+  st.bricks = bricks.size();
   st.bandBricks = total.bandBricks;
   st.exactDistances = total.evaluated;
   st.freeGroups = total.groups;
@@ -1103,9 +1103,9 @@ void classifyBricks(const LatticeLayout& L, const BrickGrid& G, const std::vecto
 }
 
 /// offset[r] = particles in the rows before r (offset.back() = all).
-std::vector<std::uint64_t> rowOffsets(const LatticeLayout& L, const std::vector<std::uint64_t>& bits) {
-  const std::size_t rows = static_cast<std::size_t>(L.rows());
-  const std::size_t wpr = static_cast<std::size_t>(L.wordsPerRow);
+std::vector<std::uint64_t> rowOffsets(const LatticeLayout& lattice, const std::vector<std::uint64_t>& bits) {
+  const std::size_t rows = static_cast<std::size_t>(lattice.rows());
+  const std::size_t wpr = static_cast<std::size_t>(lattice.wordsPerRow);
   std::vector<std::uint64_t> offset(rows + 1, 0);
   parallelFor(0, rows, [&](std::size_t begin, std::size_t end) {
     for (std::size_t r = begin; r < end; ++r) {
@@ -1124,8 +1124,8 @@ std::vector<std::uint64_t> rowOffsets(const LatticeLayout& L, const std::vector<
 /// row's offset plus the particles of the row before it, so bricks write
 /// disjoint ranges, in lattice order (k, j, i, m) whatever the thread count.
 struct Emission {
-  const LatticeLayout& L;
-  const BrickGrid& G;
+  const LatticeLayout& lattice;
+  const BrickGrid& bricks;
   const std::vector<std::uint64_t>& bits;
   const std::vector<std::uint64_t>& offset;
   bool inputUnits;
@@ -1139,7 +1139,7 @@ struct Emission {
   std::vector<double> signedDistance{};
 
   void run(const Progress& progress) {
-    parallelForWithProgress(G.size(), [&](std::size_t begin, std::size_t end) {
+    parallelForWithProgress(bricks.size(), [&](std::size_t begin, std::size_t end) {
       MeshDistance::Closest hint;
       for (std::size_t id = begin; id < end; ++id)
         brick(id, hint);
@@ -1149,14 +1149,14 @@ struct Emission {
   static int popcount(std::uint64_t w) { return __builtin_popcountll(w); }
 
   void brick(std::size_t id, MeshDistance::Closest& hint) {
-    const Block b = G.block(L, id);
+    const Block b = bricks.block(lattice, id);
     const bool distances = !signedDistance.empty();
     const double* values = distances && brickDistances ? (*brickDistances)[id].data() : nullptr;
-    const std::int64_t from = b.lo[0] * L.sites, to = b.hi[0] * L.sites;
-    const std::size_t wpr = static_cast<std::size_t>(L.wordsPerRow);
+    const std::int64_t from = b.lo[0] * lattice.sites, to = b.hi[0] * lattice.sites;
+    const std::size_t wpr = static_cast<std::size_t>(lattice.wordsPerRow);
     for (std::int64_t k = b.lo[2]; k < b.hi[2]; ++k)
       for (std::int64_t j = b.lo[1]; j < b.hi[1]; ++j) {
-        const std::size_t r = static_cast<std::size_t>(k * L.count[1] + j);
+        const std::size_t r = static_cast<std::size_t>(k * lattice.count[1] + j);
         const std::uint64_t* row = bits.data() + r * wpr;
         const std::int64_t w0 = from / 64, w1 = (to - 1) / 64;
         std::size_t o = static_cast<std::size_t>(offset[r]);
@@ -1171,7 +1171,7 @@ struct Emission {
             word &= (std::uint64_t(1) << (to - w * 64)) - 1;
           for (; word; word &= word - 1) {
             const std::int64_t bit = w * 64 + __builtin_ctzll(word);
-            const Vec3 p = L.position(bit / L.sites, j, k, static_cast<int>(bit % L.sites));
+            const Vec3 p = lattice.position(bit / lattice.sites, j, k, static_cast<int>(bit % lattice.sites));
             if (values)
               signedDistance[o] = *values++;
             else if (distances)
@@ -1268,57 +1268,57 @@ VolumeGridSamples sampleVolumeGrid(const SignedDistanceField& field, const Volum
   validateOptions(options);
   const VolumeDomain domain(field, makeDomainOptions(options));
 
-  LatticeLayout L;
-  L.geometry = latticeGeometry(options.lattice, options.radius);
-  L.sites = static_cast<int>(L.geometry.sites.size());
-  L.siteMin = L.siteMax = L.geometry.sites[0];
-  for (const Vec3& s : L.geometry.sites) {
-    L.siteMin = L.siteMin.cwiseMin(s);
-    L.siteMax = L.siteMax.cwiseMax(s);
+  LatticeLayout lattice;
+  lattice.geometry = latticeGeometry(options.lattice, options.radius);
+  lattice.sites = static_cast<int>(lattice.geometry.sites.size());
+  lattice.siteMin = lattice.siteMax = lattice.geometry.sites[0];
+  for (const Vec3& s : lattice.geometry.sites) {
+    lattice.siteMin = lattice.siteMin.cwiseMin(s);
+    lattice.siteMax = lattice.siteMax.cwiseMax(s);
   }
   const Box3& box = domain.samplingBox();
-  L.anchor = options.origin == LatticeOrigin::World ? Vec3::Zero() : box.min();
-  double points = static_cast<double>(L.sites);
+  lattice.anchor = options.origin == LatticeOrigin::World ? Vec3::Zero() : box.min();
+  double points = static_cast<double>(lattice.sites);
   for (int a = 0; a < 3; ++a) {
     // One spare cell on each side: the rule, not the range, decides the boundary.
-    const double lo = std::floor((box.min()[a] - L.anchor[a]) / L.geometry.cell[a]) - 1.0;
-    const double hi = std::ceil((box.max()[a] - L.anchor[a]) / L.geometry.cell[a]) + 1.0;
+    const double lo = std::floor((box.min()[a] - lattice.anchor[a]) / lattice.geometry.cell[a]) - 1.0;
+    const double hi = std::ceil((box.max()[a] - lattice.anchor[a]) / lattice.geometry.cell[a]) + 1.0;
     if (!(std::isfinite(lo) && std::isfinite(hi) && std::abs(lo) < 0x1p52 && std::abs(hi) < 0x1p52 && hi - lo < 0x1p40))
       throw LimitExceeded(describeLength("Radius", options.radius, options.toPrepared) +
                           " is too small for the size of the sampling box (" + formatNumber(box.sizes()[a]) +
                           " along axis " + std::to_string(a) + ", prepared frame)");
-    L.first[a] = static_cast<std::int64_t>(lo);
-    L.count[a] = static_cast<std::int64_t>(hi - lo);
+    lattice.first[a] = static_cast<std::int64_t>(lo);
+    lattice.count[a] = static_cast<std::int64_t>(hi - lo);
     points *= hi - lo;
   }
-  L.wordsPerRow = (L.count[0] * L.sites + 63) / 64;
+  lattice.wordsPerRow = (lattice.count[0] * lattice.sites + 63) / 64;
 
   VolumeGridSamples out;
   auto& st = out.stats;
   st.volume = domain.volume();
-  double estimate = std::max(0.0, st.volume) / L.geometry.volumePerPoint();
+  double estimate = std::max(0.0, st.volume) / lattice.geometry.volumePerPoint();
   if (options.pieces > 1) {
     // This piece's slab of whole planes: the rest of the lattice is another piece's.
     PlaneWorkOptions w;
-    w.z0 = L.coordinate(2, 0, 0.5);
-    w.dz = L.geometry.cell.z();
-    w.planes = L.count[2];
-    w.pointArea = L.geometry.cell.x() * L.geometry.cell.y() / L.sites;
-    w.bandWidth = 2.0 * 1.01 * std::max(domain.clearance(), L.geometry.nearestNeighbour);
+    w.z0 = lattice.coordinate(2, 0, 0.5);
+    w.dz = lattice.geometry.cell.z();
+    w.planes = lattice.count[2];
+    w.pointArea = lattice.geometry.cell.x() * lattice.geometry.cell.y() / lattice.sites;
+    w.bandWidth = 2.0 * 1.01 * std::max(domain.clearance(), lattice.geometry.nearestNeighbour);
     w.invert = options.invert;
     w.boxArea = box.sizes().x() * box.sizes().y();
     const std::vector<double> work = planeWork(field.exact().mesh(), w);
     const std::vector<std::int64_t> bounds = splitByWork(work, options.pieces);
     const std::int64_t k0 = bounds[options.piece], k1 = bounds[options.piece + 1];
     double total = 0.0, mine = 0.0;
-    for (std::int64_t k = 0; k < L.count[2]; ++k) {
+    for (std::int64_t k = 0; k < lattice.count[2]; ++k) {
       total += work[k];
       mine += k >= k0 && k < k1 ? work[k] : 0.0;
     }
     estimate *= total > 0.0 ? mine / total : 0.0;
-    points *= static_cast<double>(k1 - k0) / static_cast<double>(L.count[2]);
-    L.first[2] += k0;
-    L.count[2] = k1 - k0;
+    points *= static_cast<double>(k1 - k0) / static_cast<double>(lattice.count[2]);
+    lattice.first[2] += k0;
+    lattice.count[2] = k1 - k0;
   }
   const double limit = static_cast<double>(options.maximumParticles);
   const std::string what = describeLength("Radius", options.radius, options.toPrepared) + " gives about " +
@@ -1340,26 +1340,26 @@ VolumeGridSamples sampleVolumeGrid(const SignedDistanceField& field, const Volum
   st.estimatedCount = static_cast<std::uint64_t>(std::min(estimate, 0x1p63));
   st.latticePoints = static_cast<std::uint64_t>(points); // < 64 * limit
 
-  out.lattice = L.geometry;
-  out.anchor = L.anchor;
+  out.lattice = lattice.geometry;
+  out.anchor = lattice.anchor;
   for (int a = 0; a < 3; ++a) {
-    out.firstIndex[a] = L.first[a];
-    out.cellCount[a] = L.count[a];
+    out.firstIndex[a] = lattice.first[a];
+    out.cellCount[a] = lattice.count[a];
   }
   const bool inputUnits = options.outputFrame == OutputFrame::InputUnits;
   out.radius = inputUnits && options.toPrepared.isUniform() ? options.radius / options.toPrepared.scale.x()
                                                             : options.radius;
-  if (L.count[2] == 0)
+  if (lattice.count[2] == 0)
     return out; // a piece with no plane (more pieces than planes)
 
-  // Points closer than rho to a surface get their exact distance from a
-  // complete candidate list; rho exceeds the clearance and the nearest-
-  // neighbour distance, so a point farther than rho shares the side of its
+  // Points closer than band to a surface get their exact distance from a
+  // complete candidate list; band exceeds the clearance and the nearest-
+  // neighbour distance, so a point farther than band shares the side of its
   // lattice neighbours (their surface-free balls overlap), which lie in the
   // neighbouring cells.
-  const double t = domain.clearance();
+  const double clearance = domain.clearance();
   const bool signOnly = options.surfaceClearance == 0.0;
-  const double rho = 1.01 * std::max(t, L.geometry.nearestNeighbour);
+  const double band = 1.01 * std::max(clearance, lattice.geometry.nearestNeighbour);
 
   // A field whose sign may change away from its surface (an open mesh, its
   // winding number 1/2 across a hole) breaks the surface-free-ball argument:
@@ -1371,37 +1371,37 @@ VolumeGridSamples sampleVolumeGrid(const SignedDistanceField& field, const Volum
   st.pointByPoint = openSurface;
 
   withThreads(options.threads, [&] {
-    BrickGrid G;
+    BrickGrid bricks;
     for (int a = 0; a < 3; ++a)
-      G.n[a] = (L.count[a] + kBrickCells - 1) / kBrickCells;
-    std::vector<std::uint64_t> bits(static_cast<std::size_t>(L.rows() * static_cast<std::uint64_t>(L.wordsPerRow)), 0);
+      bricks.n[a] = (lattice.count[a] + kBrickCells - 1) / kBrickCells;
+    std::vector<std::uint64_t> bits(static_cast<std::size_t>(lattice.rows() * static_cast<std::uint64_t>(lattice.wordsPerRow)), 0);
     std::vector<std::vector<double>> distances; // per brick, with signedDistance: its passing points' values
     if (openSurface) {
       const auto t1 = Clock::now();
-      classifyPointByPoint(L, domain, bits, progress.sub(0.0, 0.85));
+      classifyPointByPoint(lattice, domain, bits, progress.sub(0.0, 0.85));
       st.exactSigns = domain.exactQueries();
       st.secondsClassify = secondsSince(t1);
     } else {
       const auto t0 = Clock::now();
       std::vector<Surface> surfaces;
-      surfaces.push_back(makeSurface(field, !options.invert, t));
+      surfaces.push_back(makeSurface(field, !options.invert, clearance));
       for (const auto& o : options.obstacles)
-        surfaces.push_back(makeSurface(*o, false, t));
+        surfaces.push_back(makeSurface(*o, false, clearance));
       for (Surface& s : surfaces)
-        binTriangles(s, L, G, rho);
+        binTriangles(s, lattice, bricks, band);
       progress.report(0.05);
       st.secondsBins = secondsSince(t0);
       const auto t1 = Clock::now();
       if (options.signedDistance)
-        distances.resize(G.size());
-      classifyBricks(L, G, surfaces, domain, t, rho, signOnly, bits, options.signedDistance ? &distances : nullptr,
+        distances.resize(bricks.size());
+      classifyBricks(lattice, bricks, surfaces, domain, clearance, band, signOnly, bits, options.signedDistance ? &distances : nullptr,
                      st, progress.sub(0.05, 0.85));
       st.secondsClassify = secondsSince(t1);
     }
 
     // Count per row, then emit brick by brick at the rows' offsets (lattice order k, j, i, m).
     const auto t2 = Clock::now();
-    const std::vector<std::uint64_t> offset = rowOffsets(L, bits);
+    const std::vector<std::uint64_t> offset = rowOffsets(lattice, bits);
     st.count = offset.back();
     if (st.count > options.maximumParticles)
       throw LimitExceeded(std::to_string(st.count) + " particles are above MaximumParticles " +
@@ -1410,7 +1410,7 @@ VolumeGridSamples sampleVolumeGrid(const SignedDistanceField& field, const Volum
                     std::to_string(st.count) + " particles, which",
                 static_cast<double>(bits.size()) * 8.0 + static_cast<double>(st.count) * perParticle,
                 options.memoryLimit);
-    Emission e{L, G, bits, offset, inputUnits, options.toPrepared};
+    Emission e{lattice, bricks, bits, offset, inputUnits, options.toPrepared};
     e.positions.resize(static_cast<std::size_t>(st.count));
     if (options.signedDistance) {
       e.signedDistance.resize(static_cast<std::size_t>(st.count));
@@ -1423,7 +1423,7 @@ VolumeGridSamples sampleVolumeGrid(const SignedDistanceField& field, const Volum
     out.signedDistance = std::move(e.signedDistance);
     st.secondsEmit = secondsSince(t2);
   });
-  st.densityRatio = st.volume > 0.0 ? static_cast<double>(st.count) * L.geometry.volumePerPoint() / st.volume : 0.0;
+  st.densityRatio = st.volume > 0.0 ? static_cast<double>(st.count) * lattice.geometry.volumePerPoint() / st.volume : 0.0;
   return out;
 }
 

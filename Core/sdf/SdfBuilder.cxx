@@ -64,11 +64,10 @@
 /// queue order; reductions are serial. The field is the same for any thread count.
 ///
 /// Complexity: build O(L * (p^3 + 27) * Q) for L leaves and Q the cost of one
-/// exact query (O(log T) nodes for T triangles; about 2.5 us on 100k
-/// triangles, which dominates; the winding number, where used, adds about a
-/// tenth), plus the degree ladder (about a quarter more); continuity
-/// O(iterations * faces * p^3); bounds O(L * p^6) without queries.
-/// value() is O(depth + p^3) (about 150 ns).
+/// exact query (O(log T) nodes for T triangles; it dominates, the winding
+/// number where used adds about a tenth), plus the degree ladder (about a
+/// quarter more); continuity O(iterations * faces * p^3); bounds O(L * p^6)
+/// without queries. A query, value(), is O(depth + p^3).
 
 #include "sdf/SdfContinuity.h"
 #include "sdf/SdfFieldData.h"
@@ -198,7 +197,7 @@ bool signJumps(const std::array<Sample, 27>& lattice, double spacing) {
 class Builder {
 public:
   Builder(FieldData& impl, const SuspectTriangles& suspect, const Progress& progress)
-      : d_(impl), o_(impl.options), suspect_(suspect), progress_(progress) {}
+      : field_(impl), options_(impl.options), suspect_(suspect), progress_(progress) {}
 
   void run();
 
@@ -231,14 +230,14 @@ private:
     std::size_t distance = 0, winding = 0;
   };
   struct Decision {
-    int kind = 0; // 0 nothing, 1 degree + 1, 2 split
+    enum class Kind { Keep, RaiseDegree, Split } kind = Kind::Keep;
     Fit raised;
     std::vector<Leaf> children;
     Counters counters;
   };
 
-  FieldData& d_;
-  const SdfOptions& o_;
+  FieldData& field_;
+  const SdfOptions& options_;
   const SuspectTriangles& suspect_;
   const Progress& progress_;
   std::vector<Leaf> leaves_;
@@ -260,7 +259,7 @@ private:
   int cellSign(const Leaf& leaf) const;
   Decision decide(const Leaf& leaf, int phase) const;
   bool refinable(const Leaf& leaf) const {
-    return !leaf.signJump && (leaf.fit.degree < o_.maximumDegree || leaf.cell.depth < o_.maximumDepth);
+    return !leaf.signJump && (leaf.fit.degree < options_.maximumDegree || leaf.cell.depth < options_.maximumDepth);
   }
   /// Phase 0: by the error estimate. Phase 1 (options.boundRefinement > 0): by
   /// the measured bound; leaves whose bound exceeds boundRefinement targets are
@@ -275,9 +274,9 @@ private:
   /// vectors of coefficients for the conjugate gradient (measured: the
   /// post-process then needs about as much again as the leaves).
   double leafBytes(int degree) const {
-    const double n = degree + 1, q = o_.maximumDegree + 1;
+    const double n = degree + 1, q = options_.maximumDegree + 1;
     double bytes = 2.0 * sizeof(Leaf) + sizeof(Sample) * n * n * n + sizeof(double) * coefficientCount(degree) + 64.0;
-    if (o_.continuity)
+    if (options_.continuity)
       bytes += 4.0 * (2.0 * sizeof(double) * q * (q + 1) / 2 + 64.0) + 8.0 * sizeof(double) * coefficientCount(degree);
     return bytes;
   }
@@ -294,16 +293,16 @@ private:
 
 Builder::LatticePoint Builder::exactAt(const Vec3& x, const MeshDistance::Closest* hint, Counters& counters) const {
   LatticePoint lp;
-  lp.closest = hint ? d_.distance->closest(x, *hint) : d_.distance->closest(x);
+  lp.closest = hint ? field_.distance->closest(x, *hint) : field_.distance->closest(x);
   ++counters.distance;
   const double u = std::sqrt(lp.closest.squaredDistance);
   double s;
-  if (d_.stats.sign == SignMethod::WindingNumber) {
-    lp.winding = static_cast<float>(d_.orientation * (*d_.winding)(x));
+  if (field_.stats.sign == SignMethod::WindingNumber) {
+    lp.winding = static_cast<float>(field_.orientation * (*field_.winding)(x));
     ++counters.winding;
     s = lp.winding >= 0.5f ? -1.0 : 1.0;
   } else {
-    s = d_.pseudoInside(x, lp.closest) ? -1.0 : 1.0;
+    s = field_.pseudoInside(x, lp.closest) ? -1.0 : 1.0;
   }
   lp.sample.value = s * u;
   if (u > kOnSurface * diagonal_)
@@ -318,9 +317,9 @@ Builder::Leaf Builder::makeLeaf(const LeafCell& cell, const LatticePoint* points
   // of the bounds. Points already known (shared with a parent) are passed in.
   Leaf leaf;
   leaf.cell = cell;
-  leaf.size = d_.tree.rootSize * std::ldexp(1.0, -cell.depth);
+  leaf.size = field_.tree.rootSize * std::ldexp(1.0, -cell.depth);
   for (int a = 0; a < 3; ++a)
-    leaf.min[a] = d_.tree.origin[a] + static_cast<double>(cell.min[a]) * unit_;
+    leaf.min[a] = field_.tree.origin[a] + static_cast<double>(cell.min[a]) * unit_;
   const double half = 0.5 * leaf.size;
   LatticePoint own[27];
   const LatticePoint* at[27];
@@ -336,8 +335,8 @@ Builder::Leaf Builder::makeLeaf(const LeafCell& cell, const LatticePoint* points
   }
   leaf.centre.closest = at[13]->closest;
   leaf.centre.u = std::sqrt(leaf.centre.closest.squaredDistance);
-  leaf.target = o_.tolerance * diagonal_ + o_.farFieldSlope * std::max(0.0, leaf.centre.u - std::sqrt(3.0) * half);
-  const bool winding = d_.stats.sign == SignMethod::WindingNumber;
+  leaf.target = options_.tolerance * diagonal_ + options_.farFieldSlope * std::max(0.0, leaf.centre.u - std::sqrt(3.0) * half);
+  const bool winding = field_.stats.sign == SignMethod::WindingNumber;
   int common = 0;
   bool agree = true;
   for (int i = 0; i < 27; ++i) {
@@ -359,7 +358,7 @@ std::vector<Builder::Leaf> Builder::makeChildren(const Leaf& parent, Counters& c
   // own lattice. Exact values are only needed for the 98 others.
   LatticePoint grid[125];
   bool known[125] = {};
-  const bool winding = d_.stats.sign == SignMethod::WindingNumber;
+  const bool winding = field_.stats.sign == SignMethod::WindingNumber;
   for (int i = 0; i < 27; ++i) {
     const int g = (2 * (i / 9)) * 25 + (2 * ((i / 3) % 3)) * 5 + 2 * (i % 3);
     grid[g].sample = parent.lattice[i];
@@ -392,7 +391,7 @@ std::vector<Builder::Leaf> Builder::makeChildren(const Leaf& parent, Counters& c
 }
 
 int Builder::cellSign(const Leaf& leaf) const {
-  if (d_.stats.sign == SignMethod::PseudoNormal)
+  if (field_.stats.sign == SignMethod::PseudoNormal)
     return leaf.lattice[13].value < 0.0 ? -1 : 1;
   return leaf.latticeSign; // winding number at all 27 lattice points on one side, with margin
 }
@@ -403,7 +402,7 @@ Builder::Fit Builder::fit(const Leaf& leaf, int degree, Counters& counters) cons
   const double half = 0.5 * leaf.size;
   const bool surfaceFree = leaf.centre.u > 0.5 * std::sqrt(3.0) * leaf.size * (1.0 + 1e-9);
   const int constantSign = surfaceFree ? cellSign(leaf) : 0;
-  const bool winding = d_.stats.sign == SignMethod::WindingNumber;
+  const bool winding = field_.stats.sign == SignMethod::WindingNumber;
   enum Trust : int { Unknown, Yes, No };
   Trust trust[2] = {Unknown, Unknown}; // pseudonormal side inside / outside, winding mode
 
@@ -419,28 +418,28 @@ Builder::Fit Builder::fit(const Leaf& leaf, int degree, Counters& counters) cons
       for (int c = 0; c < n; ++c, ++q) {
         const Vec3 x(leaf.min.x() + half * (1.0 + g.node[n][a]), leaf.min.y() + half * (1.0 + g.node[n][b]),
                      leaf.min.z() + half * (1.0 + g.node[n][c]));
-        const MeshDistance::Closest cl = d_.distance->closest(x, hint);
+        const MeshDistance::Closest cl = field_.distance->closest(x, hint);
         ++counters.distance;
         hint = cl;
         const double u = std::sqrt(cl.squaredDistance);
         int s = constantSign;
         if (s == 0) {
           if (!winding) {
-            s = d_.pseudoInside(x, cl) ? -1 : 1;
+            s = field_.pseudoInside(x, cl) ? -1 : 1;
           } else if (suspect_.localSafe[cl.triangle]) {
-            const bool pseudoIn = d_.pseudoInside(x, cl);
+            const bool pseudoIn = field_.pseudoInside(x, cl);
             Trust& t = trust[pseudoIn ? 0 : 1];
             if (t == Yes) {
               s = pseudoIn ? -1 : 1;
             } else {
-              const double w = d_.orientation * (*d_.winding)(x);
+              const double w = field_.orientation * (*field_.winding)(x);
               ++counters.winding;
               s = w >= 0.5 ? -1 : 1;
               if (t == Unknown)
                 t = ((w >= 0.5) == pseudoIn && std::abs(w - 0.5) > kTrustMargin) ? Yes : No;
             }
           } else {
-            s = d_.windingInside(x) ? -1 : 1;
+            s = field_.windingInside(x) ? -1 : 1;
             ++counters.winding;
           }
         }
@@ -499,14 +498,14 @@ double Builder::estimateError(const Fit& f, const double* V, const Leaf& leaf) c
   // L2 and their maximum is left to errorBound().
   const int p = f.degree, n = p + 1;
   const GaussRules& g = gauss();
-  const double base = o_.tolerance * diagonal_;
+  const double base = options_.tolerance * diagonal_;
   double weighted = 0.0;
   std::size_t q = 0;
   for (int a = 0; a < n; ++a)
     for (int b = 0; b < n; ++b)
       for (int c = 0; c < n; ++c, ++q) {
         const double r = sdf::evaluate(f.coefficients.data(), p, g.node[n][a], g.node[n][b], g.node[n][c]) - V[q];
-        const double allowance = base + o_.farFieldSlope * std::abs(V[q]);
+        const double allowance = base + options_.farFieldSlope * std::abs(V[q]);
         weighted += g.weight[n][a] * g.weight[n][b] * g.weight[n][c] * (r / allowance) * (r / allowance);
       }
   double norms[kMaxDegree + 1] = {};
@@ -521,18 +520,18 @@ double Builder::estimateError(const Fit& f, const double* V, const Leaf& leaf) c
 Builder::Decision Builder::decide(const Leaf& leaf, int phase) const {
   Decision dec;
   const int p = leaf.fit.degree;
-  const bool canP = p < o_.maximumDegree, canH = leaf.cell.depth < o_.maximumDepth;
-  const int childDegree = std::max(std::min(o_.initialDegree, p), p - kChildDegreeDrop);
+  const bool canP = p < options_.maximumDegree, canH = leaf.cell.depth < options_.maximumDepth;
+  const int childDegree = std::max(std::min(options_.initialDegree, p), p - kChildDegreeDrop);
   if (phase == 1) {
     // A kink the bound cannot pass: split (raise the degree at the depth limit).
     if (canH) {
       dec.children = makeChildren(leaf, dec.counters);
       for (Leaf& child : dec.children)
         child.fit = fit(child, childDegree, dec.counters);
-      dec.kind = 2;
+      dec.kind = Decision::Kind::Split;
     } else if (canP) {
       dec.raised = fit(leaf, p + 1, dec.counters);
-      dec.kind = 1;
+      dec.kind = Decision::Kind::RaiseDegree;
     }
     return dec;
   }
@@ -560,16 +559,16 @@ Builder::Decision Builder::decide(const Leaf& leaf, int phase) const {
     gainH = (error - std::sqrt(sum)) / addedH;
   }
   if (!canP && !canH)
-    dec.kind = 0;
+    dec.kind = Decision::Kind::Keep;
   else if (!dec.children.empty() && (gainH > gainP || !canP))
-    dec.kind = 2;
+    dec.kind = Decision::Kind::Split;
   else
-    dec.kind = 1;
+    dec.kind = Decision::Kind::RaiseDegree;
   return dec;
 }
 
 void Builder::refine(const Progress& progress, int phase) {
-  SdfStats& st = d_.stats;
+  SdfStats& st = field_.stats;
   using Entry = std::pair<double, std::int32_t>; // (estimate / target, leaf)
   auto worse = [](const Entry& x, const Entry& y) {
     return x.first < y.first || (x.first == y.first && x.second > y.second);
@@ -577,7 +576,7 @@ void Builder::refine(const Progress& progress, int phase) {
   std::priority_queue<Entry, std::vector<Entry>, decltype(worse)> queue(worse);
   auto ratio = [&](const Leaf& l) {
     return phase == 0 ? l.fit.estimate
-                      : measuredBound(l, l.fit.coefficients.data(), l.fit.degree) / (o_.boundRefinement * l.target);
+                      : measuredBound(l, l.fit.coefficients.data(), l.fit.degree) / (options_.boundRefinement * l.target);
   };
   auto consider = [&](std::int32_t i) {
     const Leaf& l = leaves_[i];
@@ -592,7 +591,7 @@ void Builder::refine(const Progress& progress, int phase) {
   }
   for (std::size_t i = 0; i < leaves_.size(); ++i)
     consider(static_cast<std::int32_t>(i));
-  const double budget = static_cast<double>(resolveMemoryLimit(o_.memoryLimit));
+  const double budget = static_cast<double>(resolveMemoryLimit(options_.memoryLimit));
 
   const double firstWorst = queue.empty() ? 1.0 : queue.top().first;
   double done = 0.0;
@@ -630,7 +629,7 @@ void Builder::refine(const Progress& progress, int phase) {
       Decision& dec = decisions[i];
       st.distanceQueries += dec.counters.distance;
       st.windingQueries += dec.counters.winding;
-      if (stop || dec.kind == 0)
+      if (stop || dec.kind == Decision::Kind::Keep)
         continue;
       const std::int32_t index = work[i];
       Leaf& leaf = leaves_[index];
@@ -639,22 +638,22 @@ void Builder::refine(const Progress& progress, int phase) {
       for (const Leaf& c : dec.children)
         childCoefficients += coefficientCount(c.fit.degree);
       const std::size_t removed = coefficientCount(p);
-      const std::size_t added = dec.kind == 1 ? coefficientCount(p + 1) - removed
+      const std::size_t added = dec.kind == Decision::Kind::RaiseDegree ? coefficientCount(p + 1) - removed
                                               : (childCoefficients > removed ? childCoefficients - removed : 0);
       double addedBytes = -leafBytes(p);
-      if (dec.kind == 1)
+      if (dec.kind == Decision::Kind::RaiseDegree)
         addedBytes += leafBytes(p + 1);
       else
         for (const Leaf& c : dec.children)
           addedBytes += leafBytes(c.fit.degree);
-      if (total + added > o_.maximumCoefficients || bytes + addedBytes > budget) {
+      if (total + added > options_.maximumCoefficients || bytes + addedBytes > budget) {
         st.budgetReached = true;
         stop = true;
         continue;
       }
-      total = total - removed + (dec.kind == 1 ? coefficientCount(p + 1) : childCoefficients);
+      total = total - removed + (dec.kind == Decision::Kind::RaiseDegree ? coefficientCount(p + 1) : childCoefficients);
       bytes += addedBytes;
-      if (dec.kind == 1) {
+      if (dec.kind == Decision::Kind::RaiseDegree) {
         ++st.pRefinements;
         leaf.fit = std::move(dec.raised);
         consider(index);
@@ -684,7 +683,7 @@ void Builder::refine(const Progress& progress, int phase) {
                      firstWorst > 1.0 ? std::clamp(1.0 - std::log(std::max(worst, 1.0)) / std::log(firstWorst), 0.0, 1.0)
                                       : 1.0,
                      std::min(1.0, bytes / budget),
-                     std::min(1.0, static_cast<double>(total) / static_cast<double>(o_.maximumCoefficients))});
+                     std::min(1.0, static_cast<double>(total) / static_cast<double>(options_.maximumCoefficients))});
     progress.report(done);
   }
 }
@@ -720,11 +719,11 @@ void Builder::trim() {
     }
   }, 64);
   for (std::uint8_t t : trimmed)
-    d_.stats.trimmedLeaves += t;
+    field_.stats.trimmedLeaves += t;
 }
 
 void Builder::pack(std::vector<LeafCell>& cells) {
-  Octree& t = d_.tree;
+  Octree& t = field_.tree;
   int depth = 0;
   for (const Leaf& l : leaves_)
     depth = std::max(depth, l.cell.depth);
@@ -790,7 +789,7 @@ std::array<double, 8> Builder::octantBounds(const Leaf& leaf, const double* c, i
   for (int i = 0; i < 27; ++i)
     check(i / 9 - 1.0, (i / 3) % 3 - 1.0, i % 3 - 1.0, leaf.lattice[i]);
   for (double& b : bound)
-    b *= o_.boundSafety;
+    b *= options_.boundSafety;
   return bound;
 }
 
@@ -800,7 +799,7 @@ double Builder::measuredBound(const Leaf& leaf, const double* c, int p) const {
 }
 
 void Builder::measureBounds(const Progress& progress) {
-  Octree& t = d_.tree;
+  Octree& t = field_.tree;
   parallelForWithProgress(leaves_.size(), [&](std::size_t begin, std::size_t end) {
     for (std::size_t l = begin; l < end; ++l) {
       const auto b = octantBounds(leaves_[l], t.coefficients.data() + t.offset[l], t.degree[l]);
@@ -810,12 +809,12 @@ void Builder::measureBounds(const Progress& progress) {
 }
 
 void Builder::run() {
-  SdfStats& st = d_.stats;
-  Octree& t = d_.tree;
-  diagonal_ = d_.bounds.diagonal().norm();
+  SdfStats& st = field_.stats;
+  Octree& t = field_.tree;
+  diagonal_ = field_.bounds.diagonal().norm();
 
   // Root grid of cubes over the padded box, centred on it.
-  const Box3 padded = paddedBox(d_.bounds, o_.padding);
+  const Box3 padded = paddedBox(field_.bounds, options_.padding);
   const Vec3 sizes = padded.sizes();
   const double shortest = std::max(sizes.minCoeff(), sizes.maxCoeff() / kMaxRootsPerAxis);
   const int perLongest = std::clamp(static_cast<int>(std::lround(sizes.maxCoeff() / shortest)), 1, kMaxRootsPerAxis);
@@ -824,7 +823,7 @@ void Builder::run() {
     t.rootCount[a] = std::clamp(static_cast<int>(std::ceil(sizes[a] / t.rootSize - 1e-9)), 1, kMaxRootsPerAxis);
   const Vec3 extent(t.rootCount[0] * t.rootSize, t.rootCount[1] * t.rootSize, t.rootCount[2] * t.rootSize);
   t.origin = padded.center() - 0.5 * extent;
-  d_.domain = Box3(t.origin, t.origin + extent);
+  field_.domain = Box3(t.origin, t.origin + extent);
   unit_ = t.rootSize * std::ldexp(1.0, -kMaxDepth);
 
   const std::size_t roots = static_cast<std::size_t>(t.rootCount[0]) * t.rootCount[1] * t.rootCount[2];
@@ -839,7 +838,7 @@ void Builder::run() {
       LeafCell cell;
       cell.min = {std::int64_t(i) << kMaxDepth, std::int64_t(j) << kMaxDepth, std::int64_t(k) << kMaxDepth};
       Leaf leaf = makeLeaf(cell, nullptr, counters[r]);
-      leaf.fit = fit(leaf, o_.initialDegree, counters[r]);
+      leaf.fit = fit(leaf, options_.initialDegree, counters[r]);
       leaf.node = static_cast<std::int32_t>(r);
       leaves_[r] = std::move(leaf);
     }
@@ -853,7 +852,7 @@ void Builder::run() {
 
   auto start = Clock::now();
   refine(progress_.sub(0.05, 0.6), 0);
-  if (o_.boundRefinement > 0.0)
+  if (options_.boundRefinement > 0.0)
     refine(progress_.sub(0.6, 0.7), 1);
   trim();
   for (const Leaf& l : leaves_)
@@ -863,13 +862,13 @@ void Builder::run() {
   st.secondsRefinement = secondsSince(start);
 
   start = Clock::now();
-  if (o_.continuity && leaves_.size() > 1) {
-    const double tightest = o_.tolerance * diagonal_;
+  if (options_.continuity && leaves_.size() > 1) {
+    const double tightest = options_.tolerance * diagonal_;
     std::vector<double> stiffness(leaves_.size());
     for (std::size_t l = 0; l < leaves_.size(); ++l)
       stiffness[l] = (tightest / leaves_[l].target) * (tightest / leaves_[l].target);
-    const ContinuityResult c = enforceContinuity(t, cells, stiffness, o_.continuityPenalty,
-                                                 o_.continuityGradientWeight, progress_.sub(0.7, 0.8));
+    const ContinuityResult c = enforceContinuity(t, cells, stiffness, options_.continuityPenalty,
+                                                 options_.continuityGradientWeight, progress_.sub(0.7, 0.8));
     st.continuityIterations = c.iterations;
     st.jumpBefore = c.jumpBefore;
     st.jumpAfter = c.jumpAfter;

@@ -2,9 +2,8 @@
 /// \file Uninitialized.h
 /// A vector for large buffers that are written in full right after they are
 /// made: vector<T>(n) or resize(n) leaves trivial elements unset instead of
-/// zero-filling them on one thread. The pages are then first touched by the
-/// parallel loops that fill them (measured: zero-filling the surface
-/// sampler's 9.6 MB of candidates took 4 of the bunny's 45 ms on 2 threads).
+/// zero-filling them on one thread (a serial pass over memory the parallel
+/// loops then write again). The pages are first touched by those loops.
 
 #include <memory>
 #include <type_traits>
