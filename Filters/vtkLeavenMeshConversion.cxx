@@ -292,19 +292,6 @@ leaven::OutputFrame MakeOutputFrame(vtkLeavenAlgorithm* self)
 }
 
 //------------------------------------------------------------------------------
-AxisAlignedMap PreparationOfBox(const Box3& bounds, const PreparationOptions& options)
-{
-  // Two opposite corners and a third one off their diagonal: the triangle's
-  // bounding box is the box, whatever its shape (flat boxes included).
-  const Vec3& lo = bounds.min();
-  const Vec3& hi = bounds.max();
-  TriangleMesh box;
-  box.vertices = { lo, hi, Vec3(lo.x(), hi.y(), hi.z()) };
-  box.triangles = { TriangleMesh::Triangle{ 0, 1, 2 } };
-  return prepareMesh(box, options).toPrepared;
-}
-
-//------------------------------------------------------------------------------
 std::uint64_t MakeMemoryLimit(vtkLeavenAlgorithm* self)
 {
   const double megabytes = self->GetMemoryLimit();

@@ -122,14 +122,6 @@ PreparationOptions MakePreparationOptions(vtkLeavenAlgorithm* self);
 /// OutputFrame of \p self as the core's enum.
 leaven::OutputFrame MakeOutputFrame(vtkLeavenAlgorithm* self);
 
-/**
- * The map input -> prepared frame that leaven::prepareMesh() would choose for
- * a mesh whose bounding box is \p bounds (the preparation depends on the
- * bounding box only, so the core computes it on a triangle spanning the box).
- * For meta-data that must be known before the mesh is read, such as an
- * image's extent. \throw leaven::InvalidInput as prepareMesh() does.
- */
-AxisAlignedMap PreparationOfBox(const Box3& bounds, const PreparationOptions& options);
 
 /// MemoryLimit of \p self in bytes for the core options (0 = the default).
 /// \throw leaven::InvalidInput for a negative or non-finite MemoryLimit.

@@ -222,7 +222,7 @@ int vtkSignedDistanceField::RequestInformation(vtkInformation* vtkNotUsed(reques
   {
     try
     {
-      toPrepared = lf::PreparationOfBox(bounds, lf::MakePreparationOptions(this));
+      toPrepared = leaven::preparationMap(bounds, lf::MakePreparationOptions(this));
       const leaven::Box3 prepared(toPrepared.apply(bounds.min()), toPrepared.apply(bounds.max()));
       grid = MakeGrid(prepared, this->Padding, this->Resolution);
       const double points = (grid.cells[0] + 1.0) * (grid.cells[1] + 1.0) * (grid.cells[2] + 1.0);
@@ -394,28 +394,13 @@ int vtkSignedDistanceField::RequestData(vtkInformation* vtkNotUsed(request),
     double* g = lf::AllocateArray(gradient.Get(), count, 3, "the image's Gradient");
 
     const auto start = std::chrono::steady_clock::now();
-    leaven::withThreads(options.threads, [&] {
-      leaven::parallelForWithProgress(
-        static_cast<std::size_t>(count),
-        [&](std::size_t begin, std::size_t end) {
-          for (std::size_t id = begin; id < end; ++id)
-          {
-            const auto n = static_cast<vtkIdType>(id);
-            const leaven::Vec3 p = grid.origin +
-              grid.spacing * leaven::Vec3(static_cast<double>(piece[0] + n % nx),
-                               static_cast<double>(piece[2] + (n / nx) % ny),
-                               static_cast<double>(piece[4] + n / (nx * ny)));
-            leaven::Vec3 df;
-            const double value = field.value(p, df);
-            d[id] = factor * value;
-            const leaven::Vec3 dg = factor * df.cwiseProduct(chain);
-            g[3 * id] = dg.x();
-            g[3 * id + 1] = dg.y();
-            g[3 * id + 2] = dg.z();
-          }
-        },
-        progress.sub(sampleFrom, 1.0), 256);
-    });
+    leaven::GridPoints points;
+    points.origin = grid.origin;
+    points.spacing = grid.spacing;
+    points.first = { piece[0], piece[2], piece[4] };
+    points.count = { nx, ny, nz };
+    leaven::withThreads(options.threads,
+      [&] { leaven::sampleOnGrid(field, points, factor, chain, d, g, progress.sub(sampleFrom, 1.0)); });
     const double secondsSampling =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     output->GetPointData()->SetScalars(distance);

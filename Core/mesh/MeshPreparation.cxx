@@ -21,15 +21,11 @@ std::string describeLength(const std::string& name, double value, const AxisAlig
   return text;
 }
 
-PreparedMesh prepareMesh(const TriangleMesh& input, const PreparationOptions& options) {
+AxisAlignedMap preparationMap(const Box3& box, const PreparationOptions& options) {
   validateOptions(options);
-  if (input.triangles.empty())
-    throw InvalidInput("the mesh has no triangles");
-  const Box3 box = input.bounds();
-  const double longest = box.sizes().maxCoeff();
+  const double longest = box.isEmpty() ? 0.0 : box.sizes().maxCoeff();
   if (!(longest > 0.0))
     throw InvalidInput("the mesh's bounding box has zero size");
-
   AxisAlignedMap map;
   Vec3 centre = Vec3::Zero();
   double unit = 1.0;
@@ -39,7 +35,14 @@ PreparedMesh prepareMesh(const TriangleMesh& input, const PreparationOptions& op
   }
   map.scale = options.scale * unit;
   map.translation = -map.scale.cwiseProduct(centre);
+  return map;
+}
 
+PreparedMesh prepareMesh(const TriangleMesh& input, const PreparationOptions& options) {
+  validateOptions(options);
+  if (input.triangles.empty())
+    throw InvalidInput("the mesh has no triangles");
+  const AxisAlignedMap map = preparationMap(input.bounds(), options);
   PreparedMesh prepared{input, map};
   for (Vec3& v : prepared.mesh.vertices)
     v = map.apply(v);

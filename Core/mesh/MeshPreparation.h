@@ -72,6 +72,10 @@ double resolveLength(double value, const Box3& preparedBox, const char* name);
 /// Bounding box of the image of \p inputBox under \p toPrepared.
 Box3 mapBox(const Box3& inputBox, const AxisAlignedMap& toPrepared);
 
+/// The map prepareMesh() applies to a mesh whose bounding box is \p box.
+/// \throw InvalidInput for a zero-size box or a bad scale factor.
+AxisAlignedMap preparationMap(const Box3& box, const PreparationOptions& options);
+
 /// \throw InvalidInput for an empty mesh, a zero-size bounding box or a scale
 /// factor that is not finite and positive.
 PreparedMesh prepareMesh(const TriangleMesh& input, const PreparationOptions& options);

@@ -202,4 +202,24 @@ double SignedDistanceField::orientation() const { return impl_->orientation; }
 const sdf::PseudoNormals* SignedDistanceField::pseudoNormals() const { return impl_->pseudo.get(); }
 std::size_t SignedDistanceField::buildCount() { return gBuildCount.load(); }
 
+void sampleOnGrid(const SignedDistanceField& field, const GridPoints& grid, double valueFactor,
+                  const Vec3& gradientFactor, double* values, double* gradients, const Progress& progress) {
+  const std::int64_t nx = grid.count[0], ny = grid.count[1], nz = grid.count[2];
+  parallelForWithProgress(static_cast<std::size_t>(nx * ny * nz), [&](std::size_t begin, std::size_t end) {
+    for (std::size_t id = begin; id < end; ++id) {
+      const auto n = static_cast<std::int64_t>(id);
+      const Vec3 p = grid.origin + grid.spacing * Vec3(static_cast<double>(grid.first[0] + n % nx),
+                                                       static_cast<double>(grid.first[1] + (n / nx) % ny),
+                                                       static_cast<double>(grid.first[2] + n / (nx * ny)));
+      Vec3 df;
+      const double value = field.value(p, df);
+      values[id] = valueFactor * value;
+      const Vec3 dg = valueFactor * df.cwiseProduct(gradientFactor);
+      gradients[3 * id] = dg.x();
+      gradients[3 * id + 1] = dg.y();
+      gradients[3 * id + 2] = dg.z();
+    }
+  }, progress, 256);
+}
+
 } // namespace leaven

@@ -196,4 +196,20 @@ private:
   std::unique_ptr<Impl> impl_;
 };
 
+/// The points origin + spacing * (i, j, k) of an image, i from first[0] to
+/// first[0] + count[0] - 1 (likewise j, k), listed with i fastest, then j, k.
+struct GridPoints {
+  Vec3 origin = Vec3::Zero();
+  double spacing = 1.0;
+  std::array<std::int64_t, 3> first{0, 0, 0};
+  std::array<std::int64_t, 3> count{0, 0, 0};
+};
+
+/// The field on an image: values[n] = valueFactor * value(p_n) and
+/// gradients[3n + a] = valueFactor * gradientFactor[a] * gradient(p_n)[a]
+/// (the factors change sign or units), in parallel in the caller's thread
+/// arena, with progress and abort. O(points * query).
+void sampleOnGrid(const SignedDistanceField& field, const GridPoints& grid, double valueFactor,
+                  const Vec3& gradientFactor, double* values, double* gradients, const Progress& progress = {});
+
 } // namespace leaven
