@@ -23,14 +23,15 @@ add_subdirectory(Core)
 add_subdirectory(Benchmarks)
 
 # The core: a static library (position independent, so it can go into the
-# shared VTK module) and its headers, installed as include/leaven/*.h.
+# shared VTK module) and its headers, installed as include/leaven/<layer>/*.h.
 install(TARGETS LeavenCore
   EXPORT LeavenTargets
   ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}" COMPONENT development)
 install(DIRECTORY Core/
   DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/leaven"
   COMPONENT development
-  FILES_MATCHING PATTERN "*.h")
+  FILES_MATCHING PATTERN "*.h"
+  PATTERN "SdfFieldData.h" EXCLUDE)
 
 if (LEAVEN_BUILD_PARAVIEW)
   # The plugin's GUI part (help pages, display defaults) needs ParaView's Qt

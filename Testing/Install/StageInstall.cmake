@@ -9,7 +9,7 @@ endif ()
 
 set(missing)
 foreach (pattern
-    "include/leaven/SurfaceSampler.h"
+    "include/leaven/sampling/SurfaceSampler.h"
     "include/leaven/vtkSurfaceSampler.h"
     "include/leaven/vtkSignedDistanceField.h"
     "include/leaven/vtkLeavenAlgorithm.h"
@@ -17,7 +17,7 @@ foreach (pattern
     "include/leaven/vtkLeavenParticleWriter.h"
     "include/leaven/vtkLeavenImageWriter.h"
     "bin/leaven"
-    "include/leaven/SignedDistanceField.h"
+    "include/leaven/sdf/SignedDistanceField.h"
     "include/leaven/LeavenFiltersModule.h"
     "lib*/libLeavenCore.a"
     "lib*/libLeavenFilters.so*"
@@ -31,7 +31,7 @@ foreach (pattern
     list(APPEND missing "${pattern}")
   endif ()
 endforeach ()
-foreach (private vtkLeavenMeshConversion.h vtkLeavenFieldCache.h vtkLeavenFileUtilities.h)
+foreach (private vtkLeavenMeshConversion.h vtkLeavenFieldCache.h vtkLeavenFileUtilities.h sdf/SdfFieldData.h)
   if (EXISTS "${PREFIX}/include/leaven/${private}")
     list(APPEND missing "(${private} must stay private)")
   endif ()
