@@ -25,6 +25,8 @@ add_library(LeavenCore STATIC
   sph/ParticleVolume.cxx
   sph/SphDensity.cxx
   sph/SphRelaxation.cxx
+  sampling/GridClassification.cxx
+  sampling/GridSurfaces.cxx
   sampling/LatticeSlabs.cxx
   sampling/PoissonGrid.cxx
   sampling/SurfaceSampler.cxx
