@@ -1,7 +1,7 @@
 #pragma once
 // Helpers shared by the volume samplers' C++ tests (vtkLeavenVolumeAlgorithm
-// subclasses): running the pipeline, copying the output, and the checks on
-// objects too thin for any particle and on bad parameters that both samplers
+// subclasses): running the pipeline, copying the output, the field cache
+// rebuilds, and the checks on objects too thin for any particle and on bad parameters that both samplers
 // must pass the same way.
 
 #include "LeavenTestUtilities.h"
@@ -11,6 +11,7 @@
 #include "vtkNew.h"
 #include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
+#include "vtkSphereSource.h"
 
 #include <string>
 
@@ -27,6 +28,23 @@ vtkSmartPointer<vtkPolyData> Copy(vtkLeavenVolumeAlgorithm* sampler)
   auto out = vtkSmartPointer<vtkPolyData>::New();
   out->DeepCopy(sampler->GetOutput());
   return out;
+}
+
+/// After one field build from \p sphere (\p processBuilds builds in the process
+/// before it): the preparation, a field option or the input itself each
+/// rebuild the field.
+void CheckFieldRebuilds(vtkLeavenVolumeAlgorithm* sampler, vtkSphereSource* sphere, vtkIdType processBuilds)
+{
+  sampler->SetScale(1.0, 2.0, 1.0);
+  CHECK(Update(sampler) == 1, "new scale");
+  CHECK(sampler->GetSdfBuilds() == 2, "scale rebuilds the field");
+  sampler->SetSdfTolerance(2e-3);
+  CHECK(Update(sampler) == 1, "new tolerance");
+  CHECK(sampler->GetSdfBuilds() == 3, "tolerance rebuilds the field");
+  sphere->SetRadius(2.5);
+  CHECK(Update(sampler) == 1, "new input");
+  CHECK(sampler->GetSdfBuilds() == 4, "a modified input rebuilds the field");
+  CHECK(vtkLeavenVolumeAlgorithm::GetProcessSdfBuildCount() == processBuilds + 3, "three builds in the process");
 }
 
 /// A sheet thinner than 2r, and an input without triangles: a warning and no

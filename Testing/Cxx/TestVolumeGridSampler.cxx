@@ -173,17 +173,7 @@ void TestSphereAndCache()
   CHECK(sampler->GetSdfBuilds() == 1, "still one field built, got " << sampler->GetSdfBuilds());
   CHECK(vtkVolumeGridSampler::GetProcessSdfBuildCount() == processBuilds, "no field built in the process");
 
-  // The preparation, a field option or the input itself: rebuilt.
-  sampler->SetScale(1.0, 2.0, 1.0);
-  CHECK(Update(sampler) == 1, "new scale");
-  CHECK(sampler->GetSdfBuilds() == 2, "scale rebuilds the field");
-  sampler->SetSdfTolerance(2e-3);
-  CHECK(Update(sampler) == 1, "new tolerance");
-  CHECK(sampler->GetSdfBuilds() == 3, "tolerance rebuilds the field");
-  sphere->SetRadius(2.5);
-  CHECK(Update(sampler) == 1, "new input");
-  CHECK(sampler->GetSdfBuilds() == 4, "a modified input rebuilds the field");
-  CHECK(vtkVolumeGridSampler::GetProcessSdfBuildCount() == processBuilds + 3, "three builds in the process");
+  CheckFieldRebuilds(sampler, sphere, processBuilds);
   CHECK(messages.Errors == 0 && messages.Warnings == 0, "no message expected, got " << messages.Last);
 }
 
