@@ -181,12 +181,12 @@ std::vector<std::string> validateOptions(const VolumeGridOptions& o) {
   return warnings;
 }
 
-VolumeGridSamples sampleVolumeGrid(const SignedDistanceField& field, const VolumeGridOptions& options,
-                                   const Progress& progress) {
-  // Check everything before any parallel work.
-  validateOptions(options);
-  const VolumeDomain domain(field, makeDomainOptions(options));
+namespace {
 
+/// The lattice over the domain's sampling box, with one spare cell on each
+/// side (the rule, not the range, decides the boundary); \p points is set to
+/// its number of lattice points.
+LatticeLayout layLattice(const VolumeDomain& domain, const VolumeGridOptions& options, double& points) {
   LatticeLayout lattice;
   lattice.geometry = latticeGeometry(options.lattice, options.radius);
   lattice.sites = static_cast<int>(lattice.geometry.sites.size());
@@ -197,9 +197,8 @@ VolumeGridSamples sampleVolumeGrid(const SignedDistanceField& field, const Volum
   }
   const Box3& box = domain.samplingBox();
   lattice.anchor = options.origin == LatticeOrigin::World ? Vec3::Zero() : box.min();
-  double points = static_cast<double>(lattice.sites);
+  points = static_cast<double>(lattice.sites);
   for (int a = 0; a < 3; ++a) {
-    // One spare cell on each side: the rule, not the range, decides the boundary.
     const double lo = std::floor((box.min()[a] - lattice.anchor[a]) / lattice.geometry.cell[a]) - 1.0;
     const double hi = std::ceil((box.max()[a] - lattice.anchor[a]) / lattice.geometry.cell[a]) + 1.0;
     if (!(std::isfinite(lo) && std::isfinite(hi) && std::abs(lo) < 0x1p52 && std::abs(hi) < 0x1p52 && hi - lo < 0x1p40))
@@ -211,40 +210,45 @@ VolumeGridSamples sampleVolumeGrid(const SignedDistanceField& field, const Volum
     points *= hi - lo;
   }
   lattice.wordsPerRow = (lattice.count[0] * lattice.sites + 63) / 64;
+  return lattice;
+}
 
-  VolumeGridSamples out;
-  auto& st = out.stats;
-  st.volume = domain.volume();
-  double estimate = std::max(0.0, st.volume) / lattice.geometry.volumePerPoint();
-  if (options.pieces > 1) {
-    // This piece's slab of whole planes: the rest of the lattice is another piece's.
-    PlaneWorkOptions w;
-    w.z0 = lattice.coordinate(2, 0, 0.5);
-    w.dz = lattice.geometry.cell.z();
-    w.planes = lattice.count[2];
-    w.pointArea = lattice.geometry.cell.x() * lattice.geometry.cell.y() / lattice.sites;
-    w.bandWidth = 2.0 * 1.01 * std::max(domain.clearance(), lattice.geometry.nearestNeighbour);
-    w.invert = options.invert;
-    w.boxArea = box.sizes().x() * box.sizes().y();
-    const std::vector<double> work = planeWork(field.exact().mesh(), w);
-    const std::vector<std::int64_t> bounds = splitByWork(work, options.pieces);
-    const std::int64_t k0 = bounds[options.piece], k1 = bounds[options.piece + 1];
-    double total = 0.0, mine = 0.0;
-    for (std::int64_t k = 0; k < lattice.count[2]; ++k) {
-      total += work[k];
-      mine += k >= k0 && k < k1 ? work[k] : 0.0;
-    }
-    estimate *= total > 0.0 ? mine / total : 0.0;
-    points *= static_cast<double>(k1 - k0) / static_cast<double>(lattice.count[2]);
-    lattice.first[2] += k0;
-    lattice.count[2] = k1 - k0;
+/// Keeps this piece's slab of whole planes (LatticeSlabs.h), the rest of the
+/// lattice being other pieces'; scales the particle and point estimates to it.
+void keepPieceSlab(LatticeLayout& lattice, const SignedDistanceField& field, const VolumeDomain& domain,
+                   const VolumeGridOptions& options, double& estimate, double& points) {
+  const Box3& box = domain.samplingBox();
+  PlaneWorkOptions w;
+  w.z0 = lattice.coordinate(2, 0, 0.5);
+  w.dz = lattice.geometry.cell.z();
+  w.planes = lattice.count[2];
+  w.pointArea = lattice.geometry.cell.x() * lattice.geometry.cell.y() / lattice.sites;
+  w.bandWidth = 2.0 * 1.01 * std::max(domain.clearance(), lattice.geometry.nearestNeighbour);
+  w.invert = options.invert;
+  w.boxArea = box.sizes().x() * box.sizes().y();
+  const std::vector<double> work = planeWork(field.exact().mesh(), w);
+  const std::vector<std::int64_t> bounds = splitByWork(work, options.pieces);
+  const std::int64_t k0 = bounds[options.piece], k1 = bounds[options.piece + 1];
+  double total = 0.0, mine = 0.0;
+  for (std::int64_t k = 0; k < lattice.count[2]; ++k) {
+    total += work[k];
+    mine += k >= k0 && k < k1 ? work[k] : 0.0;
   }
+  estimate *= total > 0.0 ? mine / total : 0.0;
+  points *= static_cast<double>(k1 - k0) / static_cast<double>(lattice.count[2]);
+  lattice.first[2] += k0;
+  lattice.count[2] = k1 - k0;
+}
+
+/// Refuses, before any allocation, a run whose estimated particles or lattice
+/// points exceed MaximumParticles or the memory budget.
+void checkEstimates(const VolumeGridOptions& options, double volume, double estimate, double points) {
   const double limit = static_cast<double>(options.maximumParticles);
   const std::string what = describeLength("Radius", options.radius, options.toPrepared) + " gives about " +
                            formatNumber(estimate) + " particles (" + latticeName(options.lattice) +
-                           ") in a volume of " + formatNumber(st.volume) + " (prepared frame)";
+                           ") in a volume of " + formatNumber(volume) + " (prepared frame)";
   // The estimate ignores the clearance shell, so it is high: refuse early only
-  // when it is clearly above the limit; the exact count is checked below.
+  // when it is clearly above the limit; the exact count is checked later.
   if (estimate > 1.25 * limit)
     throw LimitExceeded(what + ", above MaximumParticles " + std::to_string(options.maximumParticles) +
                         "; use a larger radius or raise the limit");
@@ -253,11 +257,61 @@ VolumeGridSamples sampleVolumeGrid(const SignedDistanceField& field, const Volum
     throw LimitExceeded("the sampling box holds " + formatNumber(points) + " lattice points (a bitset of " +
                         formatBytes(points / 8.0) + "), more than 64 per allowed particle (MaximumParticles " +
                         std::to_string(options.maximumParticles) + "); use a larger radius or raise the limit");
-  const double perParticle = particleBytes(options);
   checkMemory(what + " and " + formatNumber(points) + " lattice points, which",
-              points / 8.0 + estimate * perParticle, options.memoryLimit);
+              points / 8.0 + estimate * particleBytes(options), options.memoryLimit);
+}
+
+/// The brick-by-brick classification (GridClassification.h) against the mesh
+/// and the obstacles, each surface's triangles binned to the bricks first.
+void classifyNearSurfaces(const LatticeLayout& lattice, const BrickGrid& bricks, const SignedDistanceField& field,
+                          const VolumeDomain& domain, const VolumeGridOptions& options, std::vector<std::uint64_t>& bits,
+                          std::vector<std::vector<double>>& distances, VolumeGridSamples::Stats& st,
+                          const Progress& progress) {
+  // Points closer than band to a surface get their exact distance from a
+  // complete candidate list; band exceeds the clearance and the nearest-
+  // neighbour distance, so a point farther than band shares the side of its
+  // lattice neighbours (their surface-free balls overlap), which lie in the
+  // neighbouring cells.
+  const double clearance = domain.clearance();
+  const bool signOnly = options.surfaceClearance == 0.0;
+  const double band = 1.01 * std::max(clearance, lattice.geometry.nearestNeighbour);
+  const auto t0 = Clock::now();
+  std::vector<Surface> surfaces;
+  surfaces.push_back(makeSurface(field, !options.invert, clearance));
+  for (const auto& o : options.obstacles)
+    surfaces.push_back(makeSurface(*o, false, clearance));
+  for (Surface& s : surfaces)
+    binTriangles(s, lattice, bricks, band);
+  progress.report(0.06);
+  st.secondsBins = secondsSince(t0);
+  const auto t1 = Clock::now();
+  if (options.signedDistance)
+    distances.resize(bricks.size());
+  classifyBricks(lattice, bricks, surfaces, domain, clearance, band, signOnly, bits,
+                 options.signedDistance ? &distances : nullptr, st, progress.sub(0.06, 1.0));
+  st.secondsClassify = secondsSince(t1);
+}
+
+} // namespace
+
+VolumeGridSamples sampleVolumeGrid(const SignedDistanceField& field, const VolumeGridOptions& options,
+                                   const Progress& progress) {
+  // Check everything before any parallel work.
+  validateOptions(options);
+  const VolumeDomain domain(field, makeDomainOptions(options));
+  double points = 0.0;
+  LatticeLayout lattice = layLattice(domain, options, points);
+
+  VolumeGridSamples out;
+  auto& st = out.stats;
+  st.volume = domain.volume();
+  double estimate = std::max(0.0, st.volume) / lattice.geometry.volumePerPoint();
+  if (options.pieces > 1)
+    keepPieceSlab(lattice, field, domain, options, estimate, points);
+  checkEstimates(options, st.volume, estimate, points);
+  const double perParticle = particleBytes(options);
   st.estimatedCount = static_cast<std::uint64_t>(std::min(estimate, 0x1p63));
-  st.latticePoints = static_cast<std::uint64_t>(points); // < 64 * limit
+  st.latticePoints = static_cast<std::uint64_t>(points); // < 64 * MaximumParticles
 
   out.lattice = lattice.geometry;
   out.anchor = lattice.anchor;
@@ -270,15 +324,6 @@ VolumeGridSamples sampleVolumeGrid(const SignedDistanceField& field, const Volum
                                                             : options.radius;
   if (lattice.count[2] == 0)
     return out; // a piece with no plane (more pieces than planes)
-
-  // Points closer than band to a surface get their exact distance from a
-  // complete candidate list; band exceeds the clearance and the nearest-
-  // neighbour distance, so a point farther than band shares the side of its
-  // lattice neighbours (their surface-free balls overlap), which lie in the
-  // neighbouring cells.
-  const double clearance = domain.clearance();
-  const bool signOnly = options.surfaceClearance == 0.0;
-  const double band = 1.01 * std::max(clearance, lattice.geometry.nearestNeighbour);
 
   // A field whose sign may change away from its surface (an open mesh, its
   // winding number 1/2 across a hole) breaks the surface-free-ball argument:
@@ -301,21 +346,7 @@ VolumeGridSamples sampleVolumeGrid(const SignedDistanceField& field, const Volum
       st.exactSigns = domain.exactQueries();
       st.secondsClassify = secondsSince(t1);
     } else {
-      const auto t0 = Clock::now();
-      std::vector<Surface> surfaces;
-      surfaces.push_back(makeSurface(field, !options.invert, clearance));
-      for (const auto& o : options.obstacles)
-        surfaces.push_back(makeSurface(*o, false, clearance));
-      for (Surface& s : surfaces)
-        binTriangles(s, lattice, bricks, band);
-      progress.report(0.05);
-      st.secondsBins = secondsSince(t0);
-      const auto t1 = Clock::now();
-      if (options.signedDistance)
-        distances.resize(bricks.size());
-      classifyBricks(lattice, bricks, surfaces, domain, clearance, band, signOnly, bits, options.signedDistance ? &distances : nullptr,
-                     st, progress.sub(0.05, 0.85));
-      st.secondsClassify = secondsSince(t1);
+      classifyNearSurfaces(lattice, bricks, field, domain, options, bits, distances, st, progress.sub(0.0, 0.85));
     }
 
     // Count per row, then emit brick by brick at the rows' offsets (lattice order k, j, i, m).
