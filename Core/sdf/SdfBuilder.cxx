@@ -286,6 +286,15 @@ private:
   /// The measured bound of a leaf's current fit (see measureBounds()).
   double measuredBound(const Leaf& leaf, const double* coefficients, int degree) const;
   std::array<double, 8> octantBounds(const Leaf& leaf, const double* coefficients, int degree) const;
+  /// What a decision adds to the coefficient count and the build memory.
+  struct Growth {
+    std::size_t coefficients = 0, removedCoefficients = 0;
+    double bytes = 0.0;
+  };
+  Growth growthOf(const Leaf& leaf, const Decision& dec) const;
+  /// Replaces leaf \p index by its eight \p children (the first takes its
+  /// slot, the others are appended); returns their slots.
+  std::array<std::int32_t, 8> split(std::int32_t index, std::vector<Leaf>& children);
   void trim();
   void pack(std::vector<LeafCell>& cells);
   void measureBounds(const Progress& progress);
@@ -567,6 +576,43 @@ Builder::Decision Builder::decide(const Leaf& leaf, int phase) const {
   return dec;
 }
 
+Builder::Growth Builder::growthOf(const Leaf& leaf, const Decision& dec) const {
+  const int p = leaf.fit.degree;
+  Growth g;
+  g.removedCoefficients = coefficientCount(p);
+  g.bytes = -leafBytes(p);
+  if (dec.kind == Decision::Kind::RaiseDegree) {
+    g.coefficients = coefficientCount(p + 1);
+    g.bytes += leafBytes(p + 1);
+    return g;
+  }
+  for (const Leaf& c : dec.children) {
+    g.coefficients += coefficientCount(c.fit.degree);
+    g.bytes += leafBytes(c.fit.degree);
+  }
+  return g;
+}
+
+std::array<std::int32_t, 8> Builder::split(std::int32_t index, std::vector<Leaf>& children) {
+  std::array<std::int32_t, 8> slots{};
+  const std::int32_t node = leaves_[index].node;
+  const auto first = static_cast<std::int32_t>(nodes_.size());
+  nodes_[node] = first;
+  nodes_.resize(nodes_.size() + 8);
+  for (int octant = 0; octant < 8; ++octant) {
+    const std::int32_t slot = octant == 0 ? index : static_cast<std::int32_t>(leaves_.size());
+    Leaf child = std::move(children[octant]);
+    child.node = first + octant;
+    nodes_[child.node] = -1 - slot;
+    if (octant == 0)
+      leaves_[index] = std::move(child);
+    else
+      leaves_.push_back(std::move(child));
+    slots[octant] = slot;
+  }
+  return slots;
+}
+
 void Builder::refine(const Progress& progress, int phase) {
   SdfStats& st = field_.stats;
   using Entry = std::pair<double, std::int32_t>; // (estimate / target, leaf)
@@ -632,49 +678,26 @@ void Builder::refine(const Progress& progress, int phase) {
       if (stop || dec.kind == Decision::Kind::Keep)
         continue;
       const std::int32_t index = work[i];
-      Leaf& leaf = leaves_[index];
-      const int p = leaf.fit.degree;
-      std::size_t childCoefficients = 0;
-      for (const Leaf& c : dec.children)
-        childCoefficients += coefficientCount(c.fit.degree);
-      const std::size_t removed = coefficientCount(p);
-      const std::size_t added = dec.kind == Decision::Kind::RaiseDegree ? coefficientCount(p + 1) - removed
-                                              : (childCoefficients > removed ? childCoefficients - removed : 0);
-      double addedBytes = -leafBytes(p);
-      if (dec.kind == Decision::Kind::RaiseDegree)
-        addedBytes += leafBytes(p + 1);
-      else
-        for (const Leaf& c : dec.children)
-          addedBytes += leafBytes(c.fit.degree);
-      if (total + added > options_.maximumCoefficients || bytes + addedBytes > budget) {
+      const Growth growth = growthOf(leaves_[index], dec);
+      const std::size_t added = growth.coefficients > growth.removedCoefficients
+                                    ? growth.coefficients - growth.removedCoefficients
+                                    : 0;
+      if (total + added > options_.maximumCoefficients || bytes + growth.bytes > budget) {
         st.budgetReached = true;
         stop = true;
         continue;
       }
-      total = total - removed + (dec.kind == Decision::Kind::RaiseDegree ? coefficientCount(p + 1) : childCoefficients);
-      bytes += addedBytes;
+      total = total - growth.removedCoefficients + growth.coefficients;
+      bytes += growth.bytes;
       if (dec.kind == Decision::Kind::RaiseDegree) {
         ++st.pRefinements;
-        leaf.fit = std::move(dec.raised);
+        leaves_[index].fit = std::move(dec.raised);
         consider(index);
         continue;
       }
       ++st.hRefinements;
-      const std::int32_t node = leaf.node;
-      const auto first = static_cast<std::int32_t>(nodes_.size());
-      nodes_[node] = first;
-      nodes_.resize(nodes_.size() + 8);
-      for (int octant = 0; octant < 8; ++octant) {
-        const std::int32_t slot = octant == 0 ? index : static_cast<std::int32_t>(leaves_.size());
-        Leaf child = std::move(dec.children[octant]);
-        child.node = first + octant;
-        nodes_[child.node] = -1 - slot;
-        if (octant == 0)
-          leaves_[index] = std::move(child);
-        else
-          leaves_.push_back(std::move(child));
+      for (std::int32_t slot : split(index, dec.children))
         consider(slot);
-      }
     }
     // Progress: how far the worst ratio has come down (log scale), or how
     // close the budgets are when they will stop it first; never backwards.
