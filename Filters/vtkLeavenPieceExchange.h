@@ -13,7 +13,7 @@
 #ifndef vtkLeavenPieceExchange_h
 #define vtkLeavenPieceExchange_h
 
-#include "PieceExchange.h"
+#include "support/PieceExchange.h"
 
 #include "vtkCommunicator.h"
 #include "vtkMultiProcessController.h"

@@ -1,10 +1,10 @@
 #include "vtkSurfaceSampler.h"
 
-#include "Parallel.h"
-#include "ParticleVolume.h"
-#include "PieceExchange.h"
-#include "SurfaceSampler.h"
-#include "Validation.h"
+#include "support/Parallel.h"
+#include "sph/ParticleVolume.h"
+#include "sampling/SurfaceSampler.h"
+#include "support/Validation.h"
+#include "support/PieceExchange.h"
 #include "vtkLeavenMeshConversion.h"
 #include "vtkLeavenPieceExchange.h"
 

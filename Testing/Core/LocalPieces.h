@@ -2,7 +2,7 @@
 // Pieces of a distributed sampling run as threads of one process: a
 // PieceExchange through shared mailboxes and a barrier, as the filters'
 // MPI exchange behaves (each step: every piece posts, then every piece reads).
-#include "PieceExchange.h"
+#include "support/PieceExchange.h"
 
 #include <condition_variable>
 #include <exception>
