@@ -189,7 +189,7 @@ ParticleVolumes blueNoiseVolumesOfPiece(const std::vector<Vec3>& positions, std:
   const VolumeDomain domain(field, domainOptions);
   double target = domain.volume();
   for (const auto& obstacle : domainOptions.obstacles)
-    target -= enclosedVolume(obstacle->exact().mesh());
+    target -= obstacle->exact().mesh().enclosedVolume();
   ParticleVolumes out;
   out.method = "SphNumberDensity";
   out.kernel = "CubicSplineM4";
