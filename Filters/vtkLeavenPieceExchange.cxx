@@ -1,3 +1,4 @@
 #include "vtkLeavenPieceExchange.h"
 
-// Everything is inline in the header; this file makes the private class a pair as the module expects.
+// Everything is inline in the header; this file makes the private class a pair as the module
+// expects.

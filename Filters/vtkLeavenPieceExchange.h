@@ -61,7 +61,7 @@ private:
   {
     const vtkIdType n = static_cast<vtkIdType>(buffer.size());
     if (!this->Controller->Send(&n, 1, peer, kTag) ||
-      (n > 0 && !this->Controller->Send(buffer.data(), n, peer, kTag + 1)))
+        (n > 0 && !this->Controller->Send(buffer.data(), n, peer, kTag + 1)))
     {
       throw leaven::Error("an MPI send of the distributed sampling failed");
     }

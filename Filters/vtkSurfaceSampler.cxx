@@ -1,10 +1,10 @@
 #include "vtkSurfaceSampler.h"
 
-#include "support/Parallel.h"
-#include "sph/ParticleVolume.h"
 #include "sampling/SurfaceSampler.h"
-#include "support/Validation.h"
+#include "sph/ParticleVolume.h"
+#include "support/Parallel.h"
 #include "support/PieceExchange.h"
+#include "support/Validation.h"
 #include "vtkLeavenMeshConversion.h"
 #include "vtkLeavenPieceExchange.h"
 
@@ -23,7 +23,6 @@ static_assert(vtkSurfaceSampler::GEODESIC == static_cast<int>(leaven::DistanceNo
   "DistanceNorm values must match leaven::DistanceNorm");
 
 vtkStandardNewMacro(vtkSurfaceSampler);
-
 
 //------------------------------------------------------------------------------
 vtkSurfaceSampler::vtkSurfaceSampler()
@@ -61,8 +60,8 @@ leaven::SurfaceOptions vtkSurfaceSampler::MakeOptions()
   options.minimumDistance = this->MinimumDistance;
   options.density = this->Density;
   options.trials = this->Trials;
-  options.norm =
-    this->DistanceNorm == GEODESIC ? leaven::DistanceNorm::Geodesic : leaven::DistanceNorm::Euclidean;
+  options.norm = this->DistanceNorm == GEODESIC ? leaven::DistanceNorm::Geodesic
+                                                : leaven::DistanceNorm::Euclidean;
   options.seed = static_cast<std::uint64_t>(this->Seed);
   options.fillGaps = this->FillGaps != 0;
   options.threads = this->NumberOfThreads;
@@ -96,121 +95,126 @@ int vtkSurfaceSampler::RequestData(vtkInformation* vtkNotUsed(request),
   RequestedPiece(outputVector, piece, pieces);
   vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
   const bool distributed = pieces > 1 && controller &&
-    controller->GetNumberOfProcesses() == pieces && controller->GetLocalProcessId() == piece;
+                           controller->GetNumberOfProcesses() == pieces &&
+                           controller->GetLocalProcessId() == piece;
   vtkLeavenPieceExchange exchange(controller);
 
-  return lf::RunReportingErrors(this, output, [&]() -> int {
-    // Options first: a bad one is reported before the input is read.
-    leaven::SurfaceOptions options = this->MakeOptions();
-    options.piece = piece;
-    options.pieces = pieces;
-    options.exchange = distributed ? &exchange : nullptr;
-    lf::ReportWarnings(this, leaven::validateOptions(options));
-    const lf::InputMesh mesh = lf::ToCoreMesh(input, this);
-    if (mesh.mesh.triangles.empty())
+  return lf::RunReportingErrors(this, output,
+    [&]() -> int
     {
-      vtkWarningMacro(<< "the input has no triangle to sample; the output is empty");
-      return 1;
-    }
+      // Options first: a bad one is reported before the input is read.
+      leaven::SurfaceOptions options = this->MakeOptions();
+      options.piece = piece;
+      options.pieces = pieces;
+      options.exchange = distributed ? &exchange : nullptr;
+      lf::ReportWarnings(this, leaven::validateOptions(options));
+      const lf::InputMesh mesh = lf::ToCoreMesh(input, this);
+      if (mesh.mesh.triangles.empty())
+      {
+        vtkWarningMacro(<< "the input has no triangle to sample; the output is empty");
+        return 1;
+      }
 
-    const leaven::SurfaceSamples samples =
-      leaven::sampleSurface(mesh.mesh, options, lf::MakeProgress(this));
+      const leaven::SurfaceSamples samples =
+        leaven::sampleSurface(mesh.mesh, options, lf::MakeProgress(this));
 
-    // Boundary volumes: from the other pieces' samples next to the slab too,
-    // with the neighbour bins of the whole set, so they equal a one-piece run's.
-    leaven::ParticleVolumes volumes;
-    if (pieces == 1)
-    {
-      volumes = leaven::boundaryVolumes(samples.positions, samples.minimumDistance,
-        samples.toPrepared, options.outputFrame, options.threads);
-    }
-    else
-    {
-      std::vector<leaven::Vec3> near = samples.neighboursBefore;
-      near.insert(near.end(), samples.positions.begin(), samples.positions.end());
-      near.insert(near.end(), samples.neighboursAfter.begin(), samples.neighboursAfter.end());
-      leaven::Box3 layout;
-      long long total = 0;
-      if (distributed)
-      {
-        const leaven::Box3 mine =
-          leaven::preparedLayout(samples.positions, samples.toPrepared, options.outputFrame);
-        double low[3], high[3], lowAll[3], highAll[3];
-        for (int a = 0; a < 3; ++a)
-        {
-          low[a] = mine.isEmpty() ? VTK_DOUBLE_MAX : mine.min()[a];
-          high[a] = mine.isEmpty() ? -VTK_DOUBLE_MAX : mine.max()[a];
-        }
-        long long count = static_cast<long long>(samples.positions.size());
-        if (!controller->AllReduce(low, lowAll, 3, vtkCommunicator::MIN_OP) ||
-          !controller->AllReduce(high, highAll, 3, vtkCommunicator::MAX_OP) ||
-          !controller->AllReduce(&count, &total, 1, vtkCommunicator::SUM_OP))
-        {
-          throw leaven::Error("the MPI all-reduce of the samples' bounds failed");
-        }
-        layout = leaven::Box3(leaven::Vec3(lowAll[0], lowAll[1], lowAll[2]),
-          leaven::Vec3(highAll[0], highAll[1], highAll[2]));
-      }
-      else
-      {
-        // This process sampled everything: the neighbours are all the others.
-        layout = leaven::preparedLayout(near, samples.toPrepared, options.outputFrame);
-        total = static_cast<long long>(near.size());
-      }
-      if (total > 0)
-      {
-        volumes = leaven::boundaryVolumesOfPiece(near, samples.neighboursBefore.size(),
-          samples.positions.size(), layout, static_cast<std::size_t>(total), samples.minimumDistance,
-          samples.toPrepared, options.outputFrame, options.threads);
-      }
-      else
+      // Boundary volumes: from the other pieces' samples next to the slab too,
+      // with the neighbour bins of the whole set, so they equal a one-piece run's.
+      leaven::ParticleVolumes volumes;
+      if (pieces == 1)
       {
         volumes = leaven::boundaryVolumes(samples.positions, samples.minimumDistance,
           samples.toPrepared, options.outputFrame, options.threads);
       }
-    }
+      else
+      {
+        std::vector<leaven::Vec3> near = samples.neighboursBefore;
+        near.insert(near.end(), samples.positions.begin(), samples.positions.end());
+        near.insert(near.end(), samples.neighboursAfter.begin(), samples.neighboursAfter.end());
+        leaven::Box3 layout;
+        long long total = 0;
+        if (distributed)
+        {
+          const leaven::Box3 mine =
+            leaven::preparedLayout(samples.positions, samples.toPrepared, options.outputFrame);
+          double low[3], high[3], lowAll[3], highAll[3];
+          for (int a = 0; a < 3; ++a)
+          {
+            low[a] = mine.isEmpty() ? VTK_DOUBLE_MAX : mine.min()[a];
+            high[a] = mine.isEmpty() ? -VTK_DOUBLE_MAX : mine.max()[a];
+          }
+          long long count = static_cast<long long>(samples.positions.size());
+          if (!controller->AllReduce(low, lowAll, 3, vtkCommunicator::MIN_OP) ||
+              !controller->AllReduce(high, highAll, 3, vtkCommunicator::MAX_OP) ||
+              !controller->AllReduce(&count, &total, 1, vtkCommunicator::SUM_OP))
+          {
+            throw leaven::Error("the MPI all-reduce of the samples' bounds failed");
+          }
+          layout = leaven::Box3(leaven::Vec3(lowAll[0], lowAll[1], lowAll[2]),
+            leaven::Vec3(highAll[0], highAll[1], highAll[2]));
+        }
+        else
+        {
+          // This process sampled everything: the neighbours are all the others.
+          layout = leaven::preparedLayout(near, samples.toPrepared, options.outputFrame);
+          total = static_cast<long long>(near.size());
+        }
+        if (total > 0)
+        {
+          volumes = leaven::boundaryVolumesOfPiece(near, samples.neighboursBefore.size(),
+            samples.positions.size(), layout, static_cast<std::size_t>(total),
+            samples.minimumDistance, samples.toPrepared, options.outputFrame, options.threads);
+        }
+        else
+        {
+          volumes = leaven::boundaryVolumes(samples.positions, samples.minimumDistance,
+            samples.toPrepared, options.outputFrame, options.threads);
+        }
+      }
 
-    lf::SetPointsAndVertices(output, samples.positions);
-    lf::AddParticleSizeArrays(output, samples.radius, samples.radius);
-    lf::AddPointNormals(output, "Normals", samples.normals);
-    lf::AddSourceCellArray(output, "TriangleId", samples.triangles, mesh);
-    lf::AddParticleVolumes(output, volumes, this->RestDensity, samples.toPrepared, options.outputFrame);
+      lf::SetPointsAndVertices(output, samples.positions);
+      lf::AddParticleSizeArrays(output, samples.radius, samples.radius);
+      lf::AddPointNormals(output, "Normals", samples.normals);
+      lf::AddSourceCellArray(output, "TriangleId", samples.triangles, mesh);
+      lf::AddParticleVolumes(
+        output, volumes, this->RestDensity, samples.toPrepared, options.outputFrame);
 
-    vtkFieldData* fd = output->GetFieldData();
-    lf::RecordPreparation(fd, this, samples.toPrepared, mesh);
-    lf::AddField(fd, "MinimumDistance", samples.minimumDistance);
-    lf::AddField(fd, "MinimumDistanceAutomatic",
-      static_cast<long long>(options.minimumDistance == 0.0 ? 1 : 0));
-    lf::AddField(fd, "Radius", samples.radius);
-    lf::AddField(fd, "Density", options.density);
-    lf::AddField(fd, "Trials", static_cast<long long>(options.trials));
-    lf::AddField(fd, "DistanceNorm", std::string(this->GetDistanceNormAsString()));
-    lf::AddField(fd, "Seed", static_cast<long long>(options.seed));
-    lf::AddField(fd, "FillGaps", static_cast<long long>(options.fillGaps ? 1 : 0));
-    lf::AddField(fd, "NumberOfThreads", static_cast<long long>(options.threads));
-    lf::AddField(fd, "ThreadsUsed", static_cast<long long>(leaven::effectiveThreadCount(options.threads)));
-    const leaven::SurfaceSamples::Stats& stats = samples.stats;
-    lf::AddField(fd, "SurfaceArea", stats.area);
-    lf::AddField(fd, "Candidates", static_cast<long long>(stats.candidates));
-    lf::AddField(fd, "Cells", static_cast<long long>(stats.cells));
-    lf::AddField(fd, "AfterTrials", static_cast<long long>(stats.afterTrials));
-    lf::AddField(fd, "AfterFill", static_cast<long long>(stats.afterFill));
-    lf::AddField(fd, "FillRounds", static_cast<long long>(stats.fillRounds));
-    lf::AddField(fd, "SecondsTrials", stats.secondsTrials);
-    lf::AddField(fd, "SecondsFill", stats.secondsFill);
-    lf::AddField(fd, "Piece", static_cast<long long>(options.piece));
-    lf::AddField(fd, "NumberOfPieces", static_cast<long long>(options.pieces));
-    lf::AddField(fd, "Distributed", static_cast<long long>(distributed ? 1 : 0));
-    lf::AddField(fd, "SlabFirstLayer", static_cast<long long>(samples.firstLayer));
-    lf::AddField(fd, "SlabLayers", static_cast<long long>(samples.layers));
-    lf::AddField(fd, "Peers", static_cast<long long>(samples.peers.size()));
-    lf::AddField(fd, "ExchangeSteps", static_cast<long long>(stats.exchangeSteps));
-    lf::AddField(fd, "ExchangeBuffers", static_cast<long long>(stats.exchangeBuffers));
-    lf::AddField(fd, "ExchangeBytes", static_cast<long long>(stats.exchangeBytes));
-    lf::AddField(fd, "GhostSamples", static_cast<long long>(stats.ghostSamples));
-    lf::AddField(fd, "Samples", static_cast<long long>(samples.positions.size()));
-    return 1;
-  });
+      vtkFieldData* fd = output->GetFieldData();
+      lf::RecordPreparation(fd, this, samples.toPrepared, mesh);
+      lf::AddField(fd, "MinimumDistance", samples.minimumDistance);
+      lf::AddField(fd, "MinimumDistanceAutomatic",
+        static_cast<long long>(options.minimumDistance == 0.0 ? 1 : 0));
+      lf::AddField(fd, "Radius", samples.radius);
+      lf::AddField(fd, "Density", options.density);
+      lf::AddField(fd, "Trials", static_cast<long long>(options.trials));
+      lf::AddField(fd, "DistanceNorm", std::string(this->GetDistanceNormAsString()));
+      lf::AddField(fd, "Seed", static_cast<long long>(options.seed));
+      lf::AddField(fd, "FillGaps", static_cast<long long>(options.fillGaps ? 1 : 0));
+      lf::AddField(fd, "NumberOfThreads", static_cast<long long>(options.threads));
+      lf::AddField(
+        fd, "ThreadsUsed", static_cast<long long>(leaven::effectiveThreadCount(options.threads)));
+      const leaven::SurfaceSamples::Stats& stats = samples.stats;
+      lf::AddField(fd, "SurfaceArea", stats.area);
+      lf::AddField(fd, "Candidates", static_cast<long long>(stats.candidates));
+      lf::AddField(fd, "Cells", static_cast<long long>(stats.cells));
+      lf::AddField(fd, "AfterTrials", static_cast<long long>(stats.afterTrials));
+      lf::AddField(fd, "AfterFill", static_cast<long long>(stats.afterFill));
+      lf::AddField(fd, "FillRounds", static_cast<long long>(stats.fillRounds));
+      lf::AddField(fd, "SecondsTrials", stats.secondsTrials);
+      lf::AddField(fd, "SecondsFill", stats.secondsFill);
+      lf::AddField(fd, "Piece", static_cast<long long>(options.piece));
+      lf::AddField(fd, "NumberOfPieces", static_cast<long long>(options.pieces));
+      lf::AddField(fd, "Distributed", static_cast<long long>(distributed ? 1 : 0));
+      lf::AddField(fd, "SlabFirstLayer", static_cast<long long>(samples.firstLayer));
+      lf::AddField(fd, "SlabLayers", static_cast<long long>(samples.layers));
+      lf::AddField(fd, "Peers", static_cast<long long>(samples.peers.size()));
+      lf::AddField(fd, "ExchangeSteps", static_cast<long long>(stats.exchangeSteps));
+      lf::AddField(fd, "ExchangeBuffers", static_cast<long long>(stats.exchangeBuffers));
+      lf::AddField(fd, "ExchangeBytes", static_cast<long long>(stats.exchangeBytes));
+      lf::AddField(fd, "GhostSamples", static_cast<long long>(stats.ghostSamples));
+      lf::AddField(fd, "Samples", static_cast<long long>(samples.positions.size()));
+      return 1;
+    });
 }
 
 //------------------------------------------------------------------------------

@@ -161,7 +161,10 @@ protected:
   /// along z; in piece order they are the one-piece output (see the core's
   /// VolumeBlueNoiseOptions::piece; with Relax each process samples
   /// everything and keeps its slab).
-  bool SamplesInPieces() const override { return true; }
+  bool SamplesInPieces() const override
+  {
+    return true;
+  }
 #endif
 
   double Density;

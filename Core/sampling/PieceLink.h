@@ -4,10 +4,10 @@
 /// (SurfaceSampler.cxx, VolumeBlueNoiseSampler.cxx): a piece's slab of brick
 /// layers, its peers, and the steps of its PieceExchange. Not installed API.
 
-#include "support/Errors.h"
 #include "sampling/LatticeSlabs.h"
-#include "support/PieceExchange.h"
 #include "sampling/PoissonGrid.h"
+#include "support/Errors.h"
+#include "support/PieceExchange.h"
 
 #include <algorithm>
 #include <cstdint>

@@ -1,15 +1,15 @@
 #include "sampling/SurfaceSampler.h"
 
 #include "sampling/BallCover.h"
+#include "sampling/PieceLink.h"
+#include "sampling/PoissonGrid.h"
 #include "support/Errors.h"
 #include "support/Memory.h"
 #include "support/Parallel.h"
-#include "sampling/PoissonGrid.h"
 #include "support/RadixSort.h"
 #include "support/RandomStream.h"
 #include "support/Uninitialized.h"
 #include "support/Validation.h"
-#include "sampling/PieceLink.h"
 
 #include <algorithm>
 #include <chrono>
@@ -37,7 +37,9 @@ double geodesicDistance(const Vec3& p, const Vec3& np, const Vec3& q, const Vec3
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 /// "Closer than d" in the chosen norm. The geodesic approximation is never
 /// shorter than the Euclidean distance, so it is only evaluated below d.
@@ -155,9 +157,9 @@ std::vector<double> surfaceLayerWork(const PoissonGrid& grid, const TriangleMesh
 /// same order: the triangles outside it are skipped (each draws from its own
 /// stream), the others' candidates outside it dropped.
 BufferVector<Candidate> generateCandidates(const TriangleMesh& mesh, const std::vector<double>& areas, double area,
-                                          double expected, std::uint64_t seed, const PoissonGrid& grid,
-                                          std::vector<std::uint64_t>& cellKeys, BufferVector<std::uint32_t>& order,
-                                          const PieceLink& link) {
+                                           double expected, std::uint64_t seed, const PoissonGrid& grid,
+                                           std::vector<std::uint64_t>& cellKeys, BufferVector<std::uint32_t>& order,
+                                           const PieceLink& link) {
   const std::size_t nt = mesh.triangles.size();
   const bool slab = link.distributed();
   // A cell of margin: rounding puts a point on a layer's border either way.
@@ -177,20 +179,23 @@ BufferVector<Candidate> generateCandidates(const TriangleMesh& mesh, const std::
   std::size_t count = offset[nt];
   BufferVector<Candidate> raw(count);
   std::vector<std::uint64_t> keys(count);
-  parallelFor(0, nt, [&](std::size_t t0, std::size_t t1) {
-    for (std::size_t t = t0; t < t1; ++t) {
-      RandomStream rng(seed, t);
-      rng.discard(1);
-      const Vec3 a = mesh.corner(t, 0), b = mesh.corner(t, 1), c = mesh.corner(t, 2);
-      for (std::size_t i = offset[t]; i < offset[t + 1]; ++i) {
-        const double s = std::sqrt(rng.uniform());
-        const double u = 1.0 - s, v = rng.uniform() * s, w = 1.0 - u - v;
-        const Vec3 p = u * a + v * b + w * c;
-        raw[i] = {p, static_cast<std::int32_t>(t)};
-        keys[i] = grid.phaseSortKey(grid.cellCoordinates(p));
-      }
-    }
-  }, 64);
+  parallelFor(
+      0, nt,
+      [&](std::size_t t0, std::size_t t1) {
+        for (std::size_t t = t0; t < t1; ++t) {
+          RandomStream rng(seed, t);
+          rng.discard(1);
+          const Vec3 a = mesh.corner(t, 0), b = mesh.corner(t, 1), c = mesh.corner(t, 2);
+          for (std::size_t i = offset[t]; i < offset[t + 1]; ++i) {
+            const double s = std::sqrt(rng.uniform());
+            const double u = 1.0 - s, v = rng.uniform() * s, w = 1.0 - u - v;
+            const Vec3 p = u * a + v * b + w * c;
+            raw[i] = {p, static_cast<std::int32_t>(t)};
+            keys[i] = grid.phaseSortKey(grid.cellCoordinates(p));
+          }
+        }
+      },
+      64);
   if (slab) {
     std::size_t kept = 0;
     for (std::size_t i = 0; i < count; ++i)
@@ -206,22 +211,25 @@ BufferVector<Candidate> generateCandidates(const TriangleMesh& mesh, const std::
   order = radixSortedOrder(std::move(keys), &cellKeys);
   // Within a cell the radix sort keeps triangle order: shuffle each run with
   // the cell's own stream. A block shuffles the runs that start in it.
-  parallelFor(0, count, [&](std::size_t i0, std::size_t i1) {
-    std::size_t i = i0;
-    while (i > 0 && i < i1 && cellKeys[i] == cellKeys[i - 1])
-      ++i;
-    while (i < i1) {
-      std::size_t j = i + 1;
-      while (j < count && cellKeys[j] == cellKeys[i])
-        ++j;
-      if (j - i > 1) {
-        RandomStream rng(seed ^ 0xC2B2AE3D27D4EB4FULL, grid.cellSortKeyOfPhaseKey(cellKeys[i]));
-        for (std::size_t k = i; k + 1 < j; ++k)
-          std::swap(order[k], order[k + rng.below(j - k)]);
-      }
-      i = j;
-    }
-  }, 16384);
+  parallelFor(
+      0, count,
+      [&](std::size_t i0, std::size_t i1) {
+        std::size_t i = i0;
+        while (i > 0 && i < i1 && cellKeys[i] == cellKeys[i - 1])
+          ++i;
+        while (i < i1) {
+          std::size_t j = i + 1;
+          while (j < count && cellKeys[j] == cellKeys[i])
+            ++j;
+          if (j - i > 1) {
+            RandomStream rng(seed ^ 0xC2B2AE3D27D4EB4FULL, grid.cellSortKeyOfPhaseKey(cellKeys[i]));
+            for (std::size_t k = i; k + 1 < j; ++k)
+              std::swap(order[k], order[k + rng.below(j - k)]);
+          }
+          i = j;
+        }
+      },
+      16384);
   return raw;
 }
 
@@ -324,8 +332,8 @@ private:
       if (toCentre2 >= reach * reach)
         continue;
       // Covering the corners means covering the centre, which is nearer than d then.
-      if (single && toCentre2 < d_ * d_ && metric_.closer(a, tri_, s.p, s.triangle) && metric_.closer(b, tri_, s.p, s.triangle) &&
-          metric_.closer(c, tri_, s.p, s.triangle)) {
+      if (single && toCentre2 < d_ * d_ && metric_.closer(a, tri_, s.p, s.triangle) &&
+          metric_.closer(b, tri_, s.p, s.triangle) && metric_.closer(c, tri_, s.p, s.triangle)) {
         near.resize(start);
         return false;
       }
@@ -488,14 +496,15 @@ private:
 /// within reach), with the lists shrinking level by level.
 class GapFiller {
 public:
-  static constexpr double kLeafFraction = 1.0 / 16.0;  ///< leaf diameter / d (see GapSearch)
-  static constexpr double kSettleFraction = 1.0 / 2.0; ///< below this diameter / d, sub-triangles are decided whole (see GapSearch)
+  static constexpr double kLeafFraction = 1.0 / 16.0; ///< leaf diameter / d (see GapSearch)
+  static constexpr double kSettleFraction =
+      1.0 / 2.0; ///< below this diameter / d, sub-triangles are decided whole (see GapSearch)
   static constexpr int kGapPointsPerCell = 8;
   static constexpr int kMaximumRounds = 64;
 
   /// A distributed piece (\p link) fills the gaps of its slab only (see sampleSurface()).
-  GapFiller(const TriangleMesh& mesh, const std::vector<Vec3>& normals, PoissonGrid& grid,
-            const SurfaceMetric& metric, std::uint64_t seed, PieceLink& link)
+  GapFiller(const TriangleMesh& mesh, const std::vector<Vec3>& normals, PoissonGrid& grid, const SurfaceMetric& metric,
+            std::uint64_t seed, PieceLink& link)
       : mesh_(mesh), normals_(normals), grid_(grid), metric_(metric), seed_(seed), link_(link),
         zoned_(link.distributed()) {
     // The slab widened by d and two cells: more than the settle diameter d / 2
@@ -586,35 +595,39 @@ private:
         box.extend(x);
       return Box3(box.min() - Vec3::Constant(d), box.max() + Vec3::Constant(d));
     };
-    parallelForWithProgress(pieces.size(), [&](std::size_t i0, std::size_t i1) {
-      std::vector<NearSample> near, group;
-      GapSearch search(metric_, d, kLeafFraction * d, kSettleFraction * d, seed_ ^ round);
-      if (zoned_)
-        search.setZone(zLow_, zHigh_);
-      for (std::size_t i = i0; i < i1;) {
-        const std::uint64_t brick = PoissonGrid::brickKeyOf(grid_.cellCoordinates(centreOf(pieces[i])));
-        std::size_t j = i + 1;
-        Box3 all = reachOf(pieces[i]);
-        while (j < i1 && PoissonGrid::brickKeyOf(grid_.cellCoordinates(centreOf(pieces[j]))) == brick)
-          all.extend(reachOf(pieces[j++]));
-        group.clear();
-        grid_.forEachSampleNear(all, [&](const Vec3& p, std::int32_t tag) { group.push_back({p, tag}); });
-        for (; i < j; ++i) {
-          const Piece& piece = pieces[i];
-          const Vec3& n = normals_[piece.triangle];
-          const Box3 box = reachOf(piece);
-          const Vec3 centre = centreOf(piece);
-          const double spread = std::sqrt(std::max(
-              {(piece.a - centre).squaredNorm(), (piece.b - centre).squaredNorm(), (piece.c - centre).squaredNorm()}));
-          const double reach2 = (d + spread) * (d + spread);
-          near.clear();
-          for (const NearSample& q : group)
-            if (box.contains(q.p) && std::abs(n.dot(q.p - piece.a)) < d && (q.p - centre).squaredNorm() < reach2)
-              near.push_back(q);
-          search.run(piece, near, found[i], open[i]);
-        }
-      }
-    }, progress, 16);
+    parallelForWithProgress(
+        pieces.size(),
+        [&](std::size_t i0, std::size_t i1) {
+          std::vector<NearSample> near, group;
+          GapSearch search(metric_, d, kLeafFraction * d, kSettleFraction * d, seed_ ^ round);
+          if (zoned_)
+            search.setZone(zLow_, zHigh_);
+          for (std::size_t i = i0; i < i1;) {
+            const std::uint64_t brick = PoissonGrid::brickKeyOf(grid_.cellCoordinates(centreOf(pieces[i])));
+            std::size_t j = i + 1;
+            Box3 all = reachOf(pieces[i]);
+            while (j < i1 && PoissonGrid::brickKeyOf(grid_.cellCoordinates(centreOf(pieces[j]))) == brick)
+              all.extend(reachOf(pieces[j++]));
+            group.clear();
+            grid_.forEachSampleNear(all, [&](const Vec3& p, std::int32_t tag) { group.push_back({p, tag}); });
+            for (; i < j; ++i) {
+              const Piece& piece = pieces[i];
+              const Vec3& n = normals_[piece.triangle];
+              const Box3 box = reachOf(piece);
+              const Vec3 centre = centreOf(piece);
+              const double spread =
+                  std::sqrt(std::max({(piece.a - centre).squaredNorm(), (piece.b - centre).squaredNorm(),
+                                      (piece.c - centre).squaredNorm()}));
+              const double reach2 = (d + spread) * (d + spread);
+              near.clear();
+              for (const NearSample& q : group)
+                if (box.contains(q.p) && std::abs(n.dot(q.p - piece.a)) < d && (q.p - centre).squaredNorm() < reach2)
+                  near.push_back(q);
+              search.run(piece, near, found[i], open[i]);
+            }
+          }
+        },
+        progress, 16);
   }
 
   /// The gap points grouped by cell, a few per cell chosen at random (seeded
@@ -626,8 +639,8 @@ private:
     for (std::size_t i = 0; i < pieces.size(); ++i)
       for (const Vec3& p : found[i]) {
         const auto cell = grid_.cellCoordinates(p);
-        keys.push_back({PoissonGrid::brickKeyOf(cell), static_cast<std::uint32_t>(PoissonGrid::localOf(cell)),
-                        points.size()});
+        keys.push_back(
+            {PoissonGrid::brickKeyOf(cell), static_cast<std::uint32_t>(PoissonGrid::localOf(cell)), points.size()});
         points.push_back({p, pieces[i].triangle});
       }
     std::sort(keys.begin(), keys.end());
@@ -684,21 +697,23 @@ private:
   }
 
   void throwPhase(const std::vector<CellGaps>& gaps, const std::vector<std::size_t>& phase) {
-    parallelFor(0, phase.size(), [&](std::size_t i0, std::size_t i1) {
-      for (std::size_t i = i0; i < i1; ++i) {
-        const CellGaps& g = gaps[phase[i]];
-        const PoissonGrid::Cell cell{grid_.findBrick(g.brick), g.local};
-        for (const Candidate& cand : g.points) {
-          const bool conflict = grid_.anyNeighbour(cell, [&](const Vec3& q, std::int32_t tq) {
-            return metric_.closer(cand.p, cand.triangle, q, tq);
-          });
-          if (!conflict) {
-            grid_.place(cell, cand.p, cand.triangle);
-            break;
+    parallelFor(
+        0, phase.size(),
+        [&](std::size_t i0, std::size_t i1) {
+          for (std::size_t i = i0; i < i1; ++i) {
+            const CellGaps& g = gaps[phase[i]];
+            const PoissonGrid::Cell cell{grid_.findBrick(g.brick), g.local};
+            for (const Candidate& cand : g.points) {
+              const bool conflict = grid_.anyNeighbour(
+                  cell, [&](const Vec3& q, std::int32_t tq) { return metric_.closer(cand.p, cand.triangle, q, tq); });
+              if (!conflict) {
+                grid_.place(cell, cand.p, cand.triangle);
+                break;
+              }
+            }
           }
-        }
-      }
-    }, 64);
+        },
+        64);
   }
 
   bool outsideZone(const Vec3& a, const Vec3& b, const Vec3& c) const {
@@ -720,7 +735,8 @@ private:
 
 std::vector<std::string> validateOptions(const SurfaceOptions& o) {
   std::vector<std::string> warnings;
-  resolveLength(o.minimumDistance, Box3(Vec3::Zero(), Vec3::Ones()), "MinimumDistance"); // sign and finiteness; 0 = automatic
+  resolveLength(o.minimumDistance, Box3(Vec3::Zero(), Vec3::Ones()),
+                "MinimumDistance"); // sign and finiteness; 0 = automatic
   requirePositive("Density", o.density);
   requireAtLeast("Trials", o.trials, 1);
   requireInRange("DistanceNorm", static_cast<long long>(o.norm), 0, 1);
@@ -794,8 +810,9 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
     // First step: the candidates and bricks of this piece; the bricks near a
     // peer go to it, which makes them as ghost bricks.
     link.step([&](std::vector<std::vector<char>>& out) {
-      checkMemory(what + ", which", link.share() * (wanted * kBytesPerCandidate +
-                                                    samples * (kBytesPerSample + static_cast<double>(options.extraBytesPerSample))),
+      checkMemory(what + ", which",
+                  link.share() * (wanted * kBytesPerCandidate +
+                                  samples * (kBytesPerSample + static_cast<double>(options.extraBytesPerSample))),
                   options.memoryLimit);
       candidates = generateCandidates(mesh, areas, area, wanted, options.seed, grid, keys, order, link);
       progress.report(0.2);
@@ -803,8 +820,8 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
       // The cells, phase after phase (the keys are phase-major), each phase in
       // brick order; the phases are independent, so they are built in parallel.
       for (int p = 0; p <= kPhases; ++p)
-        phaseBegin[p] = static_cast<std::size_t>(
-            std::lower_bound(keys.begin(), keys.end(), grid.firstPhaseKey(p)) - keys.begin());
+        phaseBegin[p] =
+            static_cast<std::size_t>(std::lower_bound(keys.begin(), keys.end(), grid.firstPhaseKey(p)) - keys.begin());
       parallelFor(0, kPhases, [&](std::size_t p0, std::size_t p1) {
         for (std::size_t p = p0; p < p1; ++p)
           for (std::size_t i = phaseBegin[p]; i < phaseBegin[p + 1]; ++i)
@@ -817,17 +834,20 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
       std::vector<std::vector<std::uint64_t>> lists(phaseBricks.begin(), phaseBricks.end());
       while (lists.size() > 1) {
         std::vector<std::vector<std::uint64_t>> merged((lists.size() + 1) / 2);
-        parallelFor(0, merged.size(), [&](std::size_t m0, std::size_t m1) {
-          for (std::size_t m = m0; m < m1; ++m) {
-            if (2 * m + 1 == lists.size()) {
-              merged[m].swap(lists[2 * m]);
-              continue;
-            }
-            const auto &x = lists[2 * m], &y = lists[2 * m + 1];
-            merged[m].reserve(std::max(x.size(), y.size()));
-            std::set_union(x.begin(), x.end(), y.begin(), y.end(), std::back_inserter(merged[m]));
-          }
-        }, 1);
+        parallelFor(
+            0, merged.size(),
+            [&](std::size_t m0, std::size_t m1) {
+              for (std::size_t m = m0; m < m1; ++m) {
+                if (2 * m + 1 == lists.size()) {
+                  merged[m].swap(lists[2 * m]);
+                  continue;
+                }
+                const auto &x = lists[2 * m], &y = lists[2 * m + 1];
+                merged[m].reserve(std::max(x.size(), y.size()));
+                std::set_union(x.begin(), x.end(), y.begin(), y.end(), std::back_inserter(merged[m]));
+              }
+            },
+            1);
         lists.swap(merged);
       }
       bricks.swap(lists.front());
@@ -873,28 +893,31 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
       for (int p = 0; p < kPhases; ++p) {
         const auto& phase = byPhase[p];
         link.step([&](std::vector<std::vector<char>>& out) {
-          parallelFor(0, phase.size(), [&](std::size_t i0, std::size_t i1) {
-            for (std::size_t i = i0; i < i1; ++i) {
-              if (i + kPrefetch < i1) { // candidates lie in triangle order: fetch ahead
-                const CandidateCell& ahead = cells[phase[i + kPrefetch]];
-                if (ahead.begin + static_cast<std::size_t>(t) < ahead.end)
-                  __builtin_prefetch(&candidates[order[ahead.begin + static_cast<std::size_t>(t)]]);
-              }
-              CandidateCell& c = cells[phase[i]];
-              const std::size_t k = c.begin + static_cast<std::size_t>(t);
-              if (k >= c.end || grid.occupied(c.cell))
-                continue;
-              const Candidate& cand = candidates[order[k]];
-              const PoissonGrid::Cell last = c.rejectedBy;
-              if (last.brick >= 0 && metric.closer(cand.p, cand.triangle, grid.sample(last), grid.tag(last)))
-                continue;
-              c.rejectedBy = grid.firstNeighbour(c.cell, [&](const Vec3& q, std::int32_t tq) {
-                return metric.closer(cand.p, cand.triangle, q, tq);
-              });
-              if (c.rejectedBy.brick < 0)
-                grid.place(c.cell, cand.p, cand.triangle);
-            }
-          }, 256);
+          parallelFor(
+              0, phase.size(),
+              [&](std::size_t i0, std::size_t i1) {
+                for (std::size_t i = i0; i < i1; ++i) {
+                  if (i + kPrefetch < i1) { // candidates lie in triangle order: fetch ahead
+                    const CandidateCell& ahead = cells[phase[i + kPrefetch]];
+                    if (ahead.begin + static_cast<std::size_t>(t) < ahead.end)
+                      __builtin_prefetch(&candidates[order[ahead.begin + static_cast<std::size_t>(t)]]);
+                  }
+                  CandidateCell& c = cells[phase[i]];
+                  const std::size_t k = c.begin + static_cast<std::size_t>(t);
+                  if (k >= c.end || grid.occupied(c.cell))
+                    continue;
+                  const Candidate& cand = candidates[order[k]];
+                  const PoissonGrid::Cell last = c.rejectedBy;
+                  if (last.brick >= 0 && metric.closer(cand.p, cand.triangle, grid.sample(last), grid.tag(last)))
+                    continue;
+                  c.rejectedBy = grid.firstNeighbour(c.cell, [&](const Vec3& q, std::int32_t tq) {
+                    return metric.closer(cand.p, cand.triangle, q, tq);
+                  });
+                  if (c.rejectedBy.brick < 0)
+                    grid.place(c.cell, cand.p, cand.triangle);
+                }
+              },
+              256);
           // The phase's cells were empty when the trial began: the occupied ones are new.
           if (link.distributed())
             for (const std::uint32_t i : phase) {

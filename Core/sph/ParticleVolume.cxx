@@ -1,8 +1,8 @@
 #include "sph/ParticleVolume.h"
 
+#include "sph/SphDensity.h"
 #include "support/Errors.h"
 #include "support/Parallel.h"
-#include "sph/SphDensity.h"
 #include "support/PieceExchange.h"
 
 #include <chrono>
@@ -14,7 +14,9 @@ namespace leaven {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 /// Output-frame volume of a unit prepared-frame volume.
 double volumeUnit(const AxisAlignedMap& toPrepared, OutputFrame frame) {
@@ -27,10 +29,13 @@ std::vector<Vec3> preparedPositions(const std::vector<Vec3>& positions, const Ax
   if (frame == OutputFrame::Prepared)
     return positions;
   std::vector<Vec3> out(positions.size());
-  parallelFor(0, positions.size(), [&](std::size_t i0, std::size_t i1) {
-    for (std::size_t i = i0; i < i1; ++i)
-      out[i] = toPrepared.apply(positions[i]);
-  }, 65536);
+  parallelFor(
+      0, positions.size(),
+      [&](std::size_t i0, std::size_t i1) {
+        for (std::size_t i = i0; i < i1; ++i)
+          out[i] = toPrepared.apply(positions[i]);
+      },
+      65536);
   return out;
 }
 
@@ -44,8 +49,8 @@ void checkLength(double length, const char* name) {
 std::vector<double> inverseKernelSums(const std::vector<Vec3>& prepared, double h, const Box3* layout = nullptr,
                                       std::size_t layoutCount = 0) {
   const CubicSplineKernel w(h);
-  const NeighbourBins bins = layout ? NeighbourBins(prepared, w.support(), *layout, layoutCount)
-                                    : NeighbourBins(prepared, w.support());
+  const NeighbourBins bins =
+      layout ? NeighbourBins(prepared, w.support(), *layout, layoutCount) : NeighbourBins(prepared, w.support());
   std::vector<double> v = kernelSums(prepared, bins, w);
   for (double& x : v)
     x = 1.0 / x; // >= W(0) > 0: the particle itself is in its sum
@@ -79,16 +84,19 @@ std::vector<char> firstLayer(const std::vector<Vec3>& prepared, const SignedDist
   const double reach = domain.clearance() + spacing;
   const Box3& walls = domain.wallBox();
   std::vector<char> layer(prepared.size());
-  parallelFor(0, prepared.size(), [&](std::size_t i0, std::size_t i1) {
-    for (std::size_t i = i0; i < i1; ++i) {
-      const Vec3& p = prepared[i];
-      bool near = o.invert && std::min((p - walls.min()).minCoeff(), (walls.max() - p).minCoeff()) < spacing;
-      near = near || surfaceWithin(field, p, reach);
-      for (std::size_t k = 0; k < o.obstacles.size() && !near; ++k)
-        near = surfaceWithin(*o.obstacles[k], p, reach);
-      layer[i] = near;
-    }
-  }, 256);
+  parallelFor(
+      0, prepared.size(),
+      [&](std::size_t i0, std::size_t i1) {
+        for (std::size_t i = i0; i < i1; ++i) {
+          const Vec3& p = prepared[i];
+          bool near = o.invert && std::min((p - walls.min()).minCoeff(), (walls.max() - p).minCoeff()) < spacing;
+          near = near || surfaceWithin(field, p, reach);
+          for (std::size_t k = 0; k < o.obstacles.size() && !near; ++k)
+            near = surfaceWithin(*o.obstacles[k], p, reach);
+          layer[i] = near;
+        }
+      },
+      256);
   return layer;
 }
 
@@ -215,11 +223,11 @@ ParticleVolumes blueNoiseVolumesOfPiece(const std::vector<Vec3>& positions, std:
       own.extend(p);
     layout = own;
     total = count;
-    const std::vector<std::vector<double>> theirs = exchangeValues(
-        *exchange, others,
-        count ? std::vector<double>{own.min().x(), own.min().y(), own.min().z(), own.max().x(), own.max().y(),
-                                    own.max().z(), static_cast<double>(count)}
-              : std::vector<double>{});
+    const std::vector<std::vector<double>> theirs =
+        exchangeValues(*exchange, others,
+                       count ? std::vector<double>{own.min().x(), own.min().y(), own.min().z(), own.max().x(),
+                                                   own.max().y(), own.max().z(), static_cast<double>(count)}
+                             : std::vector<double>{});
     for (const std::vector<double>& v : theirs)
       if (v.size() == 7) {
         layout.extend(Vec3(v[0], v[1], v[2]));
@@ -262,8 +270,9 @@ ParticleVolumes blueNoiseVolumesOfPiece(const std::vector<Vec3>& positions, std:
     if (piece == 0)
       fold();
     for (int k = 0; k + 1 < pieces; ++k) {
-      const std::vector<int> peers = piece == k ? std::vector<int>{k + 1}
-                                                : piece == k + 1 ? std::vector<int>{k} : std::vector<int>{};
+      const std::vector<int> peers = piece == k       ? std::vector<int>{k + 1}
+                                     : piece == k + 1 ? std::vector<int>{k}
+                                                      : std::vector<int>{};
       const std::vector<std::vector<double>> got =
           exchangeValues(*exchange, peers, piece == k ? std::vector<double>(sums, sums + 3) : std::vector<double>{});
       if (piece == k + 1) {

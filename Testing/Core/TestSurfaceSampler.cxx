@@ -1,12 +1,12 @@
 // Surface Poisson-disk sampling: spacing, on-surface, determinism, coverage, errors.
-#include "support/Errors.h"
+#include "LocalPieces.h"
+#include "TestUtilities.h"
 #include "distance/MeshDistance.h"
 #include "mesh/MeshIO.h"
 #include "mesh/Shapes.h"
 #include "sampling/SurfaceSampler.h"
-#include "LocalPieces.h"
+#include "support/Errors.h"
 #include "support/PieceExchange.h"
-#include "TestUtilities.h"
 
 #include <gtest/gtest.h>
 

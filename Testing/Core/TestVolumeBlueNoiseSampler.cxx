@@ -1,14 +1,14 @@
 // Blue-noise volume sampling: spacing, inside with clearance, maximal coverage,
 // determinism, obstacles, invert, relaxation, reuse of the field, errors.
-#include "support/Errors.h"
+#include "LocalPieces.h"
+#include "TestUtilities.h"
 #include "distance/MeshDistance.h"
 #include "mesh/Shapes.h"
-#include "sdf/SignedDistanceField.h"
-#include "LocalPieces.h"
-#include "sph/ParticleVolume.h"
-#include "support/PieceExchange.h"
-#include "TestUtilities.h"
 #include "sampling/VolumeBlueNoiseSampler.h"
+#include "sdf/SignedDistanceField.h"
+#include "sph/ParticleVolume.h"
+#include "support/Errors.h"
+#include "support/PieceExchange.h"
 
 #include <gtest/gtest.h>
 
