@@ -9,6 +9,8 @@ packages=(
   # the fuzz job: Clang with libFuzzer and its sanitizer runtimes (GCC's own
   # ASan, UBSan and TSan runtimes come with build-essential)
   clang-14 libclang-rt-14-dev
+  # the format check (scripts/check-format.sh, ctest's Format.Check)
+  clang-format-14
   # ParaView 5.11 (bundled VTK 9.2) and what its CMake config needs to resolve
   paraview paraview-dev python3-paraview
   libopenmpi-dev openmpi-bin libdouble-conversion-dev liblz4-dev zlib1g-dev libpng-dev

@@ -78,34 +78,41 @@ struct PairList {
     first.assign(x.size() + 1, 0);
     progress.report(0.1);
     // Seconds on a million particles: report (and answer an abort) between chunks.
-    parallelForWithProgress(blocks, [&](std::size_t b0, std::size_t b1) {
-      for (std::size_t b = b0; b < b1; ++b) {
-        std::vector<std::uint32_t>& list = perBlock[b];
-        for (std::size_t i = b * kBlock; i < std::min(x.size(), (b + 1) * kBlock); ++i) {
-          const std::size_t before = list.size();
-          bins.forNeighbours(x[i], [&](std::uint32_t j) {
-            const double d2 = (x[i] - x[j]).squaredNorm();
-            if (j != i && d2 < reach2) {
-              list.push_back(j);
-              if (d2 < near2) { // near pairs first, in their order
-                std::swap(list[before + near[i]], list.back());
-                ++near[i];
-              }
+    parallelForWithProgress(
+        blocks,
+        [&](std::size_t b0, std::size_t b1) {
+          for (std::size_t b = b0; b < b1; ++b) {
+            std::vector<std::uint32_t>& list = perBlock[b];
+            for (std::size_t i = b * kBlock; i < std::min(x.size(), (b + 1) * kBlock); ++i) {
+              const std::size_t before = list.size();
+              bins.forNeighbours(x[i], [&](std::uint32_t j) {
+                const double d2 = (x[i] - x[j]).squaredNorm();
+                if (j != i && d2 < reach2) {
+                  list.push_back(j);
+                  if (d2 < near2) { // near pairs first, in their order
+                    std::swap(list[before + near[i]], list.back());
+                    ++near[i];
+                  }
+                }
+              });
+              first[i + 1] = list.size() - before;
             }
-          });
-          first[i + 1] = list.size() - before;
-        }
-      }
-    }, progress.sub(0.1, 0.9), 1);
+          }
+        },
+        progress.sub(0.1, 0.9), 1);
     for (std::size_t i = 0; i < x.size(); ++i)
       first[i + 1] += first[i];
     other.resize(first.back());
-    parallelFor(0, blocks, [&](std::size_t b0, std::size_t b1) {
-      for (std::size_t b = b0; b < b1; ++b) {
-        std::copy(perBlock[b].begin(), perBlock[b].end(), other.begin() + static_cast<std::ptrdiff_t>(first[b * kBlock]));
-        std::vector<std::uint32_t>().swap(perBlock[b]);
-      }
-    }, 1);
+    parallelFor(
+        0, blocks,
+        [&](std::size_t b0, std::size_t b1) {
+          for (std::size_t b = b0; b < b1; ++b) {
+            std::copy(perBlock[b].begin(), perBlock[b].end(),
+                      other.begin() + static_cast<std::ptrdiff_t>(first[b * kBlock]));
+            std::vector<std::uint32_t>().swap(perBlock[b]);
+          }
+        },
+        1);
   }
 };
 
@@ -114,16 +121,18 @@ struct PairList {
 std::vector<char> interiorParticles(const std::vector<Vec3>& x, const VolumeDomain& domain, double depth,
                                     const Progress& progress) {
   std::vector<char> interior(x.size());
-  parallelForWithProgress(x.size(), [&](std::size_t i0, std::size_t i1) {
-    for (std::size_t i = i0; i < i1; ++i)
-      interior[i] = deepInDomain(domain, x[i], depth);
-  }, progress, 256);
+  parallelForWithProgress(
+      x.size(),
+      [&](std::size_t i0, std::size_t i1) {
+        for (std::size_t i = i0; i < i1; ++i)
+          interior[i] = deepInDomain(domain, x[i], depth);
+      },
+      progress, 256);
   return interior;
 }
 
-SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDomain& domain,
-                                   const SphMeasure& measure, const SphRelaxationOptions& options,
-                                   const Progress& progress) {
+SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDomain& domain, const SphMeasure& measure,
+                                   const SphRelaxationOptions& options, const Progress& progress) {
   SphRelaxationStats stats;
   const std::size_t n = positions.size();
   if (n == 0 || options.iterations <= 0)
@@ -145,10 +154,13 @@ SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDom
     for (const Vec3& p : positions)
       box.extend(p);
     std::vector<std::uint64_t> keys(n);
-    parallelFor(0, n, [&](std::size_t i0, std::size_t i1) {
-      for (std::size_t i = i0; i < i1; ++i)
-        keys[i] = mortonKey(positions[i], box.min(), w.support());
-    }, 65536);
+    parallelFor(
+        0, n,
+        [&](std::size_t i0, std::size_t i1) {
+          for (std::size_t i = i0; i < i1; ++i)
+            keys[i] = mortonKey(positions[i], box.min(), w.support());
+        },
+        65536);
     order = radixSortedOrder(std::move(keys));
   }
   std::vector<Vec3> x(n);
@@ -166,12 +178,15 @@ SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDom
   // Shares of the progress: the depths below, the pair list, then the iterations.
   constexpr double kDepthsShare = 0.2, kPairsShare = 0.1;
   // Seconds on a million particles (a bounded triangle search each): report between chunks.
-  parallelForWithProgress(n, [&](std::size_t i0, std::size_t i1) {
-    for (std::size_t i = i0; i < i1; ++i) {
-      interior[i] = deepInDomain(domain, x[i], depth);
-      room[i] = interior[i] || deepInDomain(domain, x[i], reach) ? halfSkin * (1.0 - 1e-9) : 0.0;
-    }
-  }, progress.sub(0.0, kDepthsShare), 256);
+  parallelForWithProgress(
+      n,
+      [&](std::size_t i0, std::size_t i1) {
+        for (std::size_t i = i0; i < i1; ++i) {
+          interior[i] = deepInDomain(domain, x[i], depth);
+          room[i] = interior[i] || deepInDomain(domain, x[i], reach) ? halfSkin * (1.0 - 1e-9) : 0.0;
+        }
+      },
+      progress.sub(0.0, kDepthsShare), 256);
   for (char c : interior)
     stats.interior += c != 0;
 
@@ -187,39 +202,42 @@ SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDom
     // Densities and sum_k |grad_k C_i|^2 (times rho_bar^2 / m^2: rho_bar is not
     // known yet); each pair's W' / |d| is kept for the moves. Pairs are at least
     // h = 2r apart (q >= 1): the spline's outer piece, without branches.
-    parallelFor(0, n, [&](std::size_t i0, std::size_t i1) {
-      for (std::size_t i = i0; i < i1; ++i) {
-        double sum = 0.0, squares = 0.0;
-        Vec3 gradient = Vec3::Zero();
-        for (std::size_t k = pairs.first[i]; k < pairs.first[i + 1]; ++k) {
-          const Vec3 d = x[i] - x[pairs.other[k]];
-          const double d2 = d.squaredNorm();
-          if (d2 >= support2) { // the skin's pairs: no square root
-            factor[k] = 0.0f;
-            continue;
+    parallelFor(
+        0, n,
+        [&](std::size_t i0, std::size_t i1) {
+          for (std::size_t i = i0; i < i1; ++i) {
+            double sum = 0.0, squares = 0.0;
+            Vec3 gradient = Vec3::Zero();
+            for (std::size_t k = pairs.first[i]; k < pairs.first[i + 1]; ++k) {
+              const Vec3 d = x[i] - x[pairs.other[k]];
+              const double d2 = d.squaredNorm();
+              if (d2 >= support2) { // the skin's pairs: no square root
+                factor[k] = 0.0f;
+                continue;
+              }
+              const double len = std::sqrt(d2);
+              double value, slope;
+              if (len >= w.h) {
+                const double t = std::max(0.0, 2.0 - len * inverseH);
+                value = t * t * t;   // W = sigma / 4 value
+                slope = t * t / len; // W' / |d| = -slopeScale slope
+              } else if (len > 0.0) {
+                value = 4.0 * w.value(len) / w.sigma;
+                slope = -w.derivative(len) / slopeScale / len;
+              } else {
+                value = 4.0; // W(0)
+                slope = 0.0;
+              }
+              sum += value;
+              factor[k] = static_cast<float>(slope);
+              gradient += slope * d;
+              squares += slope * slope * len * len;
+            }
+            rho[i] = mass * (w.value(0.0) + 0.25 * w.sigma * sum);
+            lambda[i] = slopeScale * slopeScale * (gradient.squaredNorm() + squares);
           }
-          const double len = std::sqrt(d2);
-          double value, slope;
-          if (len >= w.h) {
-            const double t = std::max(0.0, 2.0 - len * inverseH);
-            value = t * t * t;   // W = sigma / 4 value
-            slope = t * t / len; // W' / |d| = -slopeScale slope
-          } else if (len > 0.0) {
-            value = 4.0 * w.value(len) / w.sigma;
-            slope = -w.derivative(len) / slopeScale / len;
-          } else {
-            value = 4.0; // W(0)
-            slope = 0.0;
-          }
-          sum += value;
-          factor[k] = static_cast<float>(slope);
-          gradient += slope * d;
-          squares += slope * slope * len * len;
-        }
-        rho[i] = mass * (w.value(0.0) + 0.25 * w.sigma * sum);
-        lambda[i] = slopeScale * slopeScale * (gradient.squaredNorm() + squares);
-      }
-    }, 256);
+        },
+        256);
     if (it == 0)
       stats.before = densityStatistics(rho, interior);
     double total = 0.0;
@@ -231,36 +249,42 @@ SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDom
     const double mean = total / static_cast<double>(stats.interior);
     // lambda_i = -C_i / sum_k |grad_k C_i|^2, grad_k C_i = (m / rho_bar) grad W.
     const double scale = mass / mean;
-    parallelFor(0, n, [&](std::size_t i0, std::size_t i1) {
-      for (std::size_t i = i0; i < i1; ++i) {
-        const double g2 = lambda[i] * scale * scale;
-        lambda[i] = interior[i] && g2 > 0.0 ? -(rho[i] / mean - 1.0) / g2 : 0.0;
-      }
-    }, 4096);
+    parallelFor(
+        0, n,
+        [&](std::size_t i0, std::size_t i1) {
+          for (std::size_t i = i0; i < i1; ++i) {
+            const double g2 = lambda[i] * scale * scale;
+            lambda[i] = interior[i] && g2 > 0.0 ? -(rho[i] / mean - 1.0) / g2 : 0.0;
+          }
+        },
+        4096);
     // dx_i = omega (m / rho_bar) sum_j (lambda_i + lambda_j) grad W, capped and
     // kept within the particle's room.
     const double stepScale = -options.relaxationFactor * scale * slopeScale;
-    parallelFor(0, n, [&](std::size_t i0, std::size_t i1) {
-      for (std::size_t i = i0; i < i1; ++i) {
-        proposed[i] = x[i];
-        Vec3 step = Vec3::Zero();
-        for (std::size_t k = pairs.first[i]; k < pairs.first[i + 1]; ++k) {
-          const std::uint32_t j = pairs.other[k];
-          step += ((lambda[i] + lambda[j]) * static_cast<double>(factor[k])) * (x[i] - x[j]);
-        }
-        step *= stepScale;
-        const double length = step.norm();
-        if (!(length > 0.0))
-          continue;
-        if (length > cap)
-          step *= cap / length;
-        for (double f = 1.0; f >= 0.25; f *= 0.5)
-          if ((x[i] + f * step - start[i]).squaredNorm() < room[i] * room[i]) {
-            proposed[i] = x[i] + f * step;
-            break;
+    parallelFor(
+        0, n,
+        [&](std::size_t i0, std::size_t i1) {
+          for (std::size_t i = i0; i < i1; ++i) {
+            proposed[i] = x[i];
+            Vec3 step = Vec3::Zero();
+            for (std::size_t k = pairs.first[i]; k < pairs.first[i + 1]; ++k) {
+              const std::uint32_t j = pairs.other[k];
+              step += ((lambda[i] + lambda[j]) * static_cast<double>(factor[k])) * (x[i] - x[j]);
+            }
+            step *= stepScale;
+            const double length = step.norm();
+            if (!(length > 0.0))
+              continue;
+            if (length > cap)
+              step *= cap / length;
+            for (double f = 1.0; f >= 0.25; f *= 0.5)
+              if ((x[i] + f * step - start[i]).squaredNorm() < room[i] * room[i]) {
+                proposed[i] = x[i] + f * step;
+                break;
+              }
           }
-      }
-    }, 256);
+        },
+        256);
     // No pair may end closer than 2r (nor closer than it was): the moves that
     // would are undone, again (around the undone ones) until none does; each
     // round undoes at least one move, and no move at all is a valid state. The
@@ -271,20 +295,24 @@ SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDom
       if (proposed[i] != x[i])
         moving.push_back(static_cast<std::uint32_t>(i));
     for (bool first = true; !moving.empty(); first = false) {
-      parallelFor(0, moving.size(), [&](std::size_t m0, std::size_t m1) {
-        for (std::size_t m = m0; m < m1; ++m) {
-          const std::uint32_t i = moving[m];
-          const std::size_t k0 = pairs.first[i], k1 = k0 + pairs.near[i];
-          conflict[m] = 0;
-          bool again = first; // later rounds: only next to a move just undone
-          for (std::size_t k = k0; k < k1 && !again; ++k)
-            again = undo[pairs.other[k]] != 0;
-          for (std::size_t k = k0; again && k < k1 && !conflict[m]; ++k) {
-            const std::uint32_t j = pairs.other[k];
-            conflict[m] = (proposed[i] - proposed[j]).squaredNorm() < std::min(minimum2, (x[i] - x[j]).squaredNorm());
-          }
-        }
-      }, 256);
+      parallelFor(
+          0, moving.size(),
+          [&](std::size_t m0, std::size_t m1) {
+            for (std::size_t m = m0; m < m1; ++m) {
+              const std::uint32_t i = moving[m];
+              const std::size_t k0 = pairs.first[i], k1 = k0 + pairs.near[i];
+              conflict[m] = 0;
+              bool again = first; // later rounds: only next to a move just undone
+              for (std::size_t k = k0; k < k1 && !again; ++k)
+                again = undo[pairs.other[k]] != 0;
+              for (std::size_t k = k0; again && k < k1 && !conflict[m]; ++k) {
+                const std::uint32_t j = pairs.other[k];
+                conflict[m] =
+                    (proposed[i] - proposed[j]).squaredNorm() < std::min(minimum2, (x[i] - x[j]).squaredNorm());
+              }
+            }
+          },
+          256);
       for (std::uint32_t i : undone)
         undo[i] = 0;
       undone.clear();

@@ -2,14 +2,14 @@
 // statistics against an independent brute-force sum, the same interior as the
 // Sampling Quality measure, and the guarantees after relaxation (spacing 2r,
 // inside with the clearance, maximal, deterministic over thread counts).
+#include "TestUtilities.h"
 #include "mesh/MeshIO.h"
 #include "mesh/MeshPreparation.h"
-#include "quality/SamplingQuality.h"
 #include "mesh/Shapes.h"
+#include "quality/SamplingQuality.h"
+#include "sampling/VolumeBlueNoiseSampler.h"
 #include "sdf/SignedDistanceField.h"
 #include "sph/SphRelaxation.h"
-#include "TestUtilities.h"
-#include "sampling/VolumeBlueNoiseSampler.h"
 
 #include <gtest/gtest.h>
 
