@@ -11,86 +11,61 @@ set(leaven_plugin "${LEAVEN_PLUGIN_DIR}/Leaven.so")
 set(leaven_env "PYTHONPATH=${LEAVEN_PYTHONPATH}")
 set(LEAVEN_SHARED_MESHES "${CMAKE_SOURCE_DIR}/../shared/meshes" CACHE PATH "Optional folder of real test meshes")
 
-add_test(NAME Python.SurfaceSamplerPlugin
-  COMMAND "${LEAVEN_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestSurfaceSamplerPlugin.py" "${leaven_plugin}")
-add_test(NAME Python.SurfaceSamplerProgress
-  COMMAND "${LEAVEN_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestSurfaceSamplerProgress.py")
-add_test(NAME Python.SampleSharedMeshes
-  COMMAND "${LEAVEN_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestSampleSharedMeshes.py"
-          "${leaven_plugin}" "${LEAVEN_SHARED_MESHES}")
-add_test(NAME Python.ImportLeaven
-  COMMAND "${LEAVEN_SYSTEM_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestImportLeaven.py")
-add_test(NAME Python.PluginDefaults
-  COMMAND "${LEAVEN_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestPluginDefaults.py" "${leaven_plugin}")
-add_test(NAME Python.SignedDistanceFieldPlugin
-  COMMAND "${LEAVEN_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestSignedDistanceFieldPlugin.py" "${leaven_plugin}")
-add_test(NAME Python.VolumeBlueNoiseSamplerPlugin
-  COMMAND "${LEAVEN_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestVolumeBlueNoiseSamplerPlugin.py" "${leaven_plugin}")
-add_test(NAME Python.VolumeGridSamplerPlugin
-  COMMAND "${LEAVEN_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestVolumeGridSamplerPlugin.py" "${leaven_plugin}")
-add_test(NAME Python.SamplingQualityPlugin
-  COMMAND "${LEAVEN_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestSamplingQualityPlugin.py" "${leaven_plugin}")
+set(leaven_python_env "${leaven_env};DISPLAY=;LEAVEN_EXPECTED_PREFIX=${LEAVEN_PYTHONPATH}")
+set(leaven_mpi_env "${leaven_env};DISPLAY=;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+
+# leaven_python_test(NAME INTERPRETER SCRIPT [ARG ...]): a Python test of this
+# folder's SCRIPT (a path relative to it, or absolute), label python.
+function (leaven_python_test name interpreter script)
+  get_filename_component(script "${script}" ABSOLUTE BASE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+  add_test(NAME ${name} COMMAND "${interpreter}" "${script}" ${ARGN})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${leaven_python_env}" LABELS "python" TIMEOUT 300)
+endfunction ()
+
+leaven_python_test(Python.SurfaceSamplerPlugin "${LEAVEN_PVPYTHON}" TestSurfaceSamplerPlugin.py "${leaven_plugin}")
+leaven_python_test(Python.SurfaceSamplerProgress "${LEAVEN_PVPYTHON}" TestSurfaceSamplerProgress.py)
+leaven_python_test(Python.SampleSharedMeshes "${LEAVEN_PVPYTHON}" TestSampleSharedMeshes.py
+  "${leaven_plugin}" "${LEAVEN_SHARED_MESHES}")
+set_tests_properties(Python.SampleSharedMeshes PROPERTIES SKIP_RETURN_CODE 125)
+leaven_python_test(Python.ImportLeaven "${LEAVEN_SYSTEM_PYTHON}" TestImportLeaven.py)
+foreach (plugin_test PluginDefaults SignedDistanceFieldPlugin VolumeBlueNoiseSamplerPlugin VolumeGridSamplerPlugin
+         SamplingQualityPlugin)
+  leaven_python_test(Python.${plugin_test} "${LEAVEN_PVPYTHON}" Test${plugin_test}.py "${leaven_plugin}")
+endforeach ()
 
 # The Python API (leaven.sample_surface, ...): in Debian's Python and in pvpython;
 # `import leaven` without (or with a broken) compiled module or ParaView's VTK.
-add_test(NAME Python.Api
-  COMMAND "${LEAVEN_SYSTEM_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestPythonApi.py")
-add_test(NAME Python.ApiPvpython
-  COMMAND "${LEAVEN_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestPythonApi.py")
-add_test(NAME Python.ImportErrors
-  COMMAND "${LEAVEN_SYSTEM_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestImportErrors.py")
+leaven_python_test(Python.Api "${LEAVEN_SYSTEM_PYTHON}" TestPythonApi.py)
+leaven_python_test(Python.ApiPvpython "${LEAVEN_PVPYTHON}" TestPythonApi.py)
+leaven_python_test(Python.ImportErrors "${LEAVEN_SYSTEM_PYTHON}" TestImportErrors.py)
 
 # The Python examples check their own output (exit code); they write into the build tree.
 set(leaven_examples "${CMAKE_SOURCE_DIR}/Examples/Python")
-add_test(NAME Example.NumpyPython
-  COMMAND "${LEAVEN_SYSTEM_PYTHON}" "${leaven_examples}/numpy_example.py"
-          "${CMAKE_CURRENT_BINARY_DIR}/numpy_example")
-add_test(NAME Example.Pvpython
-  COMMAND "${LEAVEN_PVPYTHON}" "${leaven_examples}/pvpython_example.py" "${leaven_plugin}"
-          "${CMAKE_CURRENT_BINARY_DIR}/pvpython_example")
-
-set(leaven_python_tests
-  Python.SurfaceSamplerPlugin Python.SurfaceSamplerProgress Python.SampleSharedMeshes Python.ImportLeaven
-  Python.PluginDefaults Python.SignedDistanceFieldPlugin
-  Python.VolumeBlueNoiseSamplerPlugin Python.VolumeGridSamplerPlugin Python.SamplingQualityPlugin
-  Python.Api Python.ApiPvpython Python.ImportErrors Example.NumpyPython Example.Pvpython)
-set_tests_properties(${leaven_python_tests} PROPERTIES
-  ENVIRONMENT "${leaven_env};DISPLAY=;LEAVEN_EXPECTED_PREFIX=${LEAVEN_PYTHONPATH}"
-  LABELS "python"
-  TIMEOUT 300)
-set_tests_properties(Python.SampleSharedMeshes PROPERTIES SKIP_RETURN_CODE 125)
+leaven_python_test(Example.NumpyPython "${LEAVEN_SYSTEM_PYTHON}" "${leaven_examples}/numpy_example.py"
+  "${CMAKE_CURRENT_BINARY_DIR}/numpy_example")
+leaven_python_test(Example.Pvpython "${LEAVEN_PVPYTHON}" "${leaven_examples}/pvpython_example.py" "${leaven_plugin}"
+  "${CMAKE_CURRENT_BINARY_DIR}/pvpython_example")
 set_tests_properties(Example.NumpyPython Example.Pvpython PROPERTIES LABELS "python;examples")
 
-# Two MPI processes (ParaView is built with MPI): the filters must still see the whole mesh.
+# MPI (ParaView is built with MPI): pvbatch on 2 and 3 processes, each filter's
+# pieces against the serial run; a pvpython client on a 2-process pvserver.
 find_program(LEAVEN_PVBATCH NAMES pvbatch DOC "ParaView's pvbatch")
 find_program(LEAVEN_MPIEXEC NAMES mpiexec DOC "mpiexec of ParaView's MPI")
 if (LEAVEN_PVBATCH AND LEAVEN_MPIEXEC)
-  add_test(NAME Python.SignedDistanceFieldMpi
-    COMMAND "${LEAVEN_MPIEXEC}" --oversubscribe -np 2 "${LEAVEN_PVBATCH}"
-            "${CMAKE_CURRENT_SOURCE_DIR}/TestSignedDistanceFieldMpi.py" "${leaven_plugin}")
-  add_test(NAME Python.SignedDistanceFieldMpi3
-    COMMAND "${LEAVEN_MPIEXEC}" --oversubscribe -np 3 "${LEAVEN_PVBATCH}"
-            "${CMAKE_CURRENT_SOURCE_DIR}/TestSignedDistanceFieldMpi.py" "${leaven_plugin}")
-  foreach (ranks IN ITEMS 2 3)
-    add_test(NAME Python.SurfaceSamplerMpi${ranks}
-      COMMAND "${LEAVEN_MPIEXEC}" --oversubscribe -np ${ranks} "${LEAVEN_PVBATCH}"
-              "${CMAKE_CURRENT_SOURCE_DIR}/TestSurfaceSamplerMpi.py" "${leaven_plugin}")
-    add_test(NAME Python.VolumeBlueNoiseSamplerMpi${ranks}
-      COMMAND "${LEAVEN_MPIEXEC}" --oversubscribe -np ${ranks} "${LEAVEN_PVBATCH}"
-              "${CMAKE_CURRENT_SOURCE_DIR}/TestVolumeBlueNoiseSamplerMpi.py" "${leaven_plugin}")
-    add_test(NAME Python.VolumeGridSamplerMpi${ranks}
-      COMMAND "${LEAVEN_MPIEXEC}" --oversubscribe -np ${ranks} "${LEAVEN_PVBATCH}"
-              "${CMAKE_CURRENT_SOURCE_DIR}/TestVolumeGridSamplerMpi.py" "${leaven_plugin}")
+  function (leaven_mpi_test name)
+    add_test(NAME ${name} COMMAND ${ARGN})
+    set_tests_properties(${name} PROPERTIES
+      ENVIRONMENT "${leaven_mpi_env}" PROCESSORS 2 LABELS "python;mpi" TIMEOUT 300)
+  endfunction ()
+  foreach (filter SignedDistanceField SurfaceSampler VolumeBlueNoiseSampler VolumeGridSampler)
+    foreach (ranks IN ITEMS 2 3)
+      leaven_mpi_test(Python.${filter}Mpi${ranks}
+        "${LEAVEN_MPIEXEC}" --oversubscribe -np ${ranks} "${LEAVEN_PVBATCH}"
+        "${CMAKE_CURRENT_SOURCE_DIR}/Test${filter}Mpi.py" "${leaven_plugin}")
+    endforeach ()
   endforeach ()
   find_program(LEAVEN_PVSERVER NAMES pvserver DOC "ParaView's pvserver")
-  add_test(NAME Python.VolumeGridSamplerPvserver
-    COMMAND "${LEAVEN_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestVolumeGridSamplerPvserver.py"
-            "${leaven_plugin}" "${LEAVEN_MPIEXEC}" "${LEAVEN_PVSERVER}")
-  set_tests_properties(Python.SurfaceSamplerMpi2 Python.SurfaceSamplerMpi3
-                       Python.VolumeBlueNoiseSamplerMpi2 Python.VolumeBlueNoiseSamplerMpi3 Python.SignedDistanceFieldMpi Python.SignedDistanceFieldMpi3
-                       Python.VolumeGridSamplerMpi2 Python.VolumeGridSamplerMpi3 Python.VolumeGridSamplerPvserver PROPERTIES
-    ENVIRONMENT "${leaven_env};DISPLAY=;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
-    PROCESSORS 2
-    LABELS "python;mpi"
-    TIMEOUT 300)
+  leaven_mpi_test(Python.VolumeGridSamplerPvserver
+    "${LEAVEN_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestVolumeGridSamplerPvserver.py"
+    "${leaven_plugin}" "${LEAVEN_MPIEXEC}" "${LEAVEN_PVSERVER}")
 endif ()
