@@ -6,7 +6,8 @@
 // mass (2r)^3, deeper than 4r), before and after relaxation and refill, with
 // the relaxation's, refill's and statistics' times, and the spread measured
 // again here without the project's SPH code (brute force over cells).
-// Usage: leaven-benchmark-bluenoise [mesh-folder] [probes] [threads...]
+// Usage: leaven-benchmark-bluenoise [--case NAME]... [--relaxed-only] [mesh-folder] [probes] [threads...]
+// (--case: only the named meshes, e.g. --case dragon; --relaxed-only: skip the unrelaxed runs).
 #include "BenchmarkCommon.h"
 #include "MeshIO.h"
 #include "MeshPreparation.h"
@@ -83,14 +84,31 @@ double independentSpread(const std::vector<Vec3>& x, const SignedDistanceField& 
 } // namespace
 
 int main(int argc, char** argv) {
-  const std::string folder = argc > 1 ? argv[1] : LEAVEN_SHARED_MESHES;
-  const std::size_t probes = argc > 2 ? std::stoul(argv[2]) : 200000;
+  std::vector<std::string> names, positional;
+  bool relaxedOnly = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--case" && i + 1 < argc)
+      names.push_back(argv[++i]);
+    else if (a == "--relaxed-only")
+      relaxedOnly = true;
+    else
+      positional.push_back(a);
+  }
+  const std::string folder = positional.size() > 0 ? positional[0] : LEAVEN_SHARED_MESHES;
+  const std::size_t probes = positional.size() > 1 ? std::stoul(positional[1]) : 200000;
   std::vector<int> threadCounts;
-  for (int i = 3; i < argc; ++i)
-    threadCounts.push_back(std::stoi(argv[i]));
+  for (std::size_t i = 2; i < positional.size(); ++i)
+    threadCounts.push_back(std::stoi(positional[i]));
   if (threadCounts.empty())
     threadCounts = {1, 2};
-  const auto cases = bench::paperCases(folder);
+  auto cases = bench::paperCases(folder);
+  if (!names.empty())
+    cases.erase(std::remove_if(cases.begin(), cases.end(),
+                               [&](const bench::Case& c) {
+                                 return std::find(names.begin(), names.end(), c.name) == names.end();
+                               }),
+                cases.end());
   if (cases.empty()) {
     std::printf("no meshes found in %s: nothing to measure\n", folder.c_str());
     return 0;
@@ -108,6 +126,8 @@ int main(int argc, char** argv) {
       const SignedDistanceField field(prepared.mesh, so);
       const double sdfSeconds = bench::now() - t0;
       for (bool relax : {false, true}) {
+        if (relaxedOnly && !relax)
+          continue;
         VolumeBlueNoiseOptions o;
         o.threads = threads;
         o.relax = relax;
@@ -134,6 +154,12 @@ int main(int argc, char** argv) {
         std::printf("; rest mass = %.3f rho_0 (2r)^3\n", s.stats.suggestedMass / (o.restDensity * d * d * d));
         std::printf("%-10s     relax %.3f s + refill %.3f s (%zu particles added), density statistics %.3f s\n", "",
                     s.stats.secondsRelax, s.stats.secondsRefill, s.stats.refilled, s.stats.secondsStatistics);
+        if (relax) // what the filter's user waits for in the core, the field included
+          std::printf("%-10s     whole relaxed sampling %.3f s (field %.3f s + sampling %.3f s: setup %.3f, trials %.3f, "
+                      "fill %.3f, relax %.3f, refill %.3f, statistics %.3f), %d iterations\n",
+                      "", sdfSeconds + total, sdfSeconds, total, s.stats.secondsSetup, s.stats.secondsTrials,
+                      s.stats.secondsFill, s.stats.secondsRelax, s.stats.secondsRefill, s.stats.secondsStatistics,
+                      s.stats.relaxIterations);
         std::size_t interior = 0;
         const double spread = independentSpread(s.positions, field, o.radius, &interior);
         std::printf("%-10s     independent check (M4, h = 2r, deeper than 4r): interior %zu, spread %.4f\n", "",
