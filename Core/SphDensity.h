@@ -25,6 +25,7 @@
 #include "Geometry.h"
 #include "Uninitialized.h"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -81,6 +82,20 @@ public:
       for (std::int64_t j = c[1] - 1; j <= c[1] + 1; ++j) {
         const std::uint64_t b = linear({c[0] - 1, j, k});
         for (std::uint32_t n = start_[b]; n < start_[b + 3]; ++n)
+          f(order_[n]);
+      }
+  }
+
+  /// Calls f(j) for every point j in the (2 rings + 1)^3 bins around \p p, in
+  /// a fixed order: every point within rings * cell() of p, and some farther
+  /// ones. Smaller bins with more rings test fewer points for a given reach.
+  template <class F> void forNeighbours(const Vec3& p, int rings, const F& f) const {
+    const auto c = clampedBinOf(p);
+    const std::int64_t i0 = std::max<std::int64_t>(0, c[0] - rings), i1 = std::min(dims_[0] - 1, c[0] + rings);
+    for (std::int64_t k = std::max<std::int64_t>(0, c[2] - rings); k <= std::min(dims_[2] - 1, c[2] + rings); ++k)
+      for (std::int64_t j = std::max<std::int64_t>(0, c[1] - rings); j <= std::min(dims_[1] - 1, c[1] + rings); ++j) {
+        const std::uint64_t b = linear({i0, j, k});
+        for (std::uint32_t n = start_[b]; n < start_[b + static_cast<std::uint64_t>(i1 - i0 + 1)]; ++n)
           f(order_[n]);
       }
   }

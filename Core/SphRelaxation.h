@@ -58,6 +58,8 @@ struct SphRelaxationStats {
   DensityStatistics before;      ///< over them, at the start
   int iterations = 0;            ///< run (fewer when nothing moves)
   std::size_t undoneMoves = 0;   ///< moves undone for the spacing, over all iterations
+  std::size_t moved = 0;         ///< particles that end elsewhere than they started
+  double mean = 0.0;             ///< rho_bar, the constrained particles' mean density at the last iteration
 };
 
 /// Particles deeper than \p depth inside the sampled region: at least that
@@ -71,6 +73,7 @@ std::vector<char> interiorParticles(const std::vector<Vec3>& positions, const Vo
 /// 2r of the domain) with the constraints of the interior particles
 /// (interiorParticles() at measure.interiorDepth()). \throw Aborted
 SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDomain& domain, const SphMeasure& measure,
-                                   const SphRelaxationOptions& options, const Progress& progress = {});
+                                   const SphRelaxationOptions& options, const Progress& progress = {},
+                                   const std::vector<char>& movable = {});
 
 } // namespace leaven

@@ -34,6 +34,8 @@ constexpr double kBytesPerCell = 48.0;
 constexpr double kBytesPerParticle = 80.0, kRelaxBytesPerParticle = 500.0;
 /// Relaxation runs in this many rounds, each followed by the fill (with Maximal).
 constexpr int kRelaxCycles = 3;
+/// After the first round, the particles within this many r of one the fill added move.
+constexpr double kActiveReach = 4.0;
 
 /// Which cells of a brick the domain may reach, and which it holds entirely.
 struct BrickState {
@@ -224,6 +226,20 @@ bool findGap(const Box3& box, int depth, const NearSample* near, int count, doub
   return false;
 }
 
+/// Per particle of \p x: whether it lies within \p reach of one of \p seeds.
+/// O(n + seeds k), k the particles within reach.
+std::vector<char> nearParticles(const std::vector<Vec3>& x, const std::vector<std::uint32_t>& seeds, double reach) {
+  std::vector<char> near(x.size(), 0);
+  const NeighbourBins bins(x, reach);
+  const double reach2 = reach * reach;
+  for (std::uint32_t s : seeds)
+    bins.forNeighbours(x[s], [&](std::uint32_t j) {
+      if ((x[j] - x[s]).squaredNorm() < reach2)
+        near[j] = 1;
+    });
+  return near;
+}
+
 } // namespace
 
 VolumeDomainOptions makeDomainOptions(const VolumeBlueNoiseOptions& options) {
@@ -356,11 +372,14 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
     // Rounds: find one uncovered domain point in every empty cell, throw it
     // as a dart (27 phases), again with the cells that had a gap. After the
     // trials, and again after relaxation (its moves may open gaps).
-    const auto fillGaps = [&](int& rounds, const Progress& fillProgress) {
+    // The cells searched first: those of \p masks (per brick, a bit per
+    // cell; none: every cell); the darts placed with \p tag.
+    const auto fillGaps = [&](int& rounds, const Progress& fillProgress, const std::vector<std::uint32_t>* masks,
+                              std::int32_t tag) {
       std::vector<PoissonGrid::Cell> pending;
       for (std::size_t b = 0; b < states.size(); ++b)
         for (int l = 0; l < PoissonGrid::kPhases; ++l)
-          if (!((states[b].outside >> l) & 1u))
+          if (!((states[b].outside >> l) & 1u) && (!masks || (((*masks)[b] >> l) & 1u)))
             pending.push_back({static_cast<std::int32_t>(b), l});
       constexpr int kMaximumRounds = 64;
       constexpr int kDepth = 3; // leaves of an eighth of a cell
@@ -406,7 +425,7 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
               const bool conflict = grid.anyNeighbour(
                   pending[i], [&](const Vec3& q, std::int32_t) { return (p - q).squaredNorm() < d2; });
               if (!conflict)
-                grid.place(pending[i], p, 0);
+                grid.place(pending[i], p, tag);
             }
           }, 256);
         std::vector<PoissonGrid::Cell> next;
@@ -420,7 +439,7 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
     };
     if (options.maximal) {
       const auto t2 = Clock::now();
-      fillGaps(result.stats.fillRounds, progress.sub(0.5, 0.9));
+      fillGaps(result.stats.fillRounds, progress.sub(0.5, 0.9), nullptr, 0);
       result.stats.secondsFill = secondsSince(t2);
     }
     result.stats.afterFill = grid.sampleCount();
@@ -431,16 +450,33 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
     const bool relaxing = options.relax && options.relaxIterations > 0 && !result.positions.empty();
     if (relaxing) {
       // Relaxation and refill alternate: each fill closes the gaps the moves
-      // opened, and the next relaxation takes its particles in; the last fill
-      // leaves the packing maximal.
+      // opened. The first round moves every particle and the fill searches
+      // every cell; the next ones relax around the particles the fill just
+      // added (they disturb the density there), moving only those within
+      // kActiveReach of one, and the fill searches only the bricks next to
+      // the particles that moved (a gap can only open within 2r of where a
+      // moved particle was: the packing was maximal). The last fill leaves
+      // the packing maximal.
       const int cycles = options.maximal ? std::min(kRelaxCycles, options.relaxIterations) : 1;
+      std::vector<char> added; // per particle: placed by the last fill
       for (int cycle = 0; cycle < cycles; ++cycle) {
         const auto t3 = Clock::now();
         SphRelaxationOptions ro;
         ro.iterations = options.relaxIterations * (cycle + 1) / cycles - options.relaxIterations * cycle / cycles;
+        std::vector<char> movable;
+        if (cycle > 0) {
+          std::vector<std::uint32_t> seeds;
+          for (std::size_t i = 0; i < added.size(); ++i)
+            if (added[i])
+              seeds.push_back(static_cast<std::uint32_t>(i));
+          if (seeds.empty())
+            break; // nothing was added: the packing is relaxed and maximal
+          movable = nearParticles(result.positions, seeds, kActiveReach * r);
+        }
+        const std::vector<Vec3> before = result.positions;
         const SphRelaxationStats rs = relaxSphDensity(
             result.positions, domain, measure, ro,
-            progress.sub(0.9 + 0.09 * cycle / cycles, 0.9 + 0.09 * (cycle + 0.8) / cycles));
+            progress.sub(0.9 + 0.09 * cycle / cycles, 0.9 + 0.09 * (cycle + 0.8) / cycles), movable);
         if (cycle == 0)
           result.stats.before = rs.before;
         result.stats.relaxIterations += rs.iterations;
@@ -454,34 +490,78 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
           grid.clearSamples();
           for (BrickState& s : states)
             s.blocked = 0; // their blockers moved
-          std::size_t placed = 0;
-          for (const Vec3& p : result.positions) {
-            if ((++placed & 0xffffu) == 0) // seconds on a million particles: answer an abort within
-              refillProgress.report(0.2 * static_cast<double>(placed) / static_cast<double>(result.positions.size()));
-            const auto c = grid.cellCoordinates(p);
-            const std::int32_t b = grid.findBrick(PoissonGrid::brickKeyOf(c));
-            const PoissonGrid::Cell cell{b, PoissonGrid::localOf(c)};
-            if (b < 0 || grid.occupied(cell))
+          // Per particle, in parallel: its cell, the cells next to it that it
+          // covers entirely (blocked again: the fill skips them) and, in the
+          // local rounds, the cells within 2r of where it was if it moved (5 x
+          // 5 x 5 cells around its old cell), the ones the fill searches. Then
+          // placed and marked in order.
+          struct BrickBits {
+            std::int32_t brick;
+            std::uint32_t bits;
+          };
+          const std::size_t count = result.positions.size();
+          constexpr std::size_t kBlock = 4096;
+          const std::size_t blocks = (count + kBlock - 1) / kBlock;
+          std::vector<PoissonGrid::Cell> cells(count);
+          std::vector<std::vector<BrickBits>> blockedBits(blocks), nearBits(blocks);
+          // Seconds on a million particles: answer an abort within.
+          parallelForWithProgress(blocks, [&](std::size_t b0, std::size_t b1) {
+            for (std::size_t blk = b0; blk < b1; ++blk)
+              for (std::size_t i = blk * kBlock; i < std::min(count, (blk + 1) * kBlock); ++i) {
+                const Vec3& p = result.positions[i];
+                const auto c = grid.cellCoordinates(p);
+                cells[i] = {grid.findBrick(PoissonGrid::brickKeyOf(c)), PoissonGrid::localOf(c)};
+                for (int k = -1; k <= 1; ++k)
+                  for (int j = -1; j <= 1; ++j)
+                    for (int l = -1; l <= 1; ++l) {
+                      const std::array<std::int64_t, 3> nc{c[0] + l, c[1] + j, c[2] + k};
+                      const std::uint64_t key = PoissonGrid::brickKeyOf(nc);
+                      const int local = PoissonGrid::localOf(nc);
+                      if (farthestCorner2(grid.cellBox(key, local), p) >= d2)
+                        continue;
+                      const std::int32_t nb = grid.findBrick(key);
+                      if (nb >= 0)
+                        blockedBits[blk].push_back({nb, 1u << local});
+                    }
+                if (cycle == 0 || p == before[i])
+                  continue;
+                const auto o = grid.cellCoordinates(before[i]);
+                for (std::int64_t bk = (o[2] - 2) / 3; bk <= (o[2] + 2) / 3; ++bk)
+                  for (std::int64_t bj = (o[1] - 2) / 3; bj <= (o[1] + 2) / 3; ++bj)
+                    for (std::int64_t bi = (o[0] - 2) / 3; bi <= (o[0] + 2) / 3; ++bi) {
+                      const std::int32_t nb = grid.findBrick(PoissonGrid::brickKeyOf({3 * bi, 3 * bj, 3 * bk}));
+                      if (nb < 0)
+                        continue;
+                      std::uint32_t mask = 0;
+                      for (int l = 0; l < PoissonGrid::kPhases; ++l) {
+                        const std::int64_t ci = 3 * bi + l % 3, cj = 3 * bj + (l / 3) % 3, ck = 3 * bk + l / 9;
+                        if (std::abs(ci - o[0]) <= 2 && std::abs(cj - o[1]) <= 2 && std::abs(ck - o[2]) <= 2)
+                          mask |= 1u << l;
+                      }
+                      nearBits[blk].push_back({nb, mask});
+                    }
+              }
+          }, refillProgress.sub(0.0, 0.2), 1);
+          for (std::size_t i = 0; i < count; ++i) {
+            if (cells[i].brick < 0 || grid.occupied(cells[i]))
               throw std::logic_error("relaxation: a particle left the sampled cells, or two share a cell");
-            grid.place(cell, p, 0);
-            // The cells next to it that it covers entirely are blocked again: the fill skips them.
-            for (int k = -1; k <= 1; ++k)
-              for (int j = -1; j <= 1; ++j)
-                for (int i = -1; i <= 1; ++i) {
-                  const std::array<std::int64_t, 3> n{c[0] + i, c[1] + j, c[2] + k};
-                  const std::uint64_t key = PoissonGrid::brickKeyOf(n);
-                  const int local = PoissonGrid::localOf(n);
-                  if (farthestCorner2(grid.cellBox(key, local), p) >= d2)
-                    continue;
-                  const std::int32_t nb = grid.findBrick(key);
-                  if (nb >= 0)
-                    states[nb].blocked |= 1u << local;
-                }
+            grid.place(cells[i], result.positions[i], 0);
           }
-          fillGaps(result.stats.refillRounds, refillProgress.sub(0.2, 1.0));
+          std::vector<std::uint32_t> near(cycle > 0 ? states.size() : 0, 0u);
+          for (std::size_t blk = 0; blk < blocks; ++blk) {
+            for (const BrickBits& e : blockedBits[blk])
+              states[static_cast<std::size_t>(e.brick)].blocked |= e.bits;
+            for (const BrickBits& e : nearBits[blk])
+              near[static_cast<std::size_t>(e.brick)] |= e.bits;
+          }
+          fillGaps(result.stats.refillRounds, refillProgress.sub(0.2, 1.0), cycle > 0 ? &near : nullptr, 1);
           result.stats.refilled += grid.sampleCount() - result.positions.size();
           result.positions.clear();
-          grid.forEachSample([&](const Vec3& p, std::int32_t) { result.positions.push_back(p); });
+          added.clear();
+          grid.forEachSample([&](const Vec3& p, std::int32_t tag) {
+            result.positions.push_back(p);
+            added.push_back(tag == 1);
+          });
           result.stats.secondsRefill += secondsSince(t4);
         }
       }
