@@ -293,6 +293,7 @@ SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDom
   };
   copyPositions();
   const float inverseHf = static_cast<float>(inverseH), hf = static_cast<float>(w.h);
+  std::vector<Vec3> previous(n, Vec3::Zero()); // the moves of the last iteration (0 where undone)
   for (int it = 0; it < options.iterations; ++it) {
     // Densities and sum_k |grad_k C_i|^2 (times rho_bar^2 / m^2: rho_bar is not
     // known yet) of the constrained particles; each pair's W' / |d| is kept
@@ -388,6 +389,7 @@ SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDom
         }
         Vec3 step(sx, sy, sz);
         step *= stepScale;
+        step += options.momentum * previous[i]; // heavy ball: a share of the last iteration's move
         const double length = step.norm();
         if (!(length > 0.0))
           continue;
@@ -472,6 +474,8 @@ SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDom
     bool moved = false;
     for (std::size_t i = 0; i < n && !moved; ++i)
       moved = proposed[i] != x[i];
+    for (std::size_t i = 0; i < n; ++i)
+      previous[i] = proposed[i] - x[i];
     x.swap(proposed);
     copyPositions();
     ++stats.iterations;

@@ -49,6 +49,7 @@ namespace leaven {
 struct SphRelaxationOptions {
   int iterations = 10;
   double relaxationFactor = 1.0; ///< omega, the share of the Jacobi step taken
+  double momentum = 0.5;         ///< beta, the share of the last iteration's move added to the step (heavy ball)
   double maximumStep = 0.2;      ///< per iteration and particle, times r
   double skin = 1.0;             ///< the pair list's extra reach, times r; a particle travels at most half of it
 };

@@ -37,6 +37,17 @@ constexpr int kRelaxCycles = 3;
 /// After the first round, the particles within this many r of one the fill added move.
 constexpr double kActiveReach = 4.0;
 
+/// The iterations of the first \p done of \p cycles rounds, out of \p total:
+/// in three rounds a half, then three tenths, then a fifth (20: 10, 6, 4),
+/// at least one each; the later rounds move fewer particles and need fewer.
+int roundIterations(int total, int cycles, int done) {
+  if (cycles != kRelaxCycles)
+    return total * done / cycles;
+  constexpr double kShare[kRelaxCycles + 1] = {0.0, 0.5, 0.8, 1.0};
+  const int rounded = static_cast<int>(std::lround(total * kShare[done]));
+  return std::clamp(rounded, done, total - (cycles - done));
+}
+
 /// Which cells of a brick the domain may reach, and which it holds entirely.
 struct BrickState {
   std::uint64_t key;
@@ -462,7 +473,8 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
       for (int cycle = 0; cycle < cycles; ++cycle) {
         const auto t3 = Clock::now();
         SphRelaxationOptions ro;
-        ro.iterations = options.relaxIterations * (cycle + 1) / cycles - options.relaxIterations * cycle / cycles;
+        ro.iterations = roundIterations(options.relaxIterations, cycles, cycle + 1) -
+                        roundIterations(options.relaxIterations, cycles, cycle);
         std::vector<char> movable;
         if (cycle > 0) {
           std::vector<std::uint32_t> seeds;

@@ -44,7 +44,7 @@ struct VolumeBlueNoiseOptions {
   std::vector<std::shared_ptr<const SignedDistanceField>> obstacles;
   bool maximal = true;           ///< after the trials, fill every gap (maximal Poisson-disk packing)
   bool relax = false;            ///< move particles toward uniform SPH density (SphRelaxation.h), then refill
-  int relaxIterations = 30;
+  int relaxIterations = 20;      ///< over the three rounds of relaxation and refill: 10, 6 and 4
   /// Measure the SPH density statistics (stats.before, after, restVolume, suggestedMass; O(n k) plus a
   /// depth query per particle). Relax measures them whatever this says; without either they stay 0.
   bool computeDensityStatistics = false;

@@ -2,8 +2,10 @@
 // statistics against an independent brute-force sum, the same interior as the
 // Sampling Quality measure, and the guarantees after relaxation (spacing 2r,
 // inside with the clearance, maximal, deterministic over thread counts).
+#include "Errors.h"
 #include "MeshIO.h"
 #include "MeshPreparation.h"
+#include "Parallel.h"
 #include "SamplingQuality.h"
 #include "Shapes.h"
 #include "SignedDistanceField.h"
@@ -196,6 +198,38 @@ TEST(SphRelaxation, SameOutputOnAnyNumberOfThreads) {
     EXPECT_EQ(more.positions, one.positions) << threads << " threads";
     EXPECT_EQ(more.stats.after.relativeSpread, one.stats.after.relativeSpread);
   }
+}
+
+TEST(SphRelaxation, MaskedRelaxationMovesOnlyTheMaskedParticles) {
+  // The later rounds relax around the particles the fill added: only the
+  // masked particles move, with the same guarantees, on any thread count.
+  const SignedDistanceField& field = sphereField();
+  VolumeBlueNoiseOptions o;
+  o.radius = 0.06;
+  const std::vector<Vec3> start = sampleVolumeBlueNoise(field, o).positions;
+  const VolumeDomain domain(field, makeDomainOptions(o));
+  std::vector<char> movable(start.size());
+  for (std::size_t i = 0; i < start.size(); ++i)
+    movable[i] = start[i].x() > 0.2 && start[i].norm() < 0.6;
+  SphRelaxationOptions ro;
+  ro.iterations = 6;
+  std::vector<Vec3> one = start;
+  const SphRelaxationStats stats =
+      withThreads(1, [&] { return relaxSphDensity(one, domain, SphMeasure{2 * o.radius, 0.0}, ro, {}, movable); });
+  EXPECT_GT(stats.moved, 20u);
+  for (std::size_t i = 0; i < start.size(); ++i) {
+    if (!movable[i]) {
+      ASSERT_EQ(one[i], start[i]) << i;
+    }
+  }
+  EXPECT_GE(minimumDistanceRatio(one, 2 * o.radius), 1.0);
+  for (const Vec3& p : one)
+    ASSERT_TRUE(domain.contains(p)) << p.transpose();
+  std::vector<Vec3> two = start;
+  withThreads(2, [&] { relaxSphDensity(two, domain, SphMeasure{2 * o.radius, 0.0}, ro, {}, movable); });
+  EXPECT_EQ(two, one);
+  EXPECT_THROW(relaxSphDensity(two, domain, SphMeasure{2 * o.radius, 0.0}, ro, {}, std::vector<char>(3, 1)),
+               InvalidInput);
 }
 
 TEST(SphRelaxation, WithoutTheFillRelaxationAddsNoParticle) {

@@ -177,7 +177,7 @@ check(hasattr(fresh_vtk, "RemoveAllObstacles"), "the Obstacles clean command exi
 # Core defaults reach the class (VolumeBlueNoiseOptions{}, SdfOptions{} and kBlueNoiseFieldTolerance;
 # Radius 0 = automatic, OutputFrame 1 = input units).
 core_defaults = {"Radius": 0.0, "Density": 10.0, "Trials": 10, "Seed": 0, "SurfaceClearance": 1.0, "Invert": 0,
-                 "BoxPadding": 1.0, "Maximal": 1, "Relax": 0, "RelaxIterations": 30,
+                 "BoxPadding": 1.0, "Maximal": 1, "Relax": 0, "RelaxIterations": 20,
                  "ComputeDensityStatistics": 0, "RestDensity": 0.0,
                  "SdfTolerance": 1e-2, "SdfMaximumDepth": 10, "SdfMaximumDegree": 6,
                  "MaximumParticles": 250000000, "NumberOfThreads": 0, "OutputFrame": 1}
