@@ -5,6 +5,7 @@
 #include "RadixSort.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -13,34 +14,60 @@ namespace leaven {
 
 namespace {
 
-/// Whether \p p lies at least \p depth below \p field's surface on the domain's
-/// side (known: the particles are in the domain): the field's value where its
-/// error bound decides, else whether a triangle comes closer (exact).
-bool deepBelow(const SignedDistanceField& field, const Vec3& p, double side, double depth) {
+/// For each of \p depths: whether \p p lies at least that deep below \p
+/// field's surface on the domain's side (known: the particles are in the
+/// domain), and-ed into \p deep. One value of the field; where its error bound
+/// leaves a depth undecided, whether a triangle comes closer (exact: a search
+/// stopped at the first triangle), deepest first (deep there: deep at the
+/// shallower ones too).
+template <std::size_t K>
+void deepBelow(const SignedDistanceField& field, const Vec3& p, double side, const std::array<double, K>& depths,
+               std::array<bool, K>& deep) {
   double bound = 0.0;
   const double v = side * field.valueAndBound(p, bound);
-  if (v - bound >= depth)
-    return true;
-  if (v + bound < depth)
-    return false;
-  return !field.exact().anyWithin(p, depth); // a bounded search, stopped at the first triangle
+  std::array<bool, K> undecided{};
+  for (std::size_t k = 0; k < K; ++k)
+    if (deep[k] && v + bound < depths[k])
+      deep[k] = false;
+    else if (deep[k] && v - bound < depths[k])
+      undecided[k] = true;
+  std::array<std::size_t, K> byDepth;
+  for (std::size_t k = 0; k < K; ++k)
+    byDepth[k] = k;
+  std::sort(byDepth.begin(), byDepth.end(), [&](std::size_t a, std::size_t b) { return depths[a] > depths[b]; });
+  double clear = -1.0; // no triangle within this distance
+  for (std::size_t k : byDepth) {
+    if (!undecided[k])
+      continue;
+    if (clear >= depths[k])
+      continue; // deep[k] stays true
+    if (field.exact().anyWithin(p, depths[k]))
+      deep[k] = false;
+    else
+      clear = depths[k];
+  }
 }
 
-/// Whether \p p lies at least \p depth inside the sampled region (from the
-/// mesh's surface, the obstacles' and, inverted, the padded box's walls).
-bool deepInDomain(const VolumeDomain& domain, const Vec3& p, double depth) {
+/// For each of \p depths: whether \p p lies at least that deep inside the
+/// sampled region (from the mesh's surface, the obstacles' and, inverted, the
+/// padded box's walls).
+template <std::size_t K>
+std::array<bool, K> deepInDomain(const VolumeDomain& domain, const Vec3& p, const std::array<double, K>& depths) {
+  std::array<bool, K> deep;
+  deep.fill(true);
   const VolumeDomainOptions& o = domain.options();
   if (o.invert) {
     const Box3& walls = domain.samplingBox();
-    if ((p - walls.min()).minCoeff() < depth || (walls.max() - p).minCoeff() < depth)
-      return false;
+    const double toWalls = std::min((p - walls.min()).minCoeff(), (walls.max() - p).minCoeff());
+    for (std::size_t k = 0; k < K; ++k)
+      deep[k] = toWalls >= depths[k];
   }
-  if (!deepBelow(domain.field(), p, o.invert ? 1.0 : -1.0, depth))
-    return false;
-  for (std::size_t k = 0; k < o.obstacles.size(); ++k)
-    if (!deepBelow(*o.obstacles[k], p, 1.0, depth))
-      return false;
-  return true;
+  const auto any = [&] { return std::find(deep.begin(), deep.end(), true) != deep.end(); };
+  if (any())
+    deepBelow(domain.field(), p, o.invert ? 1.0 : -1.0, depths, deep);
+  for (std::size_t k = 0; k < o.obstacles.size() && any(); ++k)
+    deepBelow(*o.obstacles[k], p, 1.0, depths, deep);
+  return deep;
 }
 
 /// Morton code of the cell of side \p cell holding \p p, counted from \p origin.
@@ -122,7 +149,7 @@ std::vector<char> interiorParticles(const std::vector<Vec3>& x, const VolumeDoma
   std::vector<char> interior(x.size());
   parallelForWithProgress(x.size(), [&](std::size_t i0, std::size_t i1) {
     for (std::size_t i = i0; i < i1; ++i)
-      interior[i] = deepInDomain(domain, x[i], depth);
+      interior[i] = deepInDomain(domain, x[i], std::array<double, 1>{depth})[0];
   }, progress, 256);
   return interior;
 }
@@ -244,10 +271,11 @@ SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDom
     for (std::size_t i = i0; i < i1; ++i) {
       if (level[i] < 2)
         continue;
-      measured[i] = deepInDomain(domain, x[i], depth);
-      constrained[i] = measured[i] || deepInDomain(domain, x[i], depth - halfSkin);
+      const auto deep = deepInDomain(domain, x[i], std::array<double, 3>{depth, depth - halfSkin, reach});
+      measured[i] = deep[0];
+      constrained[i] = deep[0] || deep[1];
       if (level[i] == 3)
-        room[i] = constrained[i] || deepInDomain(domain, x[i], reach) ? halfSkin * (1.0 - 1e-9) : 0.0;
+        room[i] = deep[2] ? halfSkin * (1.0 - 1e-9) : 0.0;
     }
   }, progress.sub(0.0, kDepthsShare), 256);
   std::size_t constraints = 0;
