@@ -30,8 +30,9 @@ double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>
 constexpr double kBytesPerCell = 48.0;
 /// Bytes per particle: the grid's copy (32), the result (24), the SPH
 /// statistics' bins and densities (24); relaxation adds its buffers (about
-/// 130) and its pair list (8 bytes for each of about 45 neighbours).
-constexpr double kBytesPerParticle = 80.0, kRelaxBytesPerParticle = 500.0;
+/// 220, with the positions before each round) and its pair list (8 bytes for
+/// each of about 45 neighbours).
+constexpr double kBytesPerParticle = 80.0, kRelaxBytesPerParticle = 600.0;
 /// Relaxation runs in this many rounds, each followed by the fill (with Maximal).
 constexpr int kRelaxCycles = 3;
 /// After the first round, the particles within this many r of one the fill added move.
@@ -464,10 +465,9 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
       // opened. The first round moves every particle and the fill searches
       // every cell; the next ones relax around the particles the fill just
       // added (they disturb the density there), moving only those within
-      // kActiveReach of one, and the fill searches only the bricks next to
-      // the particles that moved (a gap can only open within 2r of where a
-      // moved particle was: the packing was maximal). The last fill leaves
-      // the packing maximal.
+      // kActiveReach of one, and the fill searches only the cells within 2r
+      // of where a particle moved from (a gap can only open there: the
+      // packing was maximal). The last fill leaves the packing maximal.
       const int cycles = options.maximal ? std::min(kRelaxCycles, options.relaxIterations) : 1;
       std::vector<char> added; // per particle: placed by the last fill
       for (int cycle = 0; cycle < cycles; ++cycle) {

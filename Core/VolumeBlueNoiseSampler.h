@@ -14,6 +14,13 @@
 /// point within 2r of a particle), and an optional SPH relaxation toward
 /// uniform density (SphRelaxation.h) that keeps every particle inside with its
 /// clearance and the 2r spacing, followed by the fill again (maximal again).
+/// Relaxation runs in three rounds, each followed by the fill: the first moves
+/// every particle and the fill searches every cell; the particles that fill
+/// adds sit in the gaps the moves opened and are about 20 % denser than the
+/// mean (measured: a relaxed packing's neighbours are farther than 2r apart),
+/// so the next rounds relax only the particles within 4r of one the fill just
+/// added, and their fill searches only the cells within 2r of where a
+/// particle moved from (a gap can only open there: the packing was maximal).
 
 #include "MeshPreparation.h"
 #include "Progress.h"
