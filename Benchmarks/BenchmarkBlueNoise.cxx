@@ -9,12 +9,12 @@
 // Usage: leaven-benchmark-bluenoise [--case NAME]... [--relaxed-only] [mesh-folder] [probes] [threads...]
 // (--case: only the named meshes, e.g. --case dragon; --relaxed-only: skip the unrelaxed runs).
 #include "BenchmarkCommon.h"
-#include "MeshIO.h"
-#include "MeshPreparation.h"
-#include "Parallel.h"
-#include "PointGrid.h"
-#include "SignedDistanceField.h"
-#include "VolumeBlueNoiseSampler.h"
+#include "mesh/MeshIO.h"
+#include "mesh/MeshPreparation.h"
+#include "support/Parallel.h"
+#include "support/PointGrid.h"
+#include "sdf/SignedDistanceField.h"
+#include "sampling/VolumeBlueNoiseSampler.h"
 
 #include <cmath>
 #include <cstdio>

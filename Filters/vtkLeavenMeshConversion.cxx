@@ -1,8 +1,8 @@
 #include "vtkLeavenMeshConversion.h"
 
-#include "Errors.h"
-#include "Memory.h"
-#include "Validation.h"
+#include "support/Errors.h"
+#include "support/Memory.h"
+#include "support/Validation.h"
 
 #include "vtkLeavenAlgorithm.h"
 
@@ -289,19 +289,6 @@ leaven::OutputFrame MakeOutputFrame(vtkLeavenAlgorithm* self)
   return self->GetOutputFrame() == vtkLeavenAlgorithm::INPUT_UNITS
     ? leaven::OutputFrame::InputUnits
     : leaven::OutputFrame::Prepared;
-}
-
-//------------------------------------------------------------------------------
-AxisAlignedMap PreparationOfBox(const Box3& bounds, const PreparationOptions& options)
-{
-  // Two opposite corners and a third one off their diagonal: the triangle's
-  // bounding box is the box, whatever its shape (flat boxes included).
-  const Vec3& lo = bounds.min();
-  const Vec3& hi = bounds.max();
-  TriangleMesh box;
-  box.vertices = { lo, hi, Vec3(lo.x(), hi.y(), hi.z()) };
-  box.triangles = { TriangleMesh::Triangle{ 0, 1, 2 } };
-  return prepareMesh(box, options).toPrepared;
 }
 
 //------------------------------------------------------------------------------
