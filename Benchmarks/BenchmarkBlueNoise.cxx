@@ -11,15 +11,15 @@
 #include "BenchmarkCommon.h"
 #include "mesh/MeshIO.h"
 #include "mesh/MeshPreparation.h"
+#include "sampling/VolumeBlueNoiseSampler.h"
+#include "sdf/SignedDistanceField.h"
 #include "support/Parallel.h"
 #include "support/PointGrid.h"
-#include "sdf/SignedDistanceField.h"
-#include "sampling/VolumeBlueNoiseSampler.h"
 
-#include <cmath>
-#include <cstdio>
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <cstdio>
 
 using namespace leaven;
 
@@ -52,27 +52,30 @@ double independentSpread(const std::vector<Vec3>& x, const SignedDistanceField& 
   std::sort(cells.begin(), cells.end());
   std::vector<double> rho(x.size(), 0.0);
   std::vector<char> interior(x.size());
-  parallelFor(0, x.size(), [&](std::size_t i0, std::size_t i1) {
-    for (std::size_t i = i0; i < i1; ++i) {
-      interior[i] = field.exactSignedDistance(x[i]) < -support;
-      if (!interior[i])
-        continue;
-      const auto c = key(x[i]);
-      double sum = 0;
-      for (long dk = -1; dk <= 1; ++dk)
-        for (long dj = -1; dj <= 1; ++dj)
-          for (long di = -1; di <= 1; ++di) {
-            const std::array<long, 3> cell{c[0] + di, c[1] + dj, c[2] + dk};
-            auto it = std::lower_bound(cells.begin(), cells.end(), std::make_pair(cell, std::size_t{0}));
-            for (; it != cells.end() && it->first == cell; ++it) {
-              const std::size_t j = it->second;
-              const double q = (x[i] - x[j]).norm() / h;
-              sum += q < 1 ? 1 - 1.5 * q * q + 0.75 * q * q * q : q < 2 ? 0.25 * (2 - q) * (2 - q) * (2 - q) : 0.0;
-            }
-          }
-      rho[i] = mass * sigma * sum;
-    }
-  }, 1024);
+  parallelFor(
+      0, x.size(),
+      [&](std::size_t i0, std::size_t i1) {
+        for (std::size_t i = i0; i < i1; ++i) {
+          interior[i] = field.exactSignedDistance(x[i]) < -support;
+          if (!interior[i])
+            continue;
+          const auto c = key(x[i]);
+          double sum = 0;
+          for (long dk = -1; dk <= 1; ++dk)
+            for (long dj = -1; dj <= 1; ++dj)
+              for (long di = -1; di <= 1; ++di) {
+                const std::array<long, 3> cell{c[0] + di, c[1] + dj, c[2] + dk};
+                auto it = std::lower_bound(cells.begin(), cells.end(), std::make_pair(cell, std::size_t{0}));
+                for (; it != cells.end() && it->first == cell; ++it) {
+                  const std::size_t j = it->second;
+                  const double q = (x[i] - x[j]).norm() / h;
+                  sum += q < 1 ? 1 - 1.5 * q * q + 0.75 * q * q * q : q < 2 ? 0.25 * (2 - q) * (2 - q) * (2 - q) : 0.0;
+                }
+              }
+          rho[i] = mass * sigma * sum;
+        }
+      },
+      1024);
   double n = 0, s1 = 0, s2 = 0;
   for (std::size_t i = 0; i < x.size(); ++i)
     if (interior[i])
@@ -104,17 +107,16 @@ int main(int argc, char** argv) {
     threadCounts = {1, 2};
   auto cases = bench::paperCases(folder);
   if (!names.empty())
-    cases.erase(std::remove_if(cases.begin(), cases.end(),
-                               [&](const bench::Case& c) {
-                                 return std::find(names.begin(), names.end(), c.name) == names.end();
-                               }),
+    cases.erase(std::remove_if(
+                    cases.begin(), cases.end(),
+                    [&](const bench::Case& c) { return std::find(names.begin(), names.end(), c.name) == names.end(); }),
                 cases.end());
   if (cases.empty()) {
     std::printf("no meshes found in %s: nothing to measure\n", folder.c_str());
     return 0;
   }
-  std::printf("%-10s %3s %7s %8s %8s %8s %8s %9s %9s %7s %8s %7s %7s\n", "mesh", "thr", "sdf[s]", "total[s]",
-              "trials", "fill", "relax", "particles", "trials", "latt", "minDist", "cover", "MiB");
+  std::printf("%-10s %3s %7s %8s %8s %8s %8s %9s %9s %7s %8s %7s %7s\n", "mesh", "thr", "sdf[s]", "total[s]", "trials",
+              "fill", "relax", "particles", "trials", "latt", "minDist", "cover", "MiB");
   for (const auto& c : cases) {
     const TriangleMesh mesh = readMesh(c.path);
     const PreparedMesh prepared = prepareMesh(mesh, normalisedPreparation(c.scale));
@@ -155,11 +157,12 @@ int main(int argc, char** argv) {
         std::printf("%-10s     relax %.3f s + refill %.3f s (%zu particles added), density statistics %.3f s\n", "",
                     s.stats.secondsRelax, s.stats.secondsRefill, s.stats.refilled, s.stats.secondsStatistics);
         if (relax) // what the filter's user waits for in the core, the field included
-          std::printf("%-10s     whole relaxed sampling %.3f s (field %.3f s + sampling %.3f s: setup %.3f, trials %.3f, "
-                      "fill %.3f, relax %.3f, refill %.3f, statistics %.3f), %d iterations\n",
-                      "", sdfSeconds + total, sdfSeconds, total, s.stats.secondsSetup, s.stats.secondsTrials,
-                      s.stats.secondsFill, s.stats.secondsRelax, s.stats.secondsRefill, s.stats.secondsStatistics,
-                      s.stats.relaxIterations);
+          std::printf(
+              "%-10s     whole relaxed sampling %.3f s (field %.3f s + sampling %.3f s: setup %.3f, trials %.3f, "
+              "fill %.3f, relax %.3f, refill %.3f, statistics %.3f), %d iterations\n",
+              "", sdfSeconds + total, sdfSeconds, total, s.stats.secondsSetup, s.stats.secondsTrials,
+              s.stats.secondsFill, s.stats.secondsRelax, s.stats.secondsRefill, s.stats.secondsStatistics,
+              s.stats.relaxIterations);
         std::size_t interior = 0;
         const double spread = independentSpread(s.positions, field, o.radius, &interior);
         std::printf("%-10s     independent check (M4, h = 2r, deeper than 4r): interior %zu, spread %.4f\n", "",

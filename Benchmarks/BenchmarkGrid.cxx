@@ -11,12 +11,12 @@
 
 #include "BenchmarkCommon.h"
 
-#include "support/Errors.h"
 #include "mesh/MeshIO.h"
 #include "mesh/MeshPreparation.h"
-#include "support/Parallel.h"
-#include "sdf/SignedDistanceField.h"
 #include "sampling/VolumeGridSampler.h"
+#include "sdf/SignedDistanceField.h"
+#include "support/Errors.h"
+#include "support/Parallel.h"
 
 #include <cmath>
 #include <cstdio>
@@ -101,7 +101,8 @@ int main(int argc, char** argv) {
               effectiveThreadCount(threads));
   std::printf("total s = sampling with per-particle SDF values (bins + classify + emit); bare s = positions only\n");
   std::printf("(bare runs first: on a mesh's first row it includes deriving the mesh's triangle data once)\n");
-  std::printf("exact d = exact point-triangle distances near the surface; exact s = robust-sign fallbacks (field.exactInside)\n");
+  std::printf("exact d = exact point-triangle distances near the surface; exact s = robust-sign fallbacks "
+              "(field.exactInside)\n");
   std::printf("density = count * volume per lattice point / mesh volume\n\n");
   try {
     header();

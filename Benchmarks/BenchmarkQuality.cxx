@@ -9,11 +9,11 @@
 #include "BenchmarkCommon.h"
 #include "mesh/MeshIO.h"
 #include "mesh/MeshPreparation.h"
-#include "sph/ParticleVolume.h"
-#include "sdf/SignedDistanceField.h"
 #include "sampling/SurfaceSampler.h"
 #include "sampling/VolumeBlueNoiseSampler.h"
 #include "sampling/VolumeGridSampler.h"
+#include "sdf/SignedDistanceField.h"
+#include "sph/ParticleVolume.h"
 
 #include <cstdio>
 #include <sys/resource.h>
@@ -40,9 +40,8 @@ double mean(const std::vector<double>& v) {
 void printQuality(const char* mesh, const char* set, std::size_t n, double seconds, double cpu,
                   const SamplingQualityReport& q) {
   std::printf("Quality: %-10s %-9s %9zu %8.1f %8.1f %8.4f %8.4f %8.4f %8zu %8.4f %8.4f %s\n", mesh, set, n,
-              1e3 * seconds, 1e3 * cpu,
-              q.minimumSpacingRatio, q.largestGapRatio, q.fractionInDomain, q.densityStats.interior,
-              q.densityStats.mean, q.densityStats.relativeSpread, particleSetKindName(q.kind));
+              1e3 * seconds, 1e3 * cpu, q.minimumSpacingRatio, q.largestGapRatio, q.fractionInDomain,
+              q.densityStats.interior, q.densityStats.mean, q.densityStats.relativeSpread, particleSetKindName(q.kind));
 }
 
 } // namespace
@@ -78,8 +77,8 @@ int main(int argc, char** argv) {
     surface.preparation.normalize = false; // already prepared
     const SurfaceSamples ss = sampleSurface(prepared.mesh, surface);
     double t0 = bench::now(), c0 = cpuSeconds();
-    const ParticleVolumes vs = boundaryVolumes(ss.positions, surface.minimumDistance, ss.toPrepared,
-                                               surface.outputFrame, threads);
+    const ParticleVolumes vs =
+        boundaryVolumes(ss.positions, surface.minimumDistance, ss.toPrepared, surface.outputFrame, threads);
     double ms = 1e3 * (bench::now() - t0), cpu = 1e3 * (cpuSeconds() - c0);
     const double d = surface.minimumDistance;
     std::printf("Volumes: %-10s %-9s %9zu %9.1f %9.1f %10s %10.4f\n", c.name.c_str(), "surface", ss.positions.size(),
@@ -90,20 +89,20 @@ int main(int argc, char** argv) {
     grid.threads = threads;
     const VolumeGridSamples gs = sampleVolumeGrid(*s.field, grid);
     t0 = bench::now(), c0 = cpuSeconds();
-    const ParticleVolumes vg = latticeVolumes(gs.positions.size(), gs.lattice.volumePerPoint(), grid.toPrepared,
-                                              grid.outputFrame);
+    const ParticleVolumes vg =
+        latticeVolumes(gs.positions.size(), gs.lattice.volumePerPoint(), grid.toPrepared, grid.outputFrame);
     ms = 1e3 * (bench::now() - t0), cpu = 1e3 * (cpuSeconds() - c0);
     const double cell = 8 * grid.radius * grid.radius * grid.radius;
-    std::printf("Volumes: %-10s %-9s %9zu %9.1f %9.1f %10.4f %10.4f\n", c.name.c_str(), "grid", gs.positions.size(),
-                ms, cpu, vg.sum / gs.stats.volume, mean(vg.volume) / cell);
+    std::printf("Volumes: %-10s %-9s %9zu %9.1f %9.1f %10.4f %10.4f\n", c.name.c_str(), "grid", gs.positions.size(), ms,
+                cpu, vg.sum / gs.stats.volume, mean(vg.volume) / cell);
 
     VolumeBlueNoiseOptions bn;
     bn.radius = 0.02;
     bn.threads = threads;
     const VolumeBlueNoiseSamples bs = sampleVolumeBlueNoise(*s.field, bn);
     t0 = bench::now(), c0 = cpuSeconds();
-    const ParticleVolumes vb = blueNoiseVolumes(bs.positions, *s.field, makeDomainOptions(bn), bn.toPrepared,
-                                                bn.outputFrame, threads);
+    const ParticleVolumes vb =
+        blueNoiseVolumes(bs.positions, *s.field, makeDomainOptions(bn), bn.toPrepared, bn.outputFrame, threads);
     ms = 1e3 * (bench::now() - t0), cpu = 1e3 * (cpuSeconds() - c0);
     std::printf("Volumes: %-10s %-9s %9zu %9.1f %9.1f %10.4f %10.4f  first layer %zu, factor %.4f; sampling %.0f ms\n",
                 c.name.c_str(), "bluenoise", bs.positions.size(), ms, cpu, vb.rawSum / vb.target,
@@ -132,7 +131,8 @@ int main(int argc, char** argv) {
                 1e3 * q.secondsNeighbours, 1e3 * q.secondsDistance, 1e3 * q.secondsProbes);
     std::fflush(stdout);
   }
-  std::printf("ms: wall time, cpu ms: CPU time of all threads; raw/domain: sum of 1 / sum_j W_ij over the domain's volume (grid: count (2r)^3 over it); mean/cell: mean "
+  std::printf("ms: wall time, cpu ms: CPU time of all threads; raw/domain: sum of 1 / sum_j W_ij over the domain's "
+              "volume (grid: count (2r)^3 over it); mean/cell: mean "
               "Volume over d^3 (surface) or (2r)^3; minSpace: smallest nearest-neighbour distance / spacing; gap: "
               "largest probe-to-particle distance / spacing (%zu probes); interior density relative to rho_0\n",
               probes);

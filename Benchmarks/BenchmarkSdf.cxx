@@ -15,13 +15,13 @@
 // surface point plus a uniform offset in a ball of radius 0.05 D, so within
 // 5% of D of the surface. The reference is exactSignedDistance() (CGAL AABB
 // distance, the field's robust sign).
+#include "distance/SdfSign.h"
+#include "distance/WindingNumber.h"
 #include "mesh/MeshIO.h"
 #include "mesh/MeshPreparation.h"
+#include "sdf/SignedDistanceField.h"
 #include "support/Parallel.h"
 #include "support/RandomStream.h"
-#include "distance/SdfSign.h"
-#include "sdf/SignedDistanceField.h"
-#include "distance/WindingNumber.h"
 
 #include <algorithm>
 #include <array>
@@ -39,7 +39,9 @@ using namespace leaven;
 
 namespace {
 
-double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 bool exists(const std::string& path) {
   struct stat st {};
@@ -48,13 +50,16 @@ bool exists(const std::string& path) {
 
 std::vector<Vec3> boxPoints(const Box3& box, std::size_t n, std::uint64_t seed) {
   std::vector<Vec3> out(n);
-  parallelFor(0, n, [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) {
-      RandomStream rng(seed, i);
-      for (int a = 0; a < 3; ++a)
-        out[i][a] = rng.uniform(box.min()[a], box.max()[a]);
-    }
-  }, 4096);
+  parallelFor(
+      0, n,
+      [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) {
+          RandomStream rng(seed, i);
+          for (int a = 0; a < 3; ++a)
+            out[i][a] = rng.uniform(box.min()[a], box.max()[a]);
+        }
+      },
+      4096);
   return out;
 }
 
@@ -64,21 +69,24 @@ std::vector<Vec3> nearPoints(const TriangleMesh& m, std::size_t n, double radius
   for (std::size_t t = 0; t < m.triangles.size(); ++t)
     cdf[t] = total += m.triangleArea(t);
   std::vector<Vec3> out(n);
-  parallelFor(0, n, [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) {
-      RandomStream rng(seed, i);
-      const auto t = std::min<std::size_t>(std::upper_bound(cdf.begin(), cdf.end(), rng.uniform() * total) - cdf.begin(),
-                                           cdf.size() - 1);
-      const double s = std::sqrt(rng.uniform()), u = 1 - s, v = rng.uniform() * s;
-      const Vec3 p = u * m.corner(t, 0) + v * m.corner(t, 1) + (1 - u - v) * m.corner(t, 2);
-      Vec3 d;
-      do
-        for (int a = 0; a < 3; ++a)
-          d[a] = rng.uniform(-1.0, 1.0);
-      while (d.squaredNorm() > 1.0);
-      out[i] = p + radius * d;
-    }
-  }, 4096);
+  parallelFor(
+      0, n,
+      [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) {
+          RandomStream rng(seed, i);
+          const auto t = std::min<std::size_t>(
+              std::upper_bound(cdf.begin(), cdf.end(), rng.uniform() * total) - cdf.begin(), cdf.size() - 1);
+          const double s = std::sqrt(rng.uniform()), u = 1 - s, v = rng.uniform() * s;
+          const Vec3 p = u * m.corner(t, 0) + v * m.corner(t, 1) + (1 - u - v) * m.corner(t, 2);
+          Vec3 d;
+          do
+            for (int a = 0; a < 3; ++a)
+              d[a] = rng.uniform(-1.0, 1.0);
+          while (d.squaredNorm() > 1.0);
+          out[i] = p + radius * d;
+        }
+      },
+      4096);
   return out;
 }
 
@@ -86,10 +94,13 @@ std::vector<Vec3> nearPoints(const TriangleMesh& m, std::size_t n, double radius
 template <class F> double throughput(int threads, std::size_t n, const F& f) {
   const double t0 = now();
   withThreads(threads, [&] {
-    parallelFor(0, n, [&](std::size_t b, std::size_t e) {
-      for (std::size_t i = b; i < e; ++i)
-        f(i);
-    }, 1024);
+    parallelFor(
+        0, n,
+        [&](std::size_t b, std::size_t e) {
+          for (std::size_t i = b; i < e; ++i)
+            f(i);
+        },
+        1024);
   });
   return static_cast<double>(n) / (now() - t0);
 }
@@ -123,14 +134,18 @@ public:
               needed[index(base[0] + a, base[1] + b, base[2] + c)] = 1;
       }
     const double t0 = now();
-    parallelFor(0, values_.size(), [&](std::size_t b, std::size_t e) {
-      for (std::size_t i = b; i < e; ++i) {
-        if (only && !needed[i])
-          continue;
-        const std::size_t k = i % count_[2], j = (i / count_[2]) % count_[1], l = i / (std::size_t(count_[1]) * count_[2]);
-        values_[i] = f.exactSignedDistance(origin_ + spacing_ * Vec3(double(l), double(j), double(k)));
-      }
-    }, 256);
+    parallelFor(
+        0, values_.size(),
+        [&](std::size_t b, std::size_t e) {
+          for (std::size_t i = b; i < e; ++i) {
+            if (only && !needed[i])
+              continue;
+            const std::size_t k = i % count_[2], j = (i / count_[2]) % count_[1],
+                              l = i / (std::size_t(count_[1]) * count_[2]);
+            values_[i] = f.exactSignedDistance(origin_ + spacing_ * Vec3(double(l), double(j), double(k)));
+          }
+        },
+        256);
     buildSeconds = now() - t0;
   }
 
@@ -204,7 +219,7 @@ struct Matched {
 std::array<Matched, 2> matchedGrids(const SignedDistanceField& f, const std::vector<Vec3>& points,
                                     const std::vector<double>& exact, double D, const Errors& target,
                                     std::size_t start) {
-  constexpr std::size_t cap = std::size_t(1) << 24; // 128 MiB of nodes
+  constexpr std::size_t cap = std::size_t(1) << 24;            // 128 MiB of nodes
   std::map<std::size_t, std::pair<std::size_t, Errors>> cache; // budget -> (nodes, errors)
   auto at = [&](std::size_t budget) -> const std::pair<std::size_t, Errors>& {
     auto it = cache.find(budget);
@@ -213,10 +228,13 @@ std::array<Matched, 2> matchedGrids(const SignedDistanceField& f, const std::vec
     const CubicGrid grid(f, budget, &points);
     std::vector<double> values(points.size());
     withThreads(0, [&] {
-      parallelFor(0, points.size(), [&](std::size_t b, std::size_t e) {
-        for (std::size_t i = b; i < e; ++i)
-          values[i] = grid(points[i]);
-      }, 1024);
+      parallelFor(
+          0, points.size(),
+          [&](std::size_t b, std::size_t e) {
+            for (std::size_t i = b; i < e; ++i)
+              values[i] = grid(points[i]);
+          },
+          1024);
     });
     return cache.emplace(budget, std::make_pair(grid.nodes(), errorsOf(values, exact, D))).first->second;
   };
@@ -258,15 +276,17 @@ struct Options {
 };
 
 void accuracyTable(const Options& opt) {
-  const char* names[] = {"bunny", "bunny_hr", "armadillo", "dragon", "fertility", "plane", "squirrel_demo_low", "torus", "cube"};
+  const char* names[] = {"bunny", "bunny_hr",          "armadillo", "dragon", "fertility",
+                         "plane", "squirrel_demo_low", "torus",     "cube"};
   std::printf("\n== hp-adaptive SDF: tolerance %g, %zu points per set, %d threads ==\n", opt.tolerance, opt.points,
               effectiveThreadCount(0));
   std::printf("(errors relative to the bbox diagonal; throughput in million points/s with 1 / 2 threads)\n\n");
   std::printf("%-18s %7s | %6s %7s %7s %5s %7s | %9s %9s | %9s %9s | %6s %7s %5s | %11s %11s\n", "mesh", "tris",
               "build", "leaves", "coefs", "depth", "MiB", "box max", "box rms", "near max", "near rms", "viol",
               "e/B max", "und%", "hp Mq/s", "exact Mq/s");
-  std::printf("%-18s %7s | %6s %7s %7s %5s %7s | %9s %9s | %9s %9s | %6s %7s %5s | %11s %11s\n", "", "", "grid:",
-              "nodes", "", "", "MiB", "box max", "box rms", "near max", "near rms", "build", "", "", "grid Mq/s", "");
+  std::printf("%-18s %7s | %6s %7s %7s %5s %7s | %9s %9s | %9s %9s | %6s %7s %5s | %11s %11s\n", "", "",
+              "grid:", "nodes", "", "", "MiB", "box max", "box rms", "near max", "near rms", "build", "", "",
+              "grid Mq/s", "");
   for (const char* name : names) {
     if (!opt.only.empty() && opt.only != name)
       continue;
@@ -297,12 +317,15 @@ void accuracyTable(const Options& opt) {
       approx[s].resize(opt.points);
       bound[s].resize(opt.points);
       withThreads(0, [&] {
-        parallelFor(0, opt.points, [&](std::size_t b, std::size_t e) {
-          for (std::size_t i = b; i < e; ++i) {
-            exact[s][i] = f.exactSignedDistance(sets[s][i]);
-            approx[s][i] = f.valueAndBound(sets[s][i], bound[s][i]);
-          }
-        }, 256);
+        parallelFor(
+            0, opt.points,
+            [&](std::size_t b, std::size_t e) {
+              for (std::size_t i = b; i < e; ++i) {
+                exact[s][i] = f.exactSignedDistance(sets[s][i]);
+                approx[s][i] = f.valueAndBound(sets[s][i], bound[s][i]);
+              }
+            },
+            256);
       });
     }
     std::size_t violations = 0, undecided = 0;
@@ -325,30 +348,35 @@ void accuracyTable(const Options& opt) {
     const double ex1 = throughput(1, nq, [&](std::size_t i) { sink[i] = f.exactSignedDistance(sets[1][i]); });
     const double ex2 = throughput(2, nq, [&](std::size_t i) { sink[i] = f.exactSignedDistance(sets[1][i]); });
 
-    std::printf("%-18s %7zu | %5.2fs %7zu %7zu %5d %7.2f | %9.2e %9.2e | %9.2e %9.2e | %6zu %7.3f %5.1f | %5.1f/%5.1f %5.2f/%5.2f\n",
+    std::printf("%-18s %7zu | %5.2fs %7zu %7zu %5d %7.2f | %9.2e %9.2e | %9.2e %9.2e | %6zu %7.3f %5.1f | %5.1f/%5.1f "
+                "%5.2f/%5.2f\n",
                 name, mesh.triangles.size(), build, st.leaves, st.coefficients, st.depthReached, st.bytes / 1048576.0,
                 hpBox.max, hpBox.rms, hpNear.max, hpNear.rms, violations, worstRatio,
                 100.0 * undecided / static_cast<double>(opt.points), hp1 / 1e6, hp2 / 1e6, ex1 / 1e6, ex2 / 1e6);
-    std::printf("%-18s %7s |   (refine %.2fs, continuity %.2fs / %d it., jump %.1e -> %.1e, bounds %.2fs; %zu exact queries)\n",
-                "", "", st.secondsRefinement, st.secondsContinuity, st.continuityIterations, st.jumpBefore / D,
-                st.jumpAfter / D, st.secondsBounds, st.distanceQueries);
+    std::printf(
+        "%-18s %7s |   (refine %.2fs, continuity %.2fs / %d it., jump %.1e -> %.1e, bounds %.2fs; %zu exact queries)\n",
+        "", "", st.secondsRefinement, st.secondsContinuity, st.continuityIterations, st.jumpBefore / D,
+        st.jumpAfter / D, st.secondsBounds, st.distanceQueries);
 
     const CubicGrid grid(f, st.bytes / sizeof(double));
     std::vector<double> gridValues[2];
     for (int s = 0; s < 2; ++s) {
       gridValues[s].resize(opt.points);
       withThreads(0, [&] {
-        parallelFor(0, opt.points, [&](std::size_t b, std::size_t e) {
-          for (std::size_t i = b; i < e; ++i)
-            gridValues[s][i] = grid(sets[s][i]);
-        }, 1024);
+        parallelFor(
+            0, opt.points,
+            [&](std::size_t b, std::size_t e) {
+              for (std::size_t i = b; i < e; ++i)
+                gridValues[s][i] = grid(sets[s][i]);
+            },
+            1024);
       });
     }
     const Errors gBox = errorsOf(gridValues[0], exact[0], D), gNear = errorsOf(gridValues[1], exact[1], D);
     const double g1 = throughput(1, opt.points, [&](std::size_t i) { sink[i] = grid(sets[1][i]); });
     const double g2 = throughput(2, opt.points, [&](std::size_t i) { sink[i] = grid(sets[1][i]); });
-    std::printf("%-18s %7s | %6s %3dx%3dx%3d %5s %7.2f | %9.2e %9.2e | %9.2e %9.2e | %5.1fs %7s %5s | %5.1f/%5.1f\n", "",
-                "", "grid", grid.count(0), grid.count(1), grid.count(2), "", grid.bytes() / 1048576.0, gBox.max,
+    std::printf("%-18s %7s | %6s %3dx%3dx%3d %5s %7.2f | %9.2e %9.2e | %9.2e %9.2e | %5.1fs %7s %5s | %5.1f/%5.1f\n",
+                "", "", "grid", grid.count(0), grid.count(1), grid.count(2), "", grid.bytes() / 1048576.0, gBox.max,
                 gBox.rms, gNear.max, gNear.rms, grid.buildSeconds, "", "", g1 / 1e6, g2 / 1e6);
     if (opt.match) {
       const double t1 = now();
@@ -369,7 +397,8 @@ void accuracyTable(const Options& opt) {
 }
 
 void signTable(const Options& opt) {
-  std::printf("\n== Inside/outside robustness: %zu random points in the padded box (box) and within 2%% of D of the surface (near) ==\n",
+  std::printf("\n== Inside/outside robustness: %zu random points in the padded box (box) and within 2%% of D of the "
+              "surface (near) ==\n",
               opt.signPoints);
   std::printf("(reference: the exact generalized winding number, brute force over all triangles, >= 1/2 = inside)\n\n");
   std::printf("%-16s %7s %9s %6s %7s | %-5s %7s %12s %14s | %8s\n", "mesh", "tris", "sign", "susp.", "build", "set",
@@ -392,26 +421,29 @@ void signTable(const Options& opt) {
     const double pad = so.padding * f.meshBounds().sizes().maxCoeff();
     const double D = f.meshBounds().diagonal().norm();
     for (int set = 0; set < 2; ++set) {
-      const auto points =
-          set == 0 ? boxPoints(Box3(f.meshBounds().min().array() - pad, f.meshBounds().max().array() + pad),
-                               opt.signPoints, 3)
-                   : nearPoints(mesh, opt.signPoints, 0.02 * D, 4);
+      const auto points = set == 0
+                              ? boxPoints(Box3(f.meshBounds().min().array() - pad, f.meshBounds().max().array() + pad),
+                                          opt.signPoints, 3)
+                              : nearPoints(mesh, opt.signPoints, 0.02 * D, 4);
       std::vector<int> wrongInside(points.size()), wrongValue(points.size()), wrongPseudo(points.size()),
           ambiguous(points.size());
       withThreads(0, [&] {
-        parallelFor(0, points.size(), [&](std::size_t b, std::size_t e) {
-          for (std::size_t i = b; i < e; ++i) {
-            const Vec3& p = points[i];
-            const double w = orientation * reference.exact(p);
-            const bool truth = w >= 0.5;
-            wrongInside[i] = f.exactInside(p) != truth;
-            wrongValue[i] = (f.value(p) < 0.0) != truth;
-            const auto c = f.exact().closest(p);
-            wrongPseudo[i] =
-                (orientation * (p - c.point).dot(normals.at(f.exact().mesh(), c.triangle, c.point)) < 0.0) != truth;
-            ambiguous[i] = std::abs(w - 0.5) < 0.1;
-          }
-        }, 16);
+        parallelFor(
+            0, points.size(),
+            [&](std::size_t b, std::size_t e) {
+              for (std::size_t i = b; i < e; ++i) {
+                const Vec3& p = points[i];
+                const double w = orientation * reference.exact(p);
+                const bool truth = w >= 0.5;
+                wrongInside[i] = f.exactInside(p) != truth;
+                wrongValue[i] = (f.value(p) < 0.0) != truth;
+                const auto c = f.exact().closest(p);
+                wrongPseudo[i] =
+                    (orientation * (p - c.point).dot(normals.at(f.exact().mesh(), c.triangle, c.point)) < 0.0) != truth;
+                ambiguous[i] = std::abs(w - 0.5) < 0.1;
+              }
+            },
+            16);
       });
       auto percent = [&](const std::vector<int>& v) {
         std::size_t n = 0;
@@ -426,9 +458,10 @@ void signTable(const Options& opt) {
     }
     std::fflush(stdout);
   }
-  std::printf("\nexactInside: the field's robust sign; SDF value<0: the approximation's sign (wrong only within\n"
-              "errorBound of the surface or of a winding-number jump); pseudonormal: the closest point's angle-\n"
-              "weighted pseudonormal alone, what a closed-mesh method would give. |w-1/2|<.1: reference itself ambiguous.\n");
+  std::printf(
+      "\nexactInside: the field's robust sign; SDF value<0: the approximation's sign (wrong only within\n"
+      "errorBound of the surface or of a winding-number jump); pseudonormal: the closest point's angle-\n"
+      "weighted pseudonormal alone, what a closed-mesh method would give. |w-1/2|<.1: reference itself ambiguous.\n");
 }
 
 } // namespace

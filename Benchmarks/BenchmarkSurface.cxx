@@ -5,8 +5,8 @@
 // the median run. Usage: leaven-benchmark-surface [mesh-folder] [probes] [runs]
 #include "BenchmarkCommon.h"
 #include "mesh/MeshIO.h"
-#include "support/PointGrid.h"
 #include "sampling/SurfaceSampler.h"
+#include "support/PointGrid.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -60,15 +60,16 @@ int main(int argc, char** argv) {
           coverTrials = bench::coverage(sampleSurface(mesh, noFill).positions, probePoints, d);
         }
         std::printf("%-10s %-9s %3d %9.3f %8.3f %9.3f %9.3f %9zu %8zu %8.4f %8.4f %7.3f %7.0f\n", c.name.c_str(),
-                    norm == DistanceNorm::Geodesic ? "geodesic" : "euclidean", threads, total, best, stats.secondsTrials,
-                    stats.secondsFill, s.positions.size(), stats.afterTrials, minRatio, cover, coverTrials,
-                    bench::peakMemoryMiB());
+                    norm == DistanceNorm::Geodesic ? "geodesic" : "euclidean", threads, total, best,
+                    stats.secondsTrials, stats.secondsFill, s.positions.size(), stats.afterTrials, minRatio, cover,
+                    coverTrials, bench::peakMemoryMiB());
         std::fflush(stdout);
       }
   }
   std::printf("total: median of %d runs; best: the fastest\n", runs);
   std::printf("minDist: smallest pairwise Euclidean distance / d (>= 1 for the Euclidean norm; the geodesic norm "
               "bounds the geodesic approximation instead)\ncover: largest distance from %zu random surface points to "
-              "the nearest sample / d (maximal <= 1); cover0: the same without the fill pass\n", probes);
+              "the nearest sample / d (maximal <= 1); cover0: the same without the fill pass\n",
+              probes);
   return 0;
 }

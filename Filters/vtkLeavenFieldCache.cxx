@@ -17,14 +17,13 @@ bool SameField(const SdfOptions& a, const SdfOptions& b)
   // Every member of SdfOptions but `threads`: keep this list complete when
   // the options grow, or a changed option would not rebuild the field.
   return a.tolerance == b.tolerance && a.maximumDepth == b.maximumDepth &&
-    a.maximumDegree == b.maximumDegree && a.padding == b.padding &&
-    a.maximumCoefficients == b.maximumCoefficients && a.memoryLimit == b.memoryLimit &&
-    a.initialDegree == b.initialDegree &&
-    a.farFieldSlope == b.farFieldSlope && a.sign == b.sign &&
-    a.windingNumberBeta == b.windingNumberBeta && a.continuity == b.continuity &&
-    a.continuityPenalty == b.continuityPenalty &&
-    a.continuityGradientWeight == b.continuityGradientWeight && a.boundSafety == b.boundSafety &&
-    a.boundRefinement == b.boundRefinement;
+         a.maximumDegree == b.maximumDegree && a.padding == b.padding &&
+         a.maximumCoefficients == b.maximumCoefficients && a.memoryLimit == b.memoryLimit &&
+         a.initialDegree == b.initialDegree && a.farFieldSlope == b.farFieldSlope &&
+         a.sign == b.sign && a.windingNumberBeta == b.windingNumberBeta &&
+         a.continuity == b.continuity && a.continuityPenalty == b.continuityPenalty &&
+         a.continuityGradientWeight == b.continuityGradientWeight &&
+         a.boundSafety == b.boundSafety && a.boundRefinement == b.boundRefinement;
 }
 
 //------------------------------------------------------------------------------
@@ -37,17 +36,17 @@ bool FieldCache::SamePreparation(const Key& a, const Key& b)
   if (a.mapped)
   {
     return a.toPrepared.scale == b.toPrepared.scale &&
-      a.toPrepared.translation == b.toPrepared.translation;
+           a.toPrepared.translation == b.toPrepared.translation;
   }
   return a.preparation.normalize == b.preparation.normalize &&
-    a.preparation.scale == b.preparation.scale;
+         a.preparation.scale == b.preparation.scale;
 }
 
 //------------------------------------------------------------------------------
 bool FieldCache::SameKey(const Key& a, const Key& b)
 {
   return a.object == b.object && a.mtime == b.mtime && SamePreparation(a, b) &&
-    SameField(a.options, b.options);
+         SameField(a.options, b.options);
 }
 
 //------------------------------------------------------------------------------
@@ -57,8 +56,8 @@ bool FieldCache::Holds(
   Key key;
   key.preparation = preparation;
   return this->Entry.field && input && this->CachedKey.object == input &&
-    this->CachedKey.mtime == input->GetMTime() && SamePreparation(key, this->CachedKey) &&
-    SameField(options, this->CachedKey.options);
+         this->CachedKey.mtime == input->GetMTime() && SamePreparation(key, this->CachedKey) &&
+         SameField(options, this->CachedKey.options);
 }
 
 //------------------------------------------------------------------------------
@@ -113,7 +112,7 @@ const CachedField& FieldCache::Update(vtkDataSet* input, vtkAlgorithm* self, con
 {
   const bool sameOptions = this->Entry.field && SameField(key.options, this->CachedKey.options);
   if (sameOptions && input && key.object == this->CachedKey.object &&
-    key.mtime == this->CachedKey.mtime && SamePreparation(key, this->CachedKey))
+      key.mtime == this->CachedKey.mtime && SamePreparation(key, this->CachedKey))
   {
     this->Entry.rebuilt = false;
     return this->Entry;

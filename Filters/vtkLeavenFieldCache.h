@@ -34,8 +34,8 @@
 #define vtkLeavenFieldCache_h
 
 #include "mesh/MeshPreparation.h"
-#include "support/Progress.h"
 #include "sdf/SignedDistanceField.h"
+#include "support/Progress.h"
 #include "vtkLeavenMeshConversion.h"
 
 #include "vtkType.h"
@@ -78,7 +78,8 @@ struct VolumeFields
   int pieces = 1;
 };
 
-/// True when fields built with \p a and \p b are the same: every option but the thread count agrees.
+/// True when fields built with \p a and \p b are the same: every option but the thread count
+/// agrees.
 bool SameField(const SdfOptions& a, const SdfOptions& b);
 
 class FieldCache
@@ -93,24 +94,29 @@ public:
    * leaven::InvalidInput, leaven::Aborted as the core does; the cache is then
    * empty, and the failure is remembered (see the file comment).
    */
-  const CachedField& Get(vtkDataSet* input, vtkAlgorithm* self, const PreparationOptions& preparation,
-    const SdfOptions& options, const Progress& progress = {}, const std::string& role = "the input");
+  const CachedField& Get(vtkDataSet* input, vtkAlgorithm* self,
+    const PreparationOptions& preparation, const SdfOptions& options, const Progress& progress = {},
+    const std::string& role = "the input");
 
   /**
    * The field of \p input mapped by \p toPrepared instead of being prepared
    * on its own: an obstacle placed in another mesh's prepared frame.
    */
-  const CachedField& GetMapped(vtkDataSet* input, vtkAlgorithm* self, const AxisAlignedMap& toPrepared,
-    const SdfOptions& options, const Progress& progress = {}, const std::string& role = "the input");
+  const CachedField& GetMapped(vtkDataSet* input, vtkAlgorithm* self,
+    const AxisAlignedMap& toPrepared, const SdfOptions& options, const Progress& progress = {},
+    const std::string& role = "the input");
 
   /// The current entry (a null field before the first Get*()).
   const CachedField& Current() const { return this->Entry; }
 
-  /// True when Get() with these arguments would hand out the cached field without converting the input.
-  bool Holds(vtkDataSet* input, const PreparationOptions& preparation, const SdfOptions& options) const;
+  /// True when Get() with these arguments would hand out the cached field without converting the
+  /// input.
+  bool Holds(
+    vtkDataSet* input, const PreparationOptions& preparation, const SdfOptions& options) const;
 
   /// True when Get() with these arguments would throw the remembered failure.
-  bool Fails(vtkDataSet* input, const PreparationOptions& preparation, const SdfOptions& options) const;
+  bool Fails(
+    vtkDataSet* input, const PreparationOptions& preparation, const SdfOptions& options) const;
 
   /// Fields this cache has built.
   std::size_t GetBuildCount() const { return this->Builds; }
@@ -126,17 +132,17 @@ private:
   {
     const void* object = nullptr;
     vtkMTimeType mtime = 0;
-    bool mapped = false;           // toPrepared given (GetMapped) rather than computed
+    bool mapped = false;            // toPrepared given (GetMapped) rather than computed
     PreparationOptions preparation; // when !mapped
     AxisAlignedMap toPrepared;      // when mapped
     SdfOptions options;
   };
   static bool SamePreparation(const Key& a, const Key& b);
   static bool SameKey(const Key& a, const Key& b);
-  const CachedField& Update(vtkDataSet* input, vtkAlgorithm* self, const Key& key, const Progress& progress,
-    const std::string& role);
-  const CachedField& Build(vtkDataSet* input, vtkAlgorithm* self, const Key& key, const Progress& progress,
-    const std::string& role);
+  const CachedField& Update(vtkDataSet* input, vtkAlgorithm* self, const Key& key,
+    const Progress& progress, const std::string& role);
+  const CachedField& Build(vtkDataSet* input, vtkAlgorithm* self, const Key& key,
+    const Progress& progress, const std::string& role);
 
   Key CachedKey;
   CachedField Entry;

@@ -128,7 +128,7 @@ std::string CleanVtkMessage(const std::string& text)
   std::string message = text;
   // "ERROR: In file.cxx, line 12\n" or "Warning: In file.cxx, line 12\n"
   if (message.compare(0, 7, "ERROR: ") == 0 || message.compare(0, 9, "Warning: ") == 0 ||
-    message.compare(0, 17, "Generic Warning: ") == 0)
+      message.compare(0, 17, "Generic Warning: ") == 0)
   {
     const auto newline = message.find('\n');
     message = newline == std::string::npos ? "" : message.substr(newline + 1);
@@ -137,7 +137,7 @@ std::string CleanVtkMessage(const std::string& text)
   const auto open = message.find(" (0x");
   const auto close = message.find("): ");
   if (open != std::string::npos && close != std::string::npos && open < close &&
-    message.find_first_of(" \n") == open)
+      message.find_first_of(" \n") == open)
   {
     message = message.substr(close + 3);
   }
@@ -220,7 +220,7 @@ RunResult RunCollectingErrors(vtkAlgorithm* algorithm, const std::function<int()
   RunResult result;
   result.Message = messages->FirstError();
   result.Ok = ok && messages->GetErrors().empty() && executive->GetErrors().empty() &&
-    algorithm->GetErrorCode() == vtkErrorCode::NoError;
+              algorithm->GetErrorCode() == vtkErrorCode::NoError;
   return result;
 }
 

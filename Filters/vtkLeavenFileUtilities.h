@@ -1,6 +1,7 @@
 /**
  * @file   vtkLeavenFileUtilities.h
- * @brief  what the Leaven reader and writers share: file checks, captured VTK messages, atomic files
+ * @brief  what the Leaven reader and writers share: file checks, captured VTK messages, atomic
+ * files
  *
  * Internal to the Leaven::Filters module (neither wrapped nor installed):
  *

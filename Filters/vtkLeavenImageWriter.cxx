@@ -85,7 +85,8 @@ void vtkLeavenImageWriter::WriteData()
   const std::string path = this->FileName ? this->FileName : "";
   vtkImageData* input = this->GetInput();
   const int format = GetFormatFromFileName(path.c_str());
-  auto fail = [&](unsigned long code, const std::string& message) {
+  auto fail = [&](unsigned long code, const std::string& message)
+  {
     this->SetErrorCode(code);
     vtkErrorMacro(<< message);
   };
@@ -102,8 +103,8 @@ void vtkLeavenImageWriter::WriteData()
     const std::string ext = lf::FileExtension(path);
     return fail(vtkErrorCode::FileFormatError,
       "cannot write '" + path + "': unknown image format " +
-        (ext.empty() ? std::string("(no extension)") : "'." + ext + "'") + "; known: " +
-        GetSupportedExtensions());
+        (ext.empty() ? std::string("(no extension)") : "'." + ext + "'") +
+        "; known: " + GetSupportedExtensions());
   }
   try
   {
@@ -133,8 +134,8 @@ void vtkLeavenImageWriter::WriteData()
     if (!result.Ok)
     {
       return fail(vtkErrorCode::OutOfDiskSpaceError,
-        "cannot write '" + path + "': " +
-          (result.Message.empty() ? std::string("the VTK writer failed") : result.Message));
+        "cannot write '" + path +
+          "': " + (result.Message.empty() ? std::string("the VTK writer failed") : result.Message));
     }
     file.Commit();
   }

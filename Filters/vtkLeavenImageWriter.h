@@ -1,6 +1,7 @@
 /**
  * @class   vtkLeavenImageWriter
- * @brief   writes a vtkImageData (a sampled signed distance field) in the format its file name's extension names
+ * @brief   writes a vtkImageData (a sampled signed distance field) in the format its file name's
+ * extension names
  *
  * The image writer of Leaven's command line and Python API, for the output of
  * vtkSignedDistanceField. The format follows the extension of FileName (case

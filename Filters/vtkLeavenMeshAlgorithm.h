@@ -1,6 +1,7 @@
 /**
  * @class   vtkLeavenMeshAlgorithm
- * @brief   base of the Leaven filters that turn a mesh into particles: a vtkLeavenAlgorithm with a vtkPolyData output
+ * @brief   base of the Leaven filters that turn a mesh into particles: a vtkLeavenAlgorithm with a
+ * vtkPolyData output
  *
  * The samplers (vtkSurfaceSampler, the volume samplers) read a triangle mesh,
  * prepare it with the shared properties of vtkLeavenAlgorithm (NormalizeMesh,

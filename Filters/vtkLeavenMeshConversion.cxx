@@ -135,8 +135,8 @@ public:
       }
       indices.push_back(slot);
     }
-    const TriangleMesh raw =
-      TriangleMesh::fromArrays(xyz.data(), ids.size(), indices.data(), indices.size() / 3, ids.data());
+    const TriangleMesh raw = TriangleMesh::fromArrays(
+      xyz.data(), ids.size(), indices.data(), indices.size() / 3, ids.data());
     MeshCleanup cleanup;
     out.mesh = cleanMesh(raw, kWeldTolerance, &cleanup);
     out.sourceCell.resize(cleanup.sourceTriangle.size());
@@ -215,31 +215,33 @@ InputMesh ToCoreMesh(vtkDataSet* input, vtkAlgorithm* self, const std::string& r
     return out;
   }
 
-  RunWithContext(role, [&] {
-    if (auto* polyData = vtkPolyData::SafeDownCast(input))
+  RunWithContext(role,
+    [&]
     {
-      ConvertPolyData(polyData, out);
-      return;
-    }
-    out.extractedSurface = true;
-    vtkNew<vtkDataSetSurfaceFilter> surface;
-    surface->SetInputData(input);
-    surface->PassThroughCellIdsOn();
-    surface->SetOriginalCellIdsName("vtkLeavenOriginalCellIds");
-    surface->SetContainerAlgorithm(self);
-    surface->Update();
-    vtkPolyData* faces = surface->GetOutput();
-    ConvertPolyData(faces, out);
-    auto* original =
-      vtkIdTypeArray::SafeDownCast(faces->GetCellData()->GetArray("vtkLeavenOriginalCellIds"));
-    if (original)
-    {
-      for (vtkIdType& cell : out.sourceCell)
+      if (auto* polyData = vtkPolyData::SafeDownCast(input))
       {
-        cell = original->GetValue(cell);
+        ConvertPolyData(polyData, out);
+        return;
       }
-    }
-  });
+      out.extractedSurface = true;
+      vtkNew<vtkDataSetSurfaceFilter> surface;
+      surface->SetInputData(input);
+      surface->PassThroughCellIdsOn();
+      surface->SetOriginalCellIdsName("vtkLeavenOriginalCellIds");
+      surface->SetContainerAlgorithm(self);
+      surface->Update();
+      vtkPolyData* faces = surface->GetOutput();
+      ConvertPolyData(faces, out);
+      auto* original =
+        vtkIdTypeArray::SafeDownCast(faces->GetCellData()->GetArray("vtkLeavenOriginalCellIds"));
+      if (original)
+      {
+        for (vtkIdType& cell : out.sourceCell)
+        {
+          cell = original->GetValue(cell);
+        }
+      }
+    });
 
   if (out.vertexCells > 0 || out.lineCells > 0)
   {
@@ -253,22 +255,24 @@ InputMesh ToCoreMesh(vtkDataSet* input, vtkAlgorithm* self, const std::string& r
   }
   if (out.fannedPolygons > 0)
   {
-    vtkWarningWithObjectMacro(self, << role << ": " << out.fannedPolygons
-                                    << " degenerate polygons could not be ear-cut and were fan-triangulated");
+    vtkWarningWithObjectMacro(
+      self, << role << ": " << out.fannedPolygons
+            << " degenerate polygons could not be ear-cut and were fan-triangulated");
   }
   if (out.duplicateTriangles + out.oppositeTriangles > 0)
   {
-    vtkWarningWithObjectMacro(self, << role << ": " << out.duplicateTriangles + out.oppositeTriangles
-                                    << " triangles repeat an earlier one (the same three points; "
-                                    << out.oppositeTriangles
-                                    << " of them in the opposite orientation) and were removed, so that "
-                                       "each face counts once in areas, volumes and inside tests");
+    vtkWarningWithObjectMacro(
+      self, << role << ": " << out.duplicateTriangles + out.oppositeTriangles
+            << " triangles repeat an earlier one (the same three points; " << out.oppositeTriangles
+            << " of them in the opposite orientation) and were removed, so that "
+               "each face counts once in areas, volumes and inside tests");
   }
   if (out.collapsedTriangles > 0)
   {
-    vtkWarningWithObjectMacro(self, << role << ": " << out.collapsedTriangles
-                                    << " triangles have two corners closer than the weld tolerance (1e-9 "
-                                       "of the bounding-box diagonal) and were removed");
+    vtkWarningWithObjectMacro(
+      self, << role << ": " << out.collapsedTriangles
+            << " triangles have two corners closer than the weld tolerance (1e-9 "
+               "of the bounding-box diagonal) and were removed");
   }
   return out;
 }
@@ -286,9 +290,8 @@ PreparationOptions MakePreparationOptions(vtkLeavenAlgorithm* self)
 //------------------------------------------------------------------------------
 leaven::OutputFrame MakeOutputFrame(vtkLeavenAlgorithm* self)
 {
-  return self->GetOutputFrame() == vtkLeavenAlgorithm::INPUT_UNITS
-    ? leaven::OutputFrame::InputUnits
-    : leaven::OutputFrame::Prepared;
+  return self->GetOutputFrame() == vtkLeavenAlgorithm::INPUT_UNITS ? leaven::OutputFrame::InputUnits
+                                                                   : leaven::OutputFrame::Prepared;
 }
 
 //------------------------------------------------------------------------------
@@ -311,17 +314,21 @@ void ReportWarnings(vtkAlgorithm* self, const std::vector<std::string>& warnings
 //------------------------------------------------------------------------------
 void ThrowAllocationFailure(const char* what, double bytes)
 {
-  throw OutOfMemory("out of memory: could not allocate " + std::string(what) + " (" + formatBytes(bytes) +
-    "), although MemoryLimit allowed it; lower MemoryLimit to what the machine has, or coarsen the sampling");
+  throw OutOfMemory("out of memory: could not allocate " + std::string(what) + " (" +
+                    formatBytes(bytes) +
+                    "), although MemoryLimit allowed it; lower MemoryLimit to what the machine "
+                    "has, or coarsen the sampling");
 }
 
 //------------------------------------------------------------------------------
 Progress MakeProgress(vtkAlgorithm* self)
 {
-  return Progress([self](double fraction) {
-    self->UpdateProgress(fraction);
-    return !self->CheckAbort();
-  });
+  return Progress(
+    [self](double fraction)
+    {
+      self->UpdateProgress(fraction);
+      return !self->CheckAbort();
+    });
 }
 
 //------------------------------------------------------------------------------
@@ -443,8 +450,8 @@ void AddSourceCellArray(vtkPolyData* output, const char* name,
   {
     const std::int32_t t = triangles[i];
     const vtkIdType cell = (t >= 0 && static_cast<std::size_t>(t) < input.sourceCell.size())
-      ? input.sourceCell[static_cast<std::size_t>(t)]
-      : -1;
+                             ? input.sourceCell[static_cast<std::size_t>(t)]
+                             : -1;
     values[i] = cell <= std::numeric_limits<int>::max() ? static_cast<int>(cell) : -1;
   }
   output->GetPointData()->AddArray(array);
@@ -497,8 +504,8 @@ void AddFieldValues(vtkFieldData* fd, const char* name, const std::vector<long l
 }
 
 //------------------------------------------------------------------------------
-void RecordPreparation(vtkFieldData* fd, vtkLeavenAlgorithm* self,
-  const AxisAlignedMap& toPrepared, const InputMesh& input)
+void RecordPreparation(vtkFieldData* fd, vtkLeavenAlgorithm* self, const AxisAlignedMap& toPrepared,
+  const InputMesh& input)
 {
   AddField(fd, "LeavenVersion", std::string(LEAVEN_VERSION));
   AddField(fd, "Filter", std::string(self->GetClassName()));
@@ -542,8 +549,9 @@ int ReportException(vtkAlgorithm* self, vtkDataObject* output, std::exception_pt
   }
   catch (const std::bad_alloc&)
   {
-    vtkErrorWithObjectMacro(self, << "out of memory: an allocation failed although MemoryLimit allowed it; "
-                                     "lower MemoryLimit to what the machine has, or coarsen the sampling");
+    vtkErrorWithObjectMacro(
+      self, << "out of memory: an allocation failed although MemoryLimit allowed it; "
+               "lower MemoryLimit to what the machine has, or coarsen the sampling");
   }
   catch (const std::exception& e)
   {

@@ -18,11 +18,11 @@
 #ifndef vtkLeavenMeshConversion_h
 #define vtkLeavenMeshConversion_h
 
-#include "support/Errors.h"
 #include "mesh/MeshPreparation.h"
-#include "sph/ParticleVolume.h"
-#include "support/Progress.h"
 #include "mesh/TriangleMesh.h"
+#include "sph/ParticleVolume.h"
+#include "support/Errors.h"
+#include "support/Progress.h"
 
 #include "vtkType.h"
 
@@ -56,8 +56,9 @@ struct InputMesh
   vtkIdType weldedVertices = 0;      ///< points merged into an earlier one (leaven::cleanMesh())
   vtkIdType collapsedTriangles = 0;  ///< triangles the weld left without area, removed
   vtkIdType duplicateTriangles = 0;  ///< repeats of an earlier triangle, same orientation, removed
-  vtkIdType oppositeTriangles = 0;   ///< repeats of an earlier triangle, opposite orientation, removed
-  bool extractedSurface = false;     ///< the input was not polydata; its surface was used
+  vtkIdType oppositeTriangles =
+    0;                           ///< repeats of an earlier triangle, opposite orientation, removed
+  bool extractedSurface = false; ///< the input was not polydata; its surface was used
 };
 
 /**
@@ -88,7 +89,7 @@ inline std::string WithContext(const std::string& role, const char* message)
  * Runs \p body; a leaven::Error it throws is thrown again, of the same type,
  * with its message prefixed by "<role>: " (leaven::Aborted passes unchanged).
  */
-template <class Body>
+template<class Body>
 void RunWithContext(const std::string& role, Body&& body)
 {
   try
@@ -122,7 +123,6 @@ PreparationOptions MakePreparationOptions(vtkLeavenAlgorithm* self);
 /// OutputFrame of \p self as the core's enum.
 leaven::OutputFrame MakeOutputFrame(vtkLeavenAlgorithm* self);
 
-
 /// MemoryLimit of \p self in bytes for the core options (0 = the default).
 /// \throw leaven::InvalidInput for a negative or non-finite MemoryLimit.
 std::uint64_t MakeMemoryLimit(vtkLeavenAlgorithm* self);
@@ -144,14 +144,15 @@ constexpr std::size_t kPointAndVertexBytes = 3 * sizeof(double) + 2 * sizeof(vtk
  * the bytes, so the filter reports an error and an empty output. Returns the
  * first value (uninitialised).
  */
-template <class Array>
-typename Array::ValueType* AllocateArray(Array* array, vtkIdType tuples, int components, const char* what)
+template<class Array>
+typename Array::ValueType* AllocateArray(
+  Array* array, vtkIdType tuples, int components, const char* what)
 {
   using Value = typename Array::ValueType;
   const double count = static_cast<double>(tuples) * components;
   void* memory = count > 0 && count * sizeof(Value) < 9.0e18
-    ? std::malloc(static_cast<std::size_t>(count) * sizeof(Value))
-    : nullptr;
+                   ? std::malloc(static_cast<std::size_t>(count) * sizeof(Value))
+                   : nullptr;
   if (count > 0 && !memory)
   {
     ThrowAllocationFailure(what, count * sizeof(Value));
@@ -159,7 +160,8 @@ typename Array::ValueType* AllocateArray(Array* array, vtkIdType tuples, int com
   array->SetNumberOfComponents(components);
   if (count > 0)
   {
-    array->SetArray(static_cast<Value*>(memory), static_cast<vtkIdType>(count), 0, Array::VTK_DATA_ARRAY_FREE);
+    array->SetArray(
+      static_cast<Value*>(memory), static_cast<vtkIdType>(count), 0, Array::VTK_DATA_ARRAY_FREE);
   }
   else
   {
@@ -214,8 +216,8 @@ void AddFieldValues(vtkFieldData* fd, const char* name, const std::vector<long l
 /// Records the preparation properties of \p self, the map input -> prepared
 /// frame and the input's counts (triangles, vertices, welded vertices,
 /// duplicate triangles removed), plus the library version.
-void RecordPreparation(vtkFieldData* fd, vtkLeavenAlgorithm* self,
-  const AxisAlignedMap& toPrepared, const InputMesh& input);
+void RecordPreparation(vtkFieldData* fd, vtkLeavenAlgorithm* self, const AxisAlignedMap& toPrepared,
+  const InputMesh& input);
 
 /**
  * Handles an exception thrown while a filter ran: leaven::Aborted empties
@@ -227,7 +229,7 @@ int ReportException(vtkAlgorithm* self, vtkDataObject* output, std::exception_pt
 
 /// Runs \p body (which returns RequestData's result) and maps exceptions
 /// through ReportException().
-template <class Body>
+template<class Body>
 int RunReportingErrors(vtkAlgorithm* self, vtkDataObject* output, Body&& body)
 {
   try

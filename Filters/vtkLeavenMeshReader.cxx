@@ -1,7 +1,7 @@
 #include "vtkLeavenMeshReader.h"
 
-#include "support/Errors.h"
 #include "mesh/MeshIO.h"
+#include "support/Errors.h"
 #include "vtkLeavenFileUtilities.h"
 
 #include "vtkCellArray.h"
@@ -38,14 +38,16 @@ struct ReadError
 /// Runs \p reader. \throw ReadError with the reader's first error.
 vtkSmartPointer<vtkDataObject> RunReader(vtkAlgorithm* reader, const char* format)
 {
-  const lf::RunResult result = lf::RunCollectingErrors(reader, [reader]() {
-    reader->Update();
-    return 1;
-  });
+  const lf::RunResult result = lf::RunCollectingErrors(reader,
+    [reader]()
+    {
+      reader->Update();
+      return 1;
+    });
   if (!result.Ok)
   {
     throw ReadError{ std::string("not a readable ") + format + " file" +
-      (result.Message.empty() ? std::string() : ": " + result.Message) };
+                     (result.Message.empty() ? std::string() : ": " + result.Message) };
   }
   return reader->GetOutputDataObject(0);
 }
@@ -85,7 +87,7 @@ vtkSmartPointer<vtkPolyData> LegacyToPolyData(vtkDataObject* data)
   if (!dataSet)
   {
     throw ReadError{ std::string("holds a ") + (data ? data->GetClassName() : "nothing") +
-      ", not a dataset with a surface" };
+                     ", not a dataset with a surface" };
   }
   vtkNew<vtkDataSetSurfaceFilter> surface;
   surface->SetInputData(dataSet);
@@ -96,12 +98,12 @@ vtkSmartPointer<vtkPolyData> LegacyToPolyData(vtkDataObject* data)
 /// The format's name in messages.
 const char* FormatName(const std::string& ext)
 {
-  return ext == "obj" ? "OBJ"
-    : ext == "stl"    ? "STL"
-    : ext == "ply"    ? "PLY"
-    : ext == "vtp"    ? "VTK XML polydata (.vtp)"
-    : ext == "vtk"    ? "legacy VTK"
-                      : "OFF";
+  return ext == "obj"   ? "OBJ"
+         : ext == "stl" ? "STL"
+         : ext == "ply" ? "PLY"
+         : ext == "vtp" ? "VTK XML polydata (.vtp)"
+         : ext == "vtk" ? "legacy VTK"
+                        : "OFF";
 }
 
 vtkSmartPointer<vtkPolyData> ReadByExtension(const std::string& path, const std::string& ext)
@@ -173,7 +175,7 @@ bool vtkLeavenMeshReader::CanReadExtension(const char* fileName)
 {
   const std::string ext = lf::FileExtension(fileName ? fileName : "");
   return ext == "obj" || ext == "off" || ext == "ply" || ext == "stl" || ext == "vtk" ||
-    ext == "vtp";
+         ext == "vtp";
 }
 
 //------------------------------------------------------------------------------
@@ -182,7 +184,8 @@ int vtkLeavenMeshReader::RequestData(vtkInformation* vtkNotUsed(request),
 {
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
   const std::string path = this->FileName ? this->FileName : "";
-  auto fail = [&](const std::string& message) {
+  auto fail = [&](const std::string& message)
+  {
     output->Initialize();
     this->SetErrorCode(vtkErrorCode::FileFormatError);
     vtkErrorMacro(<< message);
@@ -204,8 +207,8 @@ int vtkLeavenMeshReader::RequestData(vtkInformation* vtkNotUsed(request),
   {
     const std::string ext = lf::FileExtension(path);
     return fail("cannot read mesh '" + path + "': unknown format " +
-      (ext.empty() ? std::string("(no extension)") : "'." + ext + "'") + "; known: " +
-      GetSupportedExtensions());
+                (ext.empty() ? std::string("(no extension)") : "'." + ext + "'") +
+                "; known: " + GetSupportedExtensions());
   }
 
   try
@@ -214,12 +217,13 @@ int vtkLeavenMeshReader::RequestData(vtkInformation* vtkNotUsed(request),
     vtkSmartPointer<vtkPolyData> mesh = ReadByExtension(path, ext);
     if (!mesh || mesh->GetNumberOfPoints() == 0)
     {
-      throw ReadError{ std::string("no point found: empty, or not in the ") + FormatName(ext) + " format" };
+      throw ReadError{ std::string("no point found: empty, or not in the ") + FormatName(ext) +
+                       " format" };
     }
     if (this->RequireSurface && mesh->GetNumberOfPolys() + mesh->GetNumberOfStrips() == 0)
     {
       throw ReadError{ "holds no surface: " + std::to_string(mesh->GetNumberOfPoints()) +
-        " points but no polygon" };
+                       " points but no polygon" };
     }
     output->ShallowCopy(mesh);
     this->SetErrorCode(vtkErrorCode::NoError);

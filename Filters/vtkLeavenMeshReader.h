@@ -12,8 +12,9 @@
  * | .stl | vtkSTLReader (ASCII or binary) |
  * | .ply | vtkPLYReader |
  * | .vtp | vtkXMLPolyDataReader |
- * | .vtk | vtkGenericDataObjectReader (legacy VTK); a dataset other than polydata gives its outer surface (vtkDataSetSurfaceFilter) |
- * | .off | the core's leaven::readMesh() (Core/mesh/MeshIO.h): polygons fan-triangulated |
+ * | .vtk | vtkGenericDataObjectReader (legacy VTK); a dataset other than polydata gives its outer
+ * surface (vtkDataSetSurfaceFilter) | | .off | the core's leaven::readMesh() (Core/mesh/MeshIO.h):
+ * polygons fan-triangulated |
  *
  * Every failure is an error (vtkErrorMacro, error code set, empty output),
  * never a crash and never a silently empty mesh: no file name, a missing or

@@ -59,7 +59,7 @@ using ValueWriter = char* (*)(const void* data, vtkIdType point, int components,
 /// Room one value may take as text (a double needs at most 24 characters).
 constexpr int MaxTextWidth = 32;
 
-template <class T>
+template<class T>
 char* AppendNumber(char* out, T value)
 {
   // Shortest round-trip form for floating point, exact for integers.
@@ -67,7 +67,7 @@ char* AppendNumber(char* out, T value)
 }
 
 /// Text: each component preceded by \p Separator.
-template <class T, char Separator>
+template<class T, char Separator>
 char* WriteText(const void* data, vtkIdType point, int components, char* out)
 {
   const T* values = static_cast<const T*>(data) + point * components;
@@ -97,7 +97,7 @@ constexpr bool HostIsBigEndian = false;
 #endif
 
 /// Binary little endian: each component converted to \p Out.
-template <class In, class Out>
+template<class In, class Out>
 char* WriteBinary(const void* data, vtkIdType point, int components, char* out)
 {
   const In* values = static_cast<const In*>(data) + point * components;
@@ -119,10 +119,10 @@ char* WriteBinary(const void* data, vtkIdType point, int components, char* out)
 struct Column
 {
   vtkSmartPointer<vtkDataArray> Array; // a contiguous array of the type Writer reads
-  std::vector<std::string> Names;     // one per component
-  std::string PlyType;                // PLY property type (PLY only)
+  std::vector<std::string> Names;      // one per component
+  std::string PlyType;                 // PLY property type (PLY only)
   ValueWriter Writer = nullptr;
-  int Bytes = 0;                      // per point (PLY only)
+  int Bytes = 0; // per point (PLY only)
 };
 
 /// Names without white space (PLY property names are single words; CSV keeps it simple).
@@ -166,7 +166,7 @@ vtkSmartPointer<vtkDataArray> Contiguous(vtkDataArray* array)
   return array; // GetVoidPointer() makes a contiguous copy of other layouts itself
 }
 
-template <char Separator>
+template<char Separator>
 ValueWriter TextWriterFor(int type)
 {
   switch (type)
@@ -179,13 +179,14 @@ ValueWriter TextWriterFor(int type)
 /// The PLY type and writer for an array of VTK type \p type whose values lie in [lo, hi].
 void ChoosePly(Column& column, int type, double lo, double hi)
 {
-  auto set = [&](const char* name, ValueWriter writer, int bytes) {
+  auto set = [&](const char* name, ValueWriter writer, int bytes)
+  {
     column.PlyType = name;
     column.Writer = writer;
     column.Bytes = bytes * column.Array->GetNumberOfComponents();
   };
   const bool fitsInt = lo >= std::numeric_limits<std::int32_t>::min() &&
-    hi <= std::numeric_limits<std::int32_t>::max();
+                       hi <= std::numeric_limits<std::int32_t>::max();
   const bool fitsUInt = lo >= 0 && hi <= std::numeric_limits<std::uint32_t>::max();
   switch (type)
   {
@@ -257,19 +258,19 @@ Column PositionColumn(vtkPolyData* input, int format)
   }
   else
   {
-    column.Writer = format == vtkLeavenParticleWriter::CSV ? TextWriterFor<','>(type)
-                                                            : TextWriterFor<' '>(type);
+    column.Writer =
+      format == vtkLeavenParticleWriter::CSV ? TextWriterFor<','>(type) : TextWriterFor<' '>(type);
   }
   if (!column.Writer)
   {
-    throw WriteFailure(std::string("points of type ") + column.Array->GetDataTypeAsString() +
-      " are not supported");
+    throw WriteFailure(
+      std::string("points of type ") + column.Array->GetDataTypeAsString() + " are not supported");
   }
   return column;
 }
 
 /// The point-array columns; arrays that are not numeric are skipped with \p warn.
-template <class Warn>
+template<class Warn>
 std::vector<Column> ArrayColumns(vtkPolyData* input, int format, Warn&& warn)
 {
   std::vector<Column> columns;
@@ -321,7 +322,7 @@ std::vector<Column> ArrayColumns(vtkPolyData* input, int format, Warn&& warn)
     if (!column.Writer)
     {
       warn("point array '" + base + "' of type " + array->GetDataTypeAsString() +
-        " cannot be written; skipped");
+           " cannot be written; skipped");
       continue;
     }
     columns.push_back(std::move(column));
@@ -423,9 +424,9 @@ std::string FieldComments(vtkFieldData* fd)
         const int components = numbers->GetNumberOfComponents();
         const double v = numbers->GetComponent(i / components, static_cast<int>(i % components));
         const int type = numbers->GetDataType();
-        char* end = type == VTK_DOUBLE ? AppendNumber(buffer, v)
-          : type == VTK_FLOAT          ? AppendNumber(buffer, static_cast<float>(v))
-                                       : AppendNumber(buffer, static_cast<long long>(v));
+        char* end = type == VTK_DOUBLE  ? AppendNumber(buffer, v)
+                    : type == VTK_FLOAT ? AppendNumber(buffer, static_cast<float>(v))
+                                        : AppendNumber(buffer, static_cast<long long>(v));
         line.append(buffer, end);
       }
     }
@@ -459,13 +460,13 @@ public:
     }
   }
 
-  template <class Warn>
+  template<class Warn>
   void WriteRows(int format, Warn&& warn)
   {
     const Column positions = PositionColumn(this->Input, format);
-    const std::vector<Column> arrays =
-      format == vtkLeavenParticleWriter::XYZ ? std::vector<Column>()
-                                             : ArrayColumns(this->Input, format, warn);
+    const std::vector<Column> arrays = format == vtkLeavenParticleWriter::XYZ
+                                         ? std::vector<Column>()
+                                         : ArrayColumns(this->Input, format, warn);
     OutputFile file(this->Path);
     file.Append(this->Header(format, positions, arrays));
     const vtkIdType n = this->Input->GetNumberOfPoints();
@@ -477,8 +478,8 @@ public:
     for (const Column& c : arrays)
     {
       rowBytes += format == vtkLeavenParticleWriter::PLY
-        ? c.Bytes
-        : (MaxTextWidth + 1) * c.Array->GetNumberOfComponents();
+                    ? c.Bytes
+                    : (MaxTextWidth + 1) * c.Array->GetNumberOfComponents();
     }
     const void* xyz = positions.Array->GetVoidPointer(0);
     std::vector<const void*> data;
@@ -530,7 +531,7 @@ public:
       return line + "\n";
     }
     std::string header = "ply\nformat binary_little_endian 1.0\ncomment written by Leaven " +
-      std::string(LEAVEN_VERSION) + "\n";
+                         std::string(LEAVEN_VERSION) + "\n";
     header += FieldComments(this->Input->GetFieldData());
     header += "element vertex " + std::to_string(this->Input->GetNumberOfPoints()) + "\n";
     for (const std::string& name : positions.Names)
@@ -561,7 +562,8 @@ public:
       vtkNew<vtkTypeInt64Array> view;
       view->SetName(ids->GetName());
       view->SetNumberOfComponents(ids->GetNumberOfComponents());
-      view->SetArray(reinterpret_cast<vtkTypeInt64*>(ids->GetPointer(0)), ids->GetNumberOfValues(), 1);
+      view->SetArray(
+        reinterpret_cast<vtkTypeInt64*>(ids->GetPointer(0)), ids->GetNumberOfValues(), 1);
       data->RemoveArray(a);
       data->AddArray(view);
       --a; // the array list shifted; AddArray appended the view at the end
@@ -624,7 +626,7 @@ public:
     this->RunVtkWriter(writer.GetPointer());
   }
 
-  template <class Writer>
+  template<class Writer>
   void RunVtkWriter(Writer* writer)
   {
     writer->SetFileName(this->Path.c_str());
@@ -632,7 +634,8 @@ public:
       lf::RunCollectingErrors(writer, [writer]() { return writer->Write(); });
     if (!result.Ok)
     {
-      throw WriteFailure(result.Message.empty() ? std::string("the VTK writer failed") : result.Message);
+      throw WriteFailure(
+        result.Message.empty() ? std::string("the VTK writer failed") : result.Message);
     }
   }
 };
@@ -698,7 +701,8 @@ void vtkLeavenParticleWriter::WriteData()
   const std::string path = this->FileName ? this->FileName : "";
   vtkPolyData* input = this->GetInput();
   const int format = GetFormatFromFileName(path.c_str());
-  auto fail = [&](unsigned long code, const std::string& message) {
+  auto fail = [&](unsigned long code, const std::string& message)
+  {
     this->SetErrorCode(code);
     vtkErrorMacro(<< message);
   };
@@ -715,8 +719,8 @@ void vtkLeavenParticleWriter::WriteData()
     const std::string ext = lf::FileExtension(path);
     return fail(vtkErrorCode::FileFormatError,
       "cannot write '" + path + "': unknown particle format " +
-        (ext.empty() ? std::string("(no extension)") : "'." + ext + "'") + "; known: " +
-        GetSupportedExtensions());
+        (ext.empty() ? std::string("(no extension)") : "'." + ext + "'") +
+        "; known: " + GetSupportedExtensions());
   }
   try
   {

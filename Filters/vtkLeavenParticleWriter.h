@@ -1,6 +1,7 @@
 /**
  * @class   vtkLeavenParticleWriter
- * @brief   writes particles (a vtkPolyData's points and point arrays) in the format its file name's extension names
+ * @brief   writes particles (a vtkPolyData's points and point arrays) in the format its file name's
+ * extension names
  *
  * The particle writer of Leaven's command line and Python API. The format
  * follows the extension of FileName (case does not matter):

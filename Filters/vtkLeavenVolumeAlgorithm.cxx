@@ -1,8 +1,8 @@
 #include "vtkLeavenVolumeAlgorithm.h"
 
-#include "support/Parallel.h"
-#include "sdf/SignedDistanceField.h"
 #include "domain/VolumeDomain.h"
+#include "sdf/SignedDistanceField.h"
+#include "support/Parallel.h"
 #include "vtkLeavenFieldCache.h"
 #include "vtkLeavenMeshConversion.h"
 
@@ -37,7 +37,8 @@ vtkLeavenVolumeAlgorithm::vtkLeavenVolumeAlgorithm()
 {
   this->SetNumberOfInputPorts(2);
   const leaven::VolumeDomainOptions domain;
-  this->Radius = 0.0; // automatic (leaven::resolveLength); the core's field-based API takes an explicit r
+  this->Radius =
+    0.0; // automatic (leaven::resolveLength); the core's field-based API takes an explicit r
   this->SurfaceClearance = domain.surfaceClearance;
   this->Invert = domain.invert;
   this->BoxPadding = domain.boxPadding;
@@ -129,100 +130,104 @@ int vtkLeavenVolumeAlgorithm::RequestData(vtkInformation* vtkNotUsed(request),
     return 1; // piece 0 samples the whole mesh; this one stays empty
   }
 
-  return lf::RunReportingErrors(this, output, [&]() -> int {
-    Caches& caches = *this->FieldCaches;
-    const leaven::SdfOptions sdfOptions = this->MakeSdfOptions();
+  return lf::RunReportingErrors(this, output,
+    [&]() -> int
     {
-      // Every option first, before any input is read: errors name the property.
-      std::vector<std::string> warnings = this->ValidateOptions();
-      for (const std::string& w : leaven::validateOptions(sdfOptions, "Sdf"))
+      Caches& caches = *this->FieldCaches;
+      const leaven::SdfOptions sdfOptions = this->MakeSdfOptions();
       {
-        if (std::find(warnings.begin(), warnings.end(), w) == warnings.end())
+        // Every option first, before any input is read: errors name the property.
+        std::vector<std::string> warnings = this->ValidateOptions();
+        for (const std::string& w : leaven::validateOptions(sdfOptions, "Sdf"))
         {
-          warnings.push_back(w);
+          if (std::find(warnings.begin(), warnings.end(), w) == warnings.end())
+          {
+            warnings.push_back(w);
+          }
         }
+        lf::ReportWarnings(this, warnings);
       }
-      lf::ReportWarnings(this, warnings);
-    }
-    const leaven::PreparationOptions preparation = lf::MakePreparationOptions(this);
-    const leaven::Progress progress = lf::MakeProgress(this);
+      const leaven::PreparationOptions preparation = lf::MakePreparationOptions(this);
+      const leaven::Progress progress = lf::MakeProgress(this);
 
-    // Progress: fields that may be built take the first part, sampling the rest.
-    const int numberOfObstacles = inputVector[1]->GetNumberOfInformationObjects();
-    const bool buildMesh = !caches.mesh.Holds(input, preparation, sdfOptions);
-    const double meshTo = buildMesh ? 0.5 : 0.0;
-    const double sampleFrom = buildMesh ? 0.6 : (numberOfObstacles > 0 ? 0.1 : 0.0);
+      // Progress: fields that may be built take the first part, sampling the rest.
+      const int numberOfObstacles = inputVector[1]->GetNumberOfInformationObjects();
+      const bool buildMesh = !caches.mesh.Holds(input, preparation, sdfOptions);
+      const double meshTo = buildMesh ? 0.5 : 0.0;
+      const double sampleFrom = buildMesh ? 0.6 : (numberOfObstacles > 0 ? 0.1 : 0.0);
 
-    const lf::CachedField& mesh =
-      caches.mesh.Get(input, this, preparation, sdfOptions, progress.sub(0.0, meshTo));
-    if (!mesh.field)
-    {
-      vtkWarningMacro(<< "the input has no triangle; the output is empty");
-      return 1;
-    }
-    lf::VolumeFields fields;
-    fields.mesh = &mesh;
-    if (this->SamplesInPieces())
-    {
-      fields.piece = piece;
-      fields.pieces = pieces;
-    }
-    fields.rebuilt = mesh.rebuilt;
-    if (mesh.rebuilt)
-    {
-      ++this->SdfBuilds;
-      fields.secondsSdf += mesh.seconds;
-    }
-
-    // Obstacles, mapped into the mesh's prepared frame, each with its own cache.
-    std::vector<const Caches::Obstacle*> used;
-    for (int i = 0; i < numberOfObstacles; ++i)
-    {
-      vtkDataSet* data = vtkDataSet::GetData(inputVector[1], i);
-      if (!data)
+      const lf::CachedField& mesh =
+        caches.mesh.Get(input, this, preparation, sdfOptions, progress.sub(0.0, meshTo));
+      if (!mesh.field)
       {
-        continue;
+        vtkWarningMacro(<< "the input has no triangle; the output is empty");
+        return 1;
       }
-      auto it = caches.obstacles.begin();
-      while (it != caches.obstacles.end() && it->object != data)
+      lf::VolumeFields fields;
+      fields.mesh = &mesh;
+      if (this->SamplesInPieces())
       {
-        ++it;
+        fields.piece = piece;
+        fields.pieces = pieces;
       }
-      if (it == caches.obstacles.end())
-      {
-        it = caches.obstacles.emplace(caches.obstacles.end());
-        it->object = data;
-      }
-      used.push_back(&*it);
-      const double from = meshTo + (sampleFrom - meshTo) * i / numberOfObstacles;
-      const double to = meshTo + (sampleFrom - meshTo) * (i + 1) / numberOfObstacles;
-      // Its errors and warnings say which obstacle they are about.
-      const std::string role = "Obstacles input " + std::to_string(i);
-      const lf::CachedField* found = nullptr;
-      lf::RunWithContext(role, [&] {
-        found = &it->cache.GetMapped(data, this, mesh.toPrepared, sdfOptions, progress.sub(from, to), role);
-      });
-      const lf::CachedField& obstacle = *found;
-      if (obstacle.rebuilt)
+      fields.rebuilt = mesh.rebuilt;
+      if (mesh.rebuilt)
       {
         ++this->SdfBuilds;
-        fields.rebuilt = true;
-        fields.secondsSdf += obstacle.seconds;
+        fields.secondsSdf += mesh.seconds;
       }
-      if (!obstacle.field)
-      {
-        vtkWarningMacro(<< "Obstacles input " << i << " has no triangle; it is ignored");
-        continue;
-      }
-      fields.obstacles.push_back(obstacle.field);
-    }
-    // Forget the fields of obstacles no longer connected.
-    caches.obstacles.remove_if([&used](const Caches::Obstacle& o) {
-      return std::find(used.begin(), used.end(), &o) == used.end();
-    });
 
-    return this->Sample(fields, output, progress.sub(sampleFrom, 1.0));
-  });
+      // Obstacles, mapped into the mesh's prepared frame, each with its own cache.
+      std::vector<const Caches::Obstacle*> used;
+      for (int i = 0; i < numberOfObstacles; ++i)
+      {
+        vtkDataSet* data = vtkDataSet::GetData(inputVector[1], i);
+        if (!data)
+        {
+          continue;
+        }
+        auto it = caches.obstacles.begin();
+        while (it != caches.obstacles.end() && it->object != data)
+        {
+          ++it;
+        }
+        if (it == caches.obstacles.end())
+        {
+          it = caches.obstacles.emplace(caches.obstacles.end());
+          it->object = data;
+        }
+        used.push_back(&*it);
+        const double from = meshTo + (sampleFrom - meshTo) * i / numberOfObstacles;
+        const double to = meshTo + (sampleFrom - meshTo) * (i + 1) / numberOfObstacles;
+        // Its errors and warnings say which obstacle they are about.
+        const std::string role = "Obstacles input " + std::to_string(i);
+        const lf::CachedField* found = nullptr;
+        lf::RunWithContext(role,
+          [&]
+          {
+            found = &it->cache.GetMapped(
+              data, this, mesh.toPrepared, sdfOptions, progress.sub(from, to), role);
+          });
+        const lf::CachedField& obstacle = *found;
+        if (obstacle.rebuilt)
+        {
+          ++this->SdfBuilds;
+          fields.rebuilt = true;
+          fields.secondsSdf += obstacle.seconds;
+        }
+        if (!obstacle.field)
+        {
+          vtkWarningMacro(<< "Obstacles input " << i << " has no triangle; it is ignored");
+          continue;
+        }
+        fields.obstacles.push_back(obstacle.field);
+      }
+      // Forget the fields of obstacles no longer connected.
+      caches.obstacles.remove_if([&used](const Caches::Obstacle& o)
+        { return std::find(used.begin(), used.end(), &o) == used.end(); });
+
+      return this->Sample(fields, output, progress.sub(sampleFrom, 1.0));
+    });
 }
 
 //------------------------------------------------------------------------------
@@ -236,7 +241,8 @@ double vtkLeavenVolumeAlgorithm::CheckedRadius() const
 double vtkLeavenVolumeAlgorithm::ResolveRadius(const leaven::filters::VolumeFields& fields) const
 {
   const leaven::filters::CachedField& mesh = *fields.mesh;
-  return leaven::resolveLength(this->Radius, leaven::mapBox(mesh.bounds, mesh.toPrepared), "Radius");
+  return leaven::resolveLength(
+    this->Radius, leaven::mapBox(mesh.bounds, mesh.toPrepared), "Radius");
 }
 
 //------------------------------------------------------------------------------

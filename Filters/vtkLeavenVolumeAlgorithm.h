@@ -1,6 +1,7 @@
 /**
  * @class   vtkLeavenVolumeAlgorithm
- * @brief   base of the Leaven volume samplers: a mesh, optional obstacles and their cached signed distance fields
+ * @brief   base of the Leaven volume samplers: a mesh, optional obstacles and their cached signed
+ * distance fields
  *
  * vtkVolumeGridSampler and vtkVolumeBlueNoiseSampler both fill a closed mesh
  * (port 0) with particles, keeping clear of obstacles (port 1, optional and
@@ -184,7 +185,7 @@ protected:
   /// (they carry the leaven::VolumeDomainOptions fields). Without \p fields
   /// (checking options before any input is read), an automatic Radius stands
   /// as 1 once its sign is checked.
-  template <class Options>
+  template<class Options>
   void CopyDomainOptions(Options& options, const leaven::filters::VolumeFields* fields) const
   {
     options.radius = fields ? this->ResolveRadius(*fields) : this->CheckedRadius();
@@ -209,7 +210,10 @@ protected:
   /// True for a sampler that samples its piece of space when the pipeline
   /// asks for pieces (VolumeFields::piece of pieces); false (the default):
   /// piece 0 samples everything, the other pieces stay empty.
-  virtual bool SamplesInPieces() const { return false; }
+  virtual bool SamplesInPieces() const
+  {
+    return false;
+  }
 
   /// The subclass's core validateOptions() on its options: \throw
   /// leaven::InvalidInput for one out of range; returns the warnings.

@@ -1,8 +1,8 @@
 #include "vtkSamplingQuality.h"
 
-#include "support/Parallel.h"
 #include "quality/SamplingQuality.h"
 #include "sampling/VolumeBlueNoiseSampler.h"
+#include "support/Parallel.h"
 #include "vtkLeavenFieldCache.h"
 #include "vtkLeavenMeshConversion.h"
 
@@ -20,10 +20,12 @@
 #include <limits>
 #include <string>
 
-static_assert(vtkSamplingQuality::AUTOMATIC == static_cast<int>(leaven::ParticleSetKind::Automatic) &&
+static_assert(
+  vtkSamplingQuality::AUTOMATIC == static_cast<int>(leaven::ParticleSetKind::Automatic) &&
     vtkSamplingQuality::SURFACE == static_cast<int>(leaven::ParticleSetKind::Surface) &&
     vtkSamplingQuality::VOLUME == static_cast<int>(leaven::ParticleSetKind::Volume) &&
-    vtkSamplingQuality::INVERTED_VOLUME == static_cast<int>(leaven::ParticleSetKind::InvertedVolume),
+    vtkSamplingQuality::INVERTED_VOLUME ==
+      static_cast<int>(leaven::ParticleSetKind::InvertedVolume),
   "ParticleSet values must match leaven::ParticleSetKind");
 
 vtkStandardNewMacro(vtkSamplingQuality);
@@ -153,93 +155,98 @@ int vtkSamplingQuality::RequestData(vtkInformation* vtkNotUsed(request),
   }
   vtkDataSet* meshInput = vtkDataSet::GetData(inputVector[1], 0);
 
-  return lf::RunReportingErrors(this, output, [&]() -> int {
-    leaven::SamplingQualityOptions options;
-    options.spacing = this->Spacing > 0.0 ? this->Spacing : ConstantPointArray(input, "Spacing");
-    if (std::isnan(options.spacing))
+  return lf::RunReportingErrors(this, output,
+    [&]() -> int
     {
-      vtkErrorMacro(<< "Spacing is 0 and the input has no Spacing point array: set Spacing to the "
-                       "intended minimum distance between particle centres");
-      return 0;
-    }
-    if (std::isinf(options.spacing))
-    {
-      vtkErrorMacro(<< "the input's Spacing point array is not constant: set Spacing");
-      return 0;
-    }
-    const double radius = ConstantPointArray(input, "Radius");
-    options.radius = std::isfinite(radius) && radius > 0.0 ? radius : 0.0;
-    options.restDensity = this->RestDensity;
-    options.probes = static_cast<std::size_t>(this->NumberOfProbes);
-    options.seed = static_cast<std::uint64_t>(this->Seed);
-    options.kind = static_cast<leaven::ParticleSetKind>(this->ParticleSet);
-    options.surfaceClearance = this->SurfaceClearance;
-    options.threads = this->NumberOfThreads;
-
-    const leaven::Progress progress = lf::MakeProgress(this);
-    const leaven::SignedDistanceField* mesh = nullptr;
-    lf::CachedField noMesh;
-    const lf::CachedField* cached = &noMesh;
-    if (meshInput)
-    {
-      leaven::SdfOptions sdf;
-      sdf.tolerance = leaven::kBlueNoiseFieldTolerance; // it only accelerates exact decisions
-      sdf.threads = this->NumberOfThreads;
-      cached = &this->Internal->Mesh.GetMapped(
-        meshInput, this, leaven::AxisAlignedMap{}, sdf, progress.sub(0.0, 0.4));
-      mesh = cached->field.get();
-      if (!mesh)
+      leaven::SamplingQualityOptions options;
+      options.spacing = this->Spacing > 0.0 ? this->Spacing : ConstantPointArray(input, "Spacing");
+      if (std::isnan(options.spacing))
       {
-        vtkWarningMacro(<< "the mesh has no triangle; the particles are measured without it");
+        vtkErrorMacro(
+          << "Spacing is 0 and the input has no Spacing point array: set Spacing to the "
+             "intended minimum distance between particle centres");
+        return 0;
       }
-    }
-    const leaven::SamplingQualityReport q = leaven::measureSamplingQuality(
-      Positions(input), options, mesh, progress.sub(mesh && cached->rebuilt ? 0.4 : 0.0, 1.0));
-    if (q.spacingRatio.empty())
-    {
-      vtkWarningMacro(<< "the input has no point to measure");
-    }
+      if (std::isinf(options.spacing))
+      {
+        vtkErrorMacro(<< "the input's Spacing point array is not constant: set Spacing");
+        return 0;
+      }
+      const double radius = ConstantPointArray(input, "Radius");
+      options.radius = std::isfinite(radius) && radius > 0.0 ? radius : 0.0;
+      options.restDensity = this->RestDensity;
+      options.probes = static_cast<std::size_t>(this->NumberOfProbes);
+      options.seed = static_cast<std::uint64_t>(this->Seed);
+      options.kind = static_cast<leaven::ParticleSetKind>(this->ParticleSet);
+      options.surfaceClearance = this->SurfaceClearance;
+      options.threads = this->NumberOfThreads;
 
-    output->ShallowCopy(input);
-    lf::AddPointArray(output, "SpacingRatio", q.spacingRatio);
-    lf::AddPointArray(output, "Density", q.density);
-    if (mesh)
-    {
-      lf::AddPointArray(output, "SignedDistance", q.signedDistance);
-      lf::AddPointArray(output, "Clearance", q.clearance);
-    }
+      const leaven::Progress progress = lf::MakeProgress(this);
+      const leaven::SignedDistanceField* mesh = nullptr;
+      lf::CachedField noMesh;
+      const lf::CachedField* cached = &noMesh;
+      if (meshInput)
+      {
+        leaven::SdfOptions sdf;
+        sdf.tolerance = leaven::kBlueNoiseFieldTolerance; // it only accelerates exact decisions
+        sdf.threads = this->NumberOfThreads;
+        cached = &this->Internal->Mesh.GetMapped(
+          meshInput, this, leaven::AxisAlignedMap{}, sdf, progress.sub(0.0, 0.4));
+        mesh = cached->field.get();
+        if (!mesh)
+        {
+          vtkWarningMacro(<< "the mesh has no triangle; the particles are measured without it");
+        }
+      }
+      const leaven::SamplingQualityReport q = leaven::measureSamplingQuality(
+        Positions(input), options, mesh, progress.sub(mesh && cached->rebuilt ? 0.4 : 0.0, 1.0));
+      if (q.spacingRatio.empty())
+      {
+        vtkWarningMacro(<< "the input has no point to measure");
+      }
 
-    vtkFieldData* fd = output->GetFieldData();
-    lf::AddField(fd, "QualitySpacing", options.spacing);
-    lf::AddField(fd, "QualityRadius", options.radius > 0.0 ? options.radius : 0.5 * options.spacing);
-    lf::AddField(fd, "QualityRestDensity", options.restDensity);
-    lf::AddField(fd, "QualityKernel", std::string("CubicSplineM4"));
-    lf::AddField(fd, "QualitySmoothingLength", options.spacing);
-    lf::AddField(fd, "QualitySupport", 2.0 * options.spacing);
-    lf::AddField(fd, "QualityNumberOfThreads", static_cast<long long>(options.threads));
-    lf::AddField(fd, "QualityThreadsUsed", static_cast<long long>(leaven::effectiveThreadCount(options.threads)));
-    lf::AddField(fd, "MinimumSpacingRatio", q.minimumSpacingRatio);
-    lf::AddField(fd, "MeanSpacingRatio", q.meanSpacingRatio);
-    lf::AddField(fd, "DensityParticles", static_cast<long long>(q.densityStats.interior));
-    lf::AddField(fd, "DensityMean", q.densityStats.mean);
-    lf::AddField(fd, "DensitySpread", q.densityStats.relativeSpread);
-    lf::AddField(fd, "DensityInteriorDepth", q.interiorDepth);
-    if (mesh)
-    {
-      lf::AddField(fd, "ParticleSet", std::string(leaven::particleSetKindName(q.kind)));
-      lf::AddField(fd, "QualitySurfaceClearance", options.surfaceClearance);
-      lf::AddField(fd, "QualitySeed", static_cast<long long>(options.seed));
-      lf::AddField(fd, "Probes", static_cast<long long>(q.probes));
-      lf::AddField(fd, "LargestGap", q.largestGap);
-      lf::AddField(fd, "LargestGapRatio", q.largestGapRatio);
-      lf::AddField(fd, "FractionInside", q.fractionInside);
-      lf::AddField(fd, "FractionInDomain", q.fractionInDomain);
-      lf::AddField(fd, "MaximumSurfaceDistance", q.maximumSurfaceDistance);
-      lf::AddField(fd, "QualitySdfBuilds", static_cast<long long>(this->GetSdfBuilds()));
-    }
-    lf::AddField(fd, "SecondsQuality", q.secondsNeighbours + q.secondsDistance + q.secondsProbes);
-    return 1;
-  });
+      output->ShallowCopy(input);
+      lf::AddPointArray(output, "SpacingRatio", q.spacingRatio);
+      lf::AddPointArray(output, "Density", q.density);
+      if (mesh)
+      {
+        lf::AddPointArray(output, "SignedDistance", q.signedDistance);
+        lf::AddPointArray(output, "Clearance", q.clearance);
+      }
+
+      vtkFieldData* fd = output->GetFieldData();
+      lf::AddField(fd, "QualitySpacing", options.spacing);
+      lf::AddField(
+        fd, "QualityRadius", options.radius > 0.0 ? options.radius : 0.5 * options.spacing);
+      lf::AddField(fd, "QualityRestDensity", options.restDensity);
+      lf::AddField(fd, "QualityKernel", std::string("CubicSplineM4"));
+      lf::AddField(fd, "QualitySmoothingLength", options.spacing);
+      lf::AddField(fd, "QualitySupport", 2.0 * options.spacing);
+      lf::AddField(fd, "QualityNumberOfThreads", static_cast<long long>(options.threads));
+      lf::AddField(fd, "QualityThreadsUsed",
+        static_cast<long long>(leaven::effectiveThreadCount(options.threads)));
+      lf::AddField(fd, "MinimumSpacingRatio", q.minimumSpacingRatio);
+      lf::AddField(fd, "MeanSpacingRatio", q.meanSpacingRatio);
+      lf::AddField(fd, "DensityParticles", static_cast<long long>(q.densityStats.interior));
+      lf::AddField(fd, "DensityMean", q.densityStats.mean);
+      lf::AddField(fd, "DensitySpread", q.densityStats.relativeSpread);
+      lf::AddField(fd, "DensityInteriorDepth", q.interiorDepth);
+      if (mesh)
+      {
+        lf::AddField(fd, "ParticleSet", std::string(leaven::particleSetKindName(q.kind)));
+        lf::AddField(fd, "QualitySurfaceClearance", options.surfaceClearance);
+        lf::AddField(fd, "QualitySeed", static_cast<long long>(options.seed));
+        lf::AddField(fd, "Probes", static_cast<long long>(q.probes));
+        lf::AddField(fd, "LargestGap", q.largestGap);
+        lf::AddField(fd, "LargestGapRatio", q.largestGapRatio);
+        lf::AddField(fd, "FractionInside", q.fractionInside);
+        lf::AddField(fd, "FractionInDomain", q.fractionInDomain);
+        lf::AddField(fd, "MaximumSurfaceDistance", q.maximumSurfaceDistance);
+        lf::AddField(fd, "QualitySdfBuilds", static_cast<long long>(this->GetSdfBuilds()));
+      }
+      lf::AddField(fd, "SecondsQuality", q.secondsNeighbours + q.secondsDistance + q.secondsProbes);
+      return 1;
+    });
 }
 
 //------------------------------------------------------------------------------

@@ -61,9 +61,9 @@ public:
   /// What the particle set samples: where the gap probes go.
   enum ParticleSets
   {
-    AUTOMATIC = 0,      ///< Surface when most particles lie on the mesh, else Volume or InvertedVolume
-    SURFACE = 1,        ///< the mesh's surface: probes on it
-    VOLUME = 2,         ///< the inside of the mesh: probes where a centre may go
+    AUTOMATIC = 0, ///< Surface when most particles lie on the mesh, else Volume or InvertedVolume
+    SURFACE = 1,   ///< the mesh's surface: probes on it
+    VOLUME = 2,    ///< the inside of the mesh: probes where a centre may go
     INVERTED_VOLUME = 3 ///< the outside, in the particles' box: probes there
   };
 

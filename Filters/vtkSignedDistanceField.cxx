@@ -1,8 +1,8 @@
 #include "vtkSignedDistanceField.h"
 
+#include "sdf/SignedDistanceField.h"
 #include "support/Memory.h"
 #include "support/Parallel.h"
-#include "sdf/SignedDistanceField.h"
 #include "support/Validation.h"
 #include "vtkLeavenFieldCache.h"
 #include "vtkLeavenMeshConversion.h"
@@ -172,9 +172,8 @@ vtkDataSet* vtkSignedDistanceField::GetInputForExtent(vtkInformationVector** inp
   // downstream slices and contours see the true extent before the first
   // update. The later data pass finds the input current and does not run it
   // again.
-  vtkAlgorithmOutput* connection = this->GetNumberOfInputConnections(0) > 0
-    ? this->GetInputConnection(0, 0)
-    : nullptr;
+  vtkAlgorithmOutput* connection =
+    this->GetNumberOfInputConnections(0) > 0 ? this->GetInputConnection(0, 0) : nullptr;
   vtkAlgorithm* producer = connection ? connection->GetProducer() : nullptr;
   if (!producer)
   {
@@ -227,7 +226,7 @@ int vtkSignedDistanceField::RequestInformation(vtkInformation* vtkNotUsed(reques
       grid = MakeGrid(prepared, this->Padding, this->Resolution);
       const double points = (grid.cells[0] + 1.0) * (grid.cells[1] + 1.0) * (grid.cells[2] + 1.0);
       known = 4.0 * sizeof(double) * points <=
-        static_cast<double>(leaven::resolveMemoryLimit(lf::MakeMemoryLimit(this)));
+              static_cast<double>(leaven::resolveMemoryLimit(lf::MakeMemoryLimit(this)));
     }
     catch (const leaven::Error&)
     {
@@ -305,144 +304,152 @@ int vtkSignedDistanceField::RequestData(vtkInformation* vtkNotUsed(request),
   // executive does not run the filter again on every update to fill the
   // extent it was promised (RequestInformation() announces again when an
   // input or property changes).
-  auto announceEmpty = [&]() {
+  auto announceEmpty = [&]()
+  {
     vtkInformation* outInfo = outputVector->GetInformationObject(0);
     const int empty[6] = { 0, -1, 0, -1, 0, -1 };
     outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), empty, 6);
     outInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), empty, 6);
   };
   bool noTriangle = false;
-  const int status = lf::RunReportingErrors(this, output, [&]() -> int {
-    const leaven::SdfOptions options = this->MakeOptions();
-    lf::ReportWarnings(this, leaven::validateOptions(options));
-    leaven::requireInRange("Resolution", this->Resolution, 1, 1000000);
-    const leaven::PreparationOptions preparation = lf::MakePreparationOptions(this);
-    const leaven::Progress progress = lf::MakeProgress(this);
-    // Progress: a build takes the first 80 %, sampling the rest.
-    const double sampleFrom = this->Cache->Holds(input, preparation, options) ? 0.0 : 0.8;
-    const lf::CachedField& entry =
-      this->Cache->Get(input, this, preparation, options, progress.sub(0.0, sampleFrom));
-    if (!entry.field)
+  const int status = lf::RunReportingErrors(this, output,
+    [&]() -> int
     {
-      vtkWarningMacro(<< "the input has no triangle; the output is empty");
-      noTriangle = true;
+      const leaven::SdfOptions options = this->MakeOptions();
+      lf::ReportWarnings(this, leaven::validateOptions(options));
+      leaven::requireInRange("Resolution", this->Resolution, 1, 1000000);
+      const leaven::PreparationOptions preparation = lf::MakePreparationOptions(this);
+      const leaven::Progress progress = lf::MakeProgress(this);
+      // Progress: a build takes the first 80 %, sampling the rest.
+      const double sampleFrom = this->Cache->Holds(input, preparation, options) ? 0.0 : 0.8;
+      const lf::CachedField& entry =
+        this->Cache->Get(input, this, preparation, options, progress.sub(0.0, sampleFrom));
+      if (!entry.field)
+      {
+        vtkWarningMacro(<< "the input has no triangle; the output is empty");
+        noTriangle = true;
+        return 1;
+      }
+      const leaven::SignedDistanceField& field = *entry.field;
+      const leaven::AxisAlignedMap& toPrepared = entry.toPrepared;
+      const ImageGrid grid = MakeGrid(field.meshBounds(), options.padding, this->Resolution);
+      if (field.stats().budgetReached && entry.rebuilt)
+      {
+        vtkWarningMacro(<< "the field stopped refining at its budget (MemoryLimit, or "
+                        << field.stats().coefficients << " coefficients) before reaching Tolerance "
+                        << leaven::formatNumber(options.tolerance) << " everywhere ("
+                        << field.stats().leavesAboveTarget
+                        << " leaves above it); raise MemoryLimit or Tolerance");
+      }
+
+      // Geometry in the output frame; the pipeline's extent if it was announced otherwise.
+      const bool inputUnits = this->OutputFrame == INPUT_UNITS;
+      int extent[6];
+      grid.Extent(extent);
+      const leaven::Vec3 origin = inputUnits ? toPrepared.invert(grid.origin) : grid.origin;
+      const leaven::Vec3 spacing =
+        inputUnits
+          ? leaven::Vec3(leaven::Vec3::Constant(grid.spacing).cwiseQuotient(toPrepared.scale))
+          : leaven::Vec3::Constant(grid.spacing);
+      output->SetOrigin(origin.x(), origin.y(), origin.z());
+      output->SetSpacing(spacing.x(), spacing.y(), spacing.z());
+      vtkInformation* outInfo = outputVector->GetInformationObject(0);
+      int announced[6] = { 0, -1, 0, -1, 0, -1 };
+      outInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), announced);
+      if (!std::equal(extent, extent + 6, announced))
+      {
+        outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
+        outInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), extent, 6);
+      }
+      // Only the requested part: in a parallel pipeline each process samples its
+      // own block of the image (the executive splits the whole extent into one
+      // block per piece); the field itself covers the whole mesh everywhere.
+      int piece[6];
+      RequestedSubExtent(outInfo, extent, piece);
+      output->SetExtent(piece);
+      if (piece[0] > piece[1] || piece[2] > piece[3] || piece[4] > piece[5])
+      {
+        return 1; // an empty piece (more pieces than image slabs)
+      }
+
+      // Values in the output frame's unit when it has one, and the gradient as
+      // the derivative of the written values along the image's axes.
+      const double unit = inputUnits && toPrepared.isUniform() ? 1.0 / toPrepared.scale.x() : 1.0;
+      const double factor = (this->Invert ? -1.0 : 1.0) * unit;
+      const leaven::Vec3 chain = inputUnits ? toPrepared.scale : leaven::Vec3::Ones();
+
+      const vtkIdType nx = piece[1] - piece[0] + 1;
+      const vtkIdType ny = piece[3] - piece[2] + 1;
+      const vtkIdType nz = piece[5] - piece[4] + 1;
+      const vtkIdType count = nx * ny * nz; // < 10^18: Resolution <= 10^6
+      // SignedDistance and Gradient, four doubles a point: the whole image (all
+      // pieces together) must fit MemoryLimit, checked before allocating.
+      const double wholePoints = (extent[1] + 1.0) * (extent[3] + 1.0) * (extent[5] + 1.0);
+      leaven::checkMemory("Resolution " + std::to_string(this->Resolution) + " gives an image of " +
+                            std::to_string(extent[1] + 1) + " x " + std::to_string(extent[3] + 1) +
+                            " x " + std::to_string(extent[5] + 1) + " = " +
+                            leaven::formatNumber(wholePoints) + " points, which",
+        4.0 * sizeof(double) * wholePoints, options.memoryLimit);
+      vtkNew<vtkDoubleArray> distance;
+      distance->SetName("SignedDistance");
+      double* d = lf::AllocateArray(distance.Get(), count, 1, "the image's SignedDistance");
+      vtkNew<vtkDoubleArray> gradient;
+      gradient->SetName("Gradient");
+      double* g = lf::AllocateArray(gradient.Get(), count, 3, "the image's Gradient");
+
+      const auto start = std::chrono::steady_clock::now();
+      leaven::GridPoints points;
+      points.origin = grid.origin;
+      points.spacing = grid.spacing;
+      points.first = { piece[0], piece[2], piece[4] };
+      points.count = { nx, ny, nz };
+      leaven::withThreads(options.threads,
+        [&] {
+          leaven::sampleOnGrid(field, points, factor, chain, d, g, progress.sub(sampleFrom, 1.0));
+        });
+      const double secondsSampling =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      output->GetPointData()->SetScalars(distance);
+      output->GetPointData()->SetVectors(gradient);
+
+      vtkFieldData* fd = output->GetFieldData();
+      lf::RecordPreparation(fd, this, toPrepared, entry.input);
+      lf::AddField(fd, "Resolution", static_cast<long long>(this->Resolution));
+      lf::AddField(fd, "Tolerance", options.tolerance);
+      lf::AddField(fd, "MaximumDepth", static_cast<long long>(options.maximumDepth));
+      lf::AddField(fd, "MaximumDegree", static_cast<long long>(options.maximumDegree));
+      lf::AddField(fd, "Padding", options.padding);
+      lf::AddField(fd, "Invert", static_cast<long long>(this->Invert ? 1 : 0));
+      lf::AddField(fd, "NumberOfThreads", static_cast<long long>(options.threads));
+      lf::AddField(
+        fd, "ThreadsUsed", static_cast<long long>(leaven::effectiveThreadCount(options.threads)));
+      lf::AddField(fd, "PreparedSpacing", grid.spacing);
+      lf::AddField(fd, "DistanceUnit",
+        std::string(inputUnits && toPrepared.isUniform() ? "InputUnits" : "Prepared"));
+
+      const leaven::SdfStats& stats = field.stats();
+      std::vector<long long> histogram(stats.degreeHistogram.begin(), stats.degreeHistogram.end());
+      lf::AddField(fd, "SdfLeaves", static_cast<long long>(stats.leaves));
+      lf::AddFieldValues(fd, "SdfDegreeHistogram", histogram);
+      lf::AddField(fd, "SdfCoefficients", static_cast<long long>(stats.coefficients));
+      lf::AddField(fd, "SdfBytes", static_cast<long long>(stats.bytes));
+      lf::AddField(fd, "SdfDepthReached", static_cast<long long>(stats.depthReached));
+      lf::AddField(fd, "SdfBuildSeconds", stats.buildSeconds);
+      lf::AddField(fd, "SdfSignMethod", std::string(SignMethodName(stats.sign)));
+      lf::AddField(fd, "SdfSuspectTriangles", static_cast<long long>(stats.suspectTriangles));
+      lf::AddField(fd, "SdfDistanceQueries", static_cast<long long>(stats.distanceQueries));
+      lf::AddField(fd, "SdfWindingQueries", static_cast<long long>(stats.windingQueries));
+      lf::AddField(fd, "SdfLeavesAboveTarget", static_cast<long long>(stats.leavesAboveTarget));
+      lf::AddField(fd, "SdfBudgetReached", static_cast<long long>(stats.budgetReached ? 1 : 0));
+      lf::AddField(fd, "SdfUnboundedLeaves", static_cast<long long>(stats.unboundedLeaves));
+      lf::AddField(fd, "SdfMaximumErrorBound", stats.maximumFiniteBound);
+      lf::AddField(fd, "SdfDomainMinimum", field.domain().min());
+      lf::AddField(fd, "SdfDomainMaximum", field.domain().max());
+      lf::AddField(fd, "SdfRebuilt", static_cast<long long>(entry.rebuilt ? 1 : 0));
+      lf::AddField(fd, "SdfBuilds", static_cast<long long>(this->Cache->GetBuildCount()));
+      lf::AddField(fd, "SecondsSampling", secondsSampling);
       return 1;
-    }
-    const leaven::SignedDistanceField& field = *entry.field;
-    const leaven::AxisAlignedMap& toPrepared = entry.toPrepared;
-    const ImageGrid grid = MakeGrid(field.meshBounds(), options.padding, this->Resolution);
-    if (field.stats().budgetReached && entry.rebuilt)
-    {
-      vtkWarningMacro(<< "the field stopped refining at its budget (MemoryLimit, or "
-                      << field.stats().coefficients << " coefficients) before reaching Tolerance "
-                      << leaven::formatNumber(options.tolerance) << " everywhere ("
-                      << field.stats().leavesAboveTarget
-                      << " leaves above it); raise MemoryLimit or Tolerance");
-    }
-
-    // Geometry in the output frame; the pipeline's extent if it was announced otherwise.
-    const bool inputUnits = this->OutputFrame == INPUT_UNITS;
-    int extent[6];
-    grid.Extent(extent);
-    const leaven::Vec3 origin = inputUnits ? toPrepared.invert(grid.origin) : grid.origin;
-    const leaven::Vec3 spacing = inputUnits
-      ? leaven::Vec3(leaven::Vec3::Constant(grid.spacing).cwiseQuotient(toPrepared.scale))
-      : leaven::Vec3::Constant(grid.spacing);
-    output->SetOrigin(origin.x(), origin.y(), origin.z());
-    output->SetSpacing(spacing.x(), spacing.y(), spacing.z());
-    vtkInformation* outInfo = outputVector->GetInformationObject(0);
-    int announced[6] = { 0, -1, 0, -1, 0, -1 };
-    outInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), announced);
-    if (!std::equal(extent, extent + 6, announced))
-    {
-      outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
-      outInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), extent, 6);
-    }
-    // Only the requested part: in a parallel pipeline each process samples its
-    // own block of the image (the executive splits the whole extent into one
-    // block per piece); the field itself covers the whole mesh everywhere.
-    int piece[6];
-    RequestedSubExtent(outInfo, extent, piece);
-    output->SetExtent(piece);
-    if (piece[0] > piece[1] || piece[2] > piece[3] || piece[4] > piece[5])
-    {
-      return 1; // an empty piece (more pieces than image slabs)
-    }
-
-    // Values in the output frame's unit when it has one, and the gradient as
-    // the derivative of the written values along the image's axes.
-    const double unit = inputUnits && toPrepared.isUniform() ? 1.0 / toPrepared.scale.x() : 1.0;
-    const double factor = (this->Invert ? -1.0 : 1.0) * unit;
-    const leaven::Vec3 chain = inputUnits ? toPrepared.scale : leaven::Vec3::Ones();
-
-    const vtkIdType nx = piece[1] - piece[0] + 1;
-    const vtkIdType ny = piece[3] - piece[2] + 1;
-    const vtkIdType nz = piece[5] - piece[4] + 1;
-    const vtkIdType count = nx * ny * nz; // < 10^18: Resolution <= 10^6
-    // SignedDistance and Gradient, four doubles a point: the whole image (all
-    // pieces together) must fit MemoryLimit, checked before allocating.
-    const double wholePoints = (extent[1] + 1.0) * (extent[3] + 1.0) * (extent[5] + 1.0);
-    leaven::checkMemory("Resolution " + std::to_string(this->Resolution) + " gives an image of " +
-        std::to_string(extent[1] + 1) + " x " + std::to_string(extent[3] + 1) + " x " +
-        std::to_string(extent[5] + 1) + " = " + leaven::formatNumber(wholePoints) + " points, which",
-      4.0 * sizeof(double) * wholePoints, options.memoryLimit);
-    vtkNew<vtkDoubleArray> distance;
-    distance->SetName("SignedDistance");
-    double* d = lf::AllocateArray(distance.Get(), count, 1, "the image's SignedDistance");
-    vtkNew<vtkDoubleArray> gradient;
-    gradient->SetName("Gradient");
-    double* g = lf::AllocateArray(gradient.Get(), count, 3, "the image's Gradient");
-
-    const auto start = std::chrono::steady_clock::now();
-    leaven::GridPoints points;
-    points.origin = grid.origin;
-    points.spacing = grid.spacing;
-    points.first = { piece[0], piece[2], piece[4] };
-    points.count = { nx, ny, nz };
-    leaven::withThreads(options.threads,
-      [&] { leaven::sampleOnGrid(field, points, factor, chain, d, g, progress.sub(sampleFrom, 1.0)); });
-    const double secondsSampling =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    output->GetPointData()->SetScalars(distance);
-    output->GetPointData()->SetVectors(gradient);
-
-    vtkFieldData* fd = output->GetFieldData();
-    lf::RecordPreparation(fd, this, toPrepared, entry.input);
-    lf::AddField(fd, "Resolution", static_cast<long long>(this->Resolution));
-    lf::AddField(fd, "Tolerance", options.tolerance);
-    lf::AddField(fd, "MaximumDepth", static_cast<long long>(options.maximumDepth));
-    lf::AddField(fd, "MaximumDegree", static_cast<long long>(options.maximumDegree));
-    lf::AddField(fd, "Padding", options.padding);
-    lf::AddField(fd, "Invert", static_cast<long long>(this->Invert ? 1 : 0));
-    lf::AddField(fd, "NumberOfThreads", static_cast<long long>(options.threads));
-    lf::AddField(fd, "ThreadsUsed", static_cast<long long>(leaven::effectiveThreadCount(options.threads)));
-    lf::AddField(fd, "PreparedSpacing", grid.spacing);
-    lf::AddField(fd, "DistanceUnit",
-      std::string(inputUnits && toPrepared.isUniform() ? "InputUnits" : "Prepared"));
-
-    const leaven::SdfStats& stats = field.stats();
-    std::vector<long long> histogram(stats.degreeHistogram.begin(), stats.degreeHistogram.end());
-    lf::AddField(fd, "SdfLeaves", static_cast<long long>(stats.leaves));
-    lf::AddFieldValues(fd, "SdfDegreeHistogram", histogram);
-    lf::AddField(fd, "SdfCoefficients", static_cast<long long>(stats.coefficients));
-    lf::AddField(fd, "SdfBytes", static_cast<long long>(stats.bytes));
-    lf::AddField(fd, "SdfDepthReached", static_cast<long long>(stats.depthReached));
-    lf::AddField(fd, "SdfBuildSeconds", stats.buildSeconds);
-    lf::AddField(fd, "SdfSignMethod", std::string(SignMethodName(stats.sign)));
-    lf::AddField(fd, "SdfSuspectTriangles", static_cast<long long>(stats.suspectTriangles));
-    lf::AddField(fd, "SdfDistanceQueries", static_cast<long long>(stats.distanceQueries));
-    lf::AddField(fd, "SdfWindingQueries", static_cast<long long>(stats.windingQueries));
-    lf::AddField(fd, "SdfLeavesAboveTarget", static_cast<long long>(stats.leavesAboveTarget));
-    lf::AddField(fd, "SdfBudgetReached", static_cast<long long>(stats.budgetReached ? 1 : 0));
-    lf::AddField(fd, "SdfUnboundedLeaves", static_cast<long long>(stats.unboundedLeaves));
-    lf::AddField(fd, "SdfMaximumErrorBound", stats.maximumFiniteBound);
-    lf::AddField(fd, "SdfDomainMinimum", field.domain().min());
-    lf::AddField(fd, "SdfDomainMaximum", field.domain().max());
-    lf::AddField(fd, "SdfRebuilt", static_cast<long long>(entry.rebuilt ? 1 : 0));
-    lf::AddField(fd, "SdfBuilds", static_cast<long long>(this->Cache->GetBuildCount()));
-    lf::AddField(fd, "SecondsSampling", secondsSampling);
-    return 1;
-  });
+    });
   if (status == 0 || noTriangle)
   {
     announceEmpty();

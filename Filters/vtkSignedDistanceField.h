@@ -175,7 +175,8 @@ protected:
   /// Announces the image's extent, origin and spacing.
   /// The part of \p wholeExtent the pipeline asks for (its UPDATE_EXTENT,
   /// clipped), or all of it.
-  static void RequestedSubExtent(vtkInformation* outInfo, const int wholeExtent[6], int subExtent[6]);
+  static void RequestedSubExtent(
+    vtkInformation* outInfo, const int wholeExtent[6], int subExtent[6]);
 
   /// The input mesh for the image's extent: the current input, or, on a
   /// fresh pipeline, the input brought up to date first.

@@ -1,8 +1,8 @@
 #include "vtkSurfaceSampler.h"
 
-#include "support/Parallel.h"
-#include "sph/ParticleVolume.h"
 #include "sampling/SurfaceSampler.h"
+#include "sph/ParticleVolume.h"
+#include "support/Parallel.h"
 #include "support/Validation.h"
 #include "vtkLeavenMeshConversion.h"
 
@@ -56,8 +56,8 @@ leaven::SurfaceOptions vtkSurfaceSampler::MakeOptions()
   options.minimumDistance = this->MinimumDistance;
   options.density = this->Density;
   options.trials = this->Trials;
-  options.norm =
-    this->DistanceNorm == GEODESIC ? leaven::DistanceNorm::Geodesic : leaven::DistanceNorm::Euclidean;
+  options.norm = this->DistanceNorm == GEODESIC ? leaven::DistanceNorm::Geodesic
+                                                : leaven::DistanceNorm::Euclidean;
   options.seed = static_cast<std::uint64_t>(this->Seed);
   options.fillGaps = this->FillGaps != 0;
   options.threads = this->NumberOfThreads;
@@ -88,54 +88,57 @@ int vtkSurfaceSampler::RequestData(vtkInformation* vtkNotUsed(request),
     return 1; // piece 0 samples the whole mesh; this one stays empty
   }
 
-  return lf::RunReportingErrors(this, output, [&]() -> int {
-    // Options first: a bad one is reported before the input is read.
-    const leaven::SurfaceOptions options = this->MakeOptions();
-    lf::ReportWarnings(this, leaven::validateOptions(options));
-    const lf::InputMesh mesh = lf::ToCoreMesh(input, this);
-    if (mesh.mesh.triangles.empty())
+  return lf::RunReportingErrors(this, output,
+    [&]() -> int
     {
-      vtkWarningMacro(<< "the input has no triangle to sample; the output is empty");
+      // Options first: a bad one is reported before the input is read.
+      const leaven::SurfaceOptions options = this->MakeOptions();
+      lf::ReportWarnings(this, leaven::validateOptions(options));
+      const lf::InputMesh mesh = lf::ToCoreMesh(input, this);
+      if (mesh.mesh.triangles.empty())
+      {
+        vtkWarningMacro(<< "the input has no triangle to sample; the output is empty");
+        return 1;
+      }
+
+      const leaven::SurfaceSamples samples =
+        leaven::sampleSurface(mesh.mesh, options, lf::MakeProgress(this));
+
+      lf::SetPointsAndVertices(output, samples.positions);
+      lf::AddParticleSizeArrays(output, samples.radius, samples.radius);
+      lf::AddPointNormals(output, "Normals", samples.normals);
+      lf::AddSourceCellArray(output, "TriangleId", samples.triangles, mesh);
+      lf::AddParticleVolumes(output,
+        leaven::boundaryVolumes(samples.positions, samples.minimumDistance, samples.toPrepared,
+          options.outputFrame, options.threads),
+        this->RestDensity, samples.toPrepared, options.outputFrame);
+
+      vtkFieldData* fd = output->GetFieldData();
+      lf::RecordPreparation(fd, this, samples.toPrepared, mesh);
+      lf::AddField(fd, "MinimumDistance", samples.minimumDistance);
+      lf::AddField(fd, "MinimumDistanceAutomatic",
+        static_cast<long long>(options.minimumDistance == 0.0 ? 1 : 0));
+      lf::AddField(fd, "Radius", samples.radius);
+      lf::AddField(fd, "Density", options.density);
+      lf::AddField(fd, "Trials", static_cast<long long>(options.trials));
+      lf::AddField(fd, "DistanceNorm", std::string(this->GetDistanceNormAsString()));
+      lf::AddField(fd, "Seed", static_cast<long long>(options.seed));
+      lf::AddField(fd, "FillGaps", static_cast<long long>(options.fillGaps ? 1 : 0));
+      lf::AddField(fd, "NumberOfThreads", static_cast<long long>(options.threads));
+      lf::AddField(
+        fd, "ThreadsUsed", static_cast<long long>(leaven::effectiveThreadCount(options.threads)));
+      const leaven::SurfaceSamples::Stats& stats = samples.stats;
+      lf::AddField(fd, "SurfaceArea", stats.area);
+      lf::AddField(fd, "Candidates", static_cast<long long>(stats.candidates));
+      lf::AddField(fd, "Cells", static_cast<long long>(stats.cells));
+      lf::AddField(fd, "AfterTrials", static_cast<long long>(stats.afterTrials));
+      lf::AddField(fd, "AfterFill", static_cast<long long>(stats.afterFill));
+      lf::AddField(fd, "FillRounds", static_cast<long long>(stats.fillRounds));
+      lf::AddField(fd, "SecondsTrials", stats.secondsTrials);
+      lf::AddField(fd, "SecondsFill", stats.secondsFill);
+      lf::AddField(fd, "Samples", static_cast<long long>(samples.positions.size()));
       return 1;
-    }
-
-    const leaven::SurfaceSamples samples =
-      leaven::sampleSurface(mesh.mesh, options, lf::MakeProgress(this));
-
-    lf::SetPointsAndVertices(output, samples.positions);
-    lf::AddParticleSizeArrays(output, samples.radius, samples.radius);
-    lf::AddPointNormals(output, "Normals", samples.normals);
-    lf::AddSourceCellArray(output, "TriangleId", samples.triangles, mesh);
-    lf::AddParticleVolumes(output,
-      leaven::boundaryVolumes(samples.positions, samples.minimumDistance, samples.toPrepared,
-        options.outputFrame, options.threads),
-      this->RestDensity, samples.toPrepared, options.outputFrame);
-
-    vtkFieldData* fd = output->GetFieldData();
-    lf::RecordPreparation(fd, this, samples.toPrepared, mesh);
-    lf::AddField(fd, "MinimumDistance", samples.minimumDistance);
-    lf::AddField(fd, "MinimumDistanceAutomatic",
-      static_cast<long long>(options.minimumDistance == 0.0 ? 1 : 0));
-    lf::AddField(fd, "Radius", samples.radius);
-    lf::AddField(fd, "Density", options.density);
-    lf::AddField(fd, "Trials", static_cast<long long>(options.trials));
-    lf::AddField(fd, "DistanceNorm", std::string(this->GetDistanceNormAsString()));
-    lf::AddField(fd, "Seed", static_cast<long long>(options.seed));
-    lf::AddField(fd, "FillGaps", static_cast<long long>(options.fillGaps ? 1 : 0));
-    lf::AddField(fd, "NumberOfThreads", static_cast<long long>(options.threads));
-    lf::AddField(fd, "ThreadsUsed", static_cast<long long>(leaven::effectiveThreadCount(options.threads)));
-    const leaven::SurfaceSamples::Stats& stats = samples.stats;
-    lf::AddField(fd, "SurfaceArea", stats.area);
-    lf::AddField(fd, "Candidates", static_cast<long long>(stats.candidates));
-    lf::AddField(fd, "Cells", static_cast<long long>(stats.cells));
-    lf::AddField(fd, "AfterTrials", static_cast<long long>(stats.afterTrials));
-    lf::AddField(fd, "AfterFill", static_cast<long long>(stats.afterFill));
-    lf::AddField(fd, "FillRounds", static_cast<long long>(stats.fillRounds));
-    lf::AddField(fd, "SecondsTrials", stats.secondsTrials);
-    lf::AddField(fd, "SecondsFill", stats.secondsFill);
-    lf::AddField(fd, "Samples", static_cast<long long>(samples.positions.size()));
-    return 1;
-  });
+    });
 }
 
 //------------------------------------------------------------------------------

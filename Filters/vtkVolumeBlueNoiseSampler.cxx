@@ -1,8 +1,8 @@
 #include "vtkVolumeBlueNoiseSampler.h"
 
+#include "sampling/VolumeBlueNoiseSampler.h"
 #include "sph/ParticleVolume.h"
 #include "support/Validation.h"
-#include "sampling/VolumeBlueNoiseSampler.h"
 #include "vtkLeavenFieldCache.h"
 #include "vtkLeavenMeshConversion.h"
 
@@ -36,7 +36,8 @@ vtkVolumeBlueNoiseSampler::vtkVolumeBlueNoiseSampler()
 vtkVolumeBlueNoiseSampler::~vtkVolumeBlueNoiseSampler() = default;
 
 //------------------------------------------------------------------------------
-leaven::VolumeBlueNoiseOptions vtkVolumeBlueNoiseSampler::MakeOptions(const leaven::filters::VolumeFields* fields)
+leaven::VolumeBlueNoiseOptions vtkVolumeBlueNoiseSampler::MakeOptions(
+  const leaven::filters::VolumeFields* fields)
 {
   leaven::requireAtLeast("Seed", this->Seed, 0);
   leaven::VolumeBlueNoiseOptions options;
@@ -62,7 +63,7 @@ leaven::VolumeBlueNoiseOptions vtkVolumeBlueNoiseSampler::MakeOptions(const leav
   // The output's points and vertex cells, Radius and Spacing (float), Volume
   // (double) and Mass (double) when asked for.
   options.extraBytesPerParticle = leaven::filters::kPointAndVertexBytes + 2 * sizeof(float) +
-    sizeof(double) + (this->RestDensity > 0.0 ? sizeof(double) : 0);
+                                  sizeof(double) + (this->RestDensity > 0.0 ? sizeof(double) : 0);
   return options;
 }
 
@@ -73,8 +74,8 @@ std::vector<std::string> vtkVolumeBlueNoiseSampler::ValidateOptions()
 }
 
 //------------------------------------------------------------------------------
-int vtkVolumeBlueNoiseSampler::Sample(const leaven::filters::VolumeFields& fields, vtkPolyData* output,
-  const leaven::Progress& progress)
+int vtkVolumeBlueNoiseSampler::Sample(const leaven::filters::VolumeFields& fields,
+  vtkPolyData* output, const leaven::Progress& progress)
 {
   namespace lf = leaven::filters;
   const lf::CachedField& mesh = *fields.mesh;
@@ -103,7 +104,8 @@ int vtkVolumeBlueNoiseSampler::Sample(const leaven::filters::VolumeFields& field
   lf::AddField(fd, "Maximal", static_cast<long long>(options.maximal ? 1 : 0));
   lf::AddField(fd, "Relax", static_cast<long long>(options.relax ? 1 : 0));
   lf::AddField(fd, "RelaxIterations", static_cast<long long>(options.relaxIterations));
-  lf::AddField(fd, "ComputeDensityStatistics", static_cast<long long>(options.computeDensityStatistics ? 1 : 0));
+  lf::AddField(fd, "ComputeDensityStatistics",
+    static_cast<long long>(options.computeDensityStatistics ? 1 : 0));
   this->AddFieldOptionFields(fd, fields);
   // Results.
   lf::AddField(fd, "Particles", static_cast<long long>(samples.positions.size()));
@@ -114,7 +116,8 @@ int vtkVolumeBlueNoiseSampler::Sample(const leaven::filters::VolumeFields& field
   lf::AddField(fd, "FillRounds", static_cast<long long>(stats.fillRounds));
   lf::AddField(fd, "Volume", stats.volume);
   lf::AddField(fd, "LatticeRatio", stats.latticeRatio);
-  // The density statistics, NaN where they were not measured (neither Relax nor ComputeDensityStatistics).
+  // The density statistics, NaN where they were not measured (neither Relax nor
+  // ComputeDensityStatistics).
   const bool measured = options.relax || options.computeDensityStatistics;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   auto ifMeasured = [&](double v) { return measured ? v : nan; };
@@ -137,10 +140,11 @@ int vtkVolumeBlueNoiseSampler::Sample(const leaven::filters::VolumeFields& field
 
   if (samples.positions.empty())
   {
-    vtkWarningMacro(<< "no particle fits: the object is thinner than a particle needs (diameter 2r = "
-                    << 2.0 * options.radius << " plus a clearance of " << options.surfaceClearance
-                    << " r on each side); the output is empty. Use a smaller Radius or "
-                       "SurfaceClearance.");
+    vtkWarningMacro(
+      << "no particle fits: the object is thinner than a particle needs (diameter 2r = "
+      << 2.0 * options.radius << " plus a clearance of " << options.surfaceClearance
+      << " r on each side); the output is empty. Use a smaller Radius or "
+         "SurfaceClearance.");
   }
   return 1;
 }
@@ -155,5 +159,6 @@ void vtkVolumeBlueNoiseSampler::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Maximal: " << (this->Maximal ? "On" : "Off") << "\n";
   os << indent << "Relax: " << (this->Relax ? "On" : "Off") << "\n";
   os << indent << "RelaxIterations: " << this->RelaxIterations << "\n";
-  os << indent << "ComputeDensityStatistics: " << (this->ComputeDensityStatistics ? "On" : "Off") << "\n";
+  os << indent << "ComputeDensityStatistics: " << (this->ComputeDensityStatistics ? "On" : "Off")
+     << "\n";
 }

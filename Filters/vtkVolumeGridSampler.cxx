@@ -1,7 +1,7 @@
 #include "vtkVolumeGridSampler.h"
 
-#include "sph/ParticleVolume.h"
 #include "sampling/VolumeGridSampler.h"
+#include "sph/ParticleVolume.h"
 #include "vtkLeavenFieldCache.h"
 #include "vtkLeavenMeshConversion.h"
 
@@ -13,13 +13,17 @@
 
 #include <string>
 
-static_assert(vtkVolumeGridSampler::SIMPLE_CUBIC == static_cast<int>(leaven::Lattice::SimpleCubic) &&
-    vtkVolumeGridSampler::BODY_CENTERED_CUBIC == static_cast<int>(leaven::Lattice::BodyCenteredCubic) &&
-    vtkVolumeGridSampler::FACE_CENTERED_CUBIC == static_cast<int>(leaven::Lattice::FaceCenteredCubic) &&
+static_assert(
+  vtkVolumeGridSampler::SIMPLE_CUBIC == static_cast<int>(leaven::Lattice::SimpleCubic) &&
+    vtkVolumeGridSampler::BODY_CENTERED_CUBIC ==
+      static_cast<int>(leaven::Lattice::BodyCenteredCubic) &&
+    vtkVolumeGridSampler::FACE_CENTERED_CUBIC ==
+      static_cast<int>(leaven::Lattice::FaceCenteredCubic) &&
     vtkVolumeGridSampler::HEXAGONAL_CLOSE_PACKED ==
       static_cast<int>(leaven::Lattice::HexagonalClosePacked),
   "Lattice values must match leaven::Lattice");
-static_assert(vtkVolumeGridSampler::BOUNDING_BOX == static_cast<int>(leaven::LatticeOrigin::BoundingBox) &&
+static_assert(
+  vtkVolumeGridSampler::BOUNDING_BOX == static_cast<int>(leaven::LatticeOrigin::BoundingBox) &&
     vtkVolumeGridSampler::WORLD == static_cast<int>(leaven::LatticeOrigin::World),
   "LatticeOrigin values must match leaven::LatticeOrigin");
 
@@ -54,7 +58,8 @@ const char* vtkVolumeGridSampler::GetLatticeOriginAsString() const
 }
 
 //------------------------------------------------------------------------------
-leaven::VolumeGridOptions vtkVolumeGridSampler::MakeOptions(const leaven::filters::VolumeFields* fields)
+leaven::VolumeGridOptions vtkVolumeGridSampler::MakeOptions(
+  const leaven::filters::VolumeFields* fields)
 {
   leaven::VolumeGridOptions options;
   this->CopyDomainOptions(options, fields);
@@ -75,8 +80,9 @@ leaven::VolumeGridOptions vtkVolumeGridSampler::MakeOptions(const leaven::filter
   // The output's points and vertex cells, Radius and Spacing (float), Volume
   // (double), and SignedDistance (float) and Mass (double) when asked for.
   options.extraBytesPerParticle = leaven::filters::kPointAndVertexBytes + 2 * sizeof(float) +
-    sizeof(double) + (this->ComputeSignedDistance ? sizeof(float) : 0) +
-    (this->RestDensity > 0.0 ? sizeof(double) : 0);
+                                  sizeof(double) +
+                                  (this->ComputeSignedDistance ? sizeof(float) : 0) +
+                                  (this->RestDensity > 0.0 ? sizeof(double) : 0);
   return options;
 }
 
@@ -107,8 +113,8 @@ int vtkVolumeGridSampler::Sample(const leaven::filters::VolumeFields& fields, vt
   if (options.signedDistance)
   {
     // The exact signed distance, in the output frame's length unit when that is one.
-    const bool rescale = options.outputFrame == leaven::OutputFrame::InputUnits &&
-      options.toPrepared.isUniform();
+    const bool rescale =
+      options.outputFrame == leaven::OutputFrame::InputUnits && options.toPrepared.isUniform();
     const double unit = rescale ? 1.0 / options.toPrepared.scale.x() : 1.0;
     vtkNew<vtkFloatArray> sd;
     sd->SetName("SignedDistance");
@@ -155,7 +161,8 @@ int vtkVolumeGridSampler::Sample(const leaven::filters::VolumeFields& fields, vt
   lf::AddField(fd, "SecondsClassify", stats.secondsClassify);
   lf::AddField(fd, "SecondsEmit", stats.secondsEmit);
 
-  if (stats.count == 0 && options.pieces == 1) // a piece may hold no particle; the whole output should
+  if (stats.count == 0 &&
+      options.pieces == 1) // a piece may hold no particle; the whole output should
   {
     vtkWarningMacro(<< "no particle fits: the object is thinner than the lattice needs (nearest-"
                        "neighbour distance 2r = "

@@ -26,12 +26,12 @@
  * in the OutputFrame, ordered by lattice index), point arrays "Radius" (float,
  * r in the output frame) and, with ComputeSignedDistance, "SignedDistance"
  * (float, the exact signed distance to the mesh at the particle, negative
- * inside; in the output frame when its map is uniform), and field data with every parameter, the particle count, the sampled
- * volume, the volume per particle of the lattice and the implied density
- * ratio count * volumePerParticle / volume, the lattice's cell and anchor,
- * query counts and timings. For an open mesh (its sign may change away from
- * the surface: inside follows the generalized winding number) every
- * lattice point is decided on its own, which is slower; PointByPoint records it.
+ * inside; in the output frame when its map is uniform), and field data with every parameter, the
+ * particle count, the sampled volume, the volume per particle of the lattice and the implied
+ * density ratio count * volumePerParticle / volume, the lattice's cell and anchor, query counts and
+ * timings. For an open mesh (its sign may change away from the surface: inside follows the
+ * generalized winding number) every lattice point is decided on its own, which is slower;
+ * PointByPoint records it.
  *
  * The signed distance fields (mesh and obstacles) are cached
  * (leaven::filters::FieldCache): they are built again only when an input
@@ -121,8 +121,9 @@ public:
   vtkBooleanMacro(ComputeSignedDistance, vtkTypeBool);
   ///@}
 
-  // SdfTolerance (here 0 by default: no octree), SdfMaximumDepth, SdfMaximumDegree, MaximumParticles,
-  // NumberOfThreads, the obstacles and GetSdfBuilds(): see vtkLeavenVolumeAlgorithm.
+  // SdfTolerance (here 0 by default: no octree), SdfMaximumDepth, SdfMaximumDegree,
+  // MaximumParticles, NumberOfThreads, the obstacles and GetSdfBuilds(): see
+  // vtkLeavenVolumeAlgorithm.
 
 protected:
   vtkVolumeGridSampler();
@@ -141,7 +142,10 @@ protected:
 #endif
   /// In pieces (distributed under MPI): each samples a slab of lattice
   /// planes along z; in piece order they are the one-piece output.
-  bool SamplesInPieces() const override { return true; }
+  bool SamplesInPieces() const override
+  {
+    return true;
+  }
 
   int Lattice;
   int LatticeOrigin;

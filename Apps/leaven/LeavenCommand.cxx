@@ -128,13 +128,14 @@ Command::~Command() = default;
 void Command::Register(CLI::App& app)
 {
   this->Sub = app.add_subcommand(this->Name, this->Description);
-  this->Sub->add_option("INPUT", this->Input,
+  this->Sub
+    ->add_option("INPUT", this->Input,
       std::string("the mesh to read: ") + vtkLeavenMeshReader::GetSupportedExtensions())
     ->required()
     ->type_name("MESH");
   const char* formats = this->Kind == OutputKind::Image
-    ? vtkLeavenImageWriter::GetSupportedExtensions()
-    : vtkLeavenParticleWriter::GetSupportedExtensions();
+                          ? vtkLeavenImageWriter::GetSupportedExtensions()
+                          : vtkLeavenParticleWriter::GetSupportedExtensions();
   this->Sub
     ->add_option("-o,--output", this->Output,
       std::string("the file to write, its format chosen by the extension: ") + formats)
@@ -190,13 +191,15 @@ std::string Command::LengthUnitOf(vtkDataObject* output)
 void Command::CheckOutput() const
 {
   const int format = this->Kind == OutputKind::Image
-    ? vtkLeavenImageWriter::GetFormatFromFileName(this->Output.c_str())
-    : vtkLeavenParticleWriter::GetFormatFromFileName(this->Output.c_str());
+                       ? vtkLeavenImageWriter::GetFormatFromFileName(this->Output.c_str())
+                       : vtkLeavenParticleWriter::GetFormatFromFileName(this->Output.c_str());
   if (format < 0)
   {
     const auto dot = this->Output.find_last_of('.');
-    const bool hasExtension = dot != std::string::npos && this->Output.find('/', dot) == std::string::npos;
-    throw UsageError("cannot write '" + this->Output + "': " +
+    const bool hasExtension =
+      dot != std::string::npos && this->Output.find('/', dot) == std::string::npos;
+    throw UsageError(
+      "cannot write '" + this->Output + "': " +
       (hasExtension ? "unknown format '" + this->Output.substr(dot) + "'" : "no extension") +
       " for `leaven " + this->Name + "`; known: " +
       (this->Kind == OutputKind::Image ? vtkLeavenImageWriter::GetSupportedExtensions()

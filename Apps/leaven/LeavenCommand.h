@@ -1,6 +1,7 @@
 /**
  * @file   LeavenCommand.h
- * @brief  a subcommand of `leaven`: one Leaven filter, its options, and the run read -> filter -> write
+ * @brief  a subcommand of `leaven`: one Leaven filter, its options, and the run read -> filter ->
+ * write
  *
  * Each subcommand is a Command. Command does what all share: the INPUT
  * argument and -o/--output, --quiet, the checks made before any work (the
@@ -34,8 +35,8 @@
 #include <limits>
 #include <memory>
 #include <stdexcept>
-#include <type_traits>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -73,7 +74,7 @@ enum class OutputKind
 };
 
 /// Declares the options of one filter instance on one subcommand.
-template <class F>
+template<class F>
 class Options
 {
 public:
@@ -84,32 +85,34 @@ public:
   }
 
   /// A number property; \p typeName says what it is (LENGTH, FACTOR, N, ...).
-  template <class Get, class Set>
-  CLI::Option* Number(
-    const std::string& names, Get get, Set set, const std::string& typeName, const std::string& help)
+  template<class Get, class Set>
+  CLI::Option* Number(const std::string& names, Get get, Set set, const std::string& typeName,
+    const std::string& help)
   {
     using T = ValueOf<Get>;
     auto value = std::make_shared<T>((this->Filter->*get)());
     CLI::Option* option = this->App.add_option(names, *value, help);
     option->type_name(typeName)->default_str(FormatNumber(*value));
     F* filter = this->Filter;
-    this->Appliers.push_back([=]() {
-      if (option->count() == 0)
+    this->Appliers.push_back(
+      [=]()
       {
-        return;
-      }
-      (filter->*set)(*value);
-      const T taken = (filter->*get)();
-      if (!(taken == *value))
-      {
-        throw UsageError(OutOfRange(option, filter, get, set));
-      }
-    });
+        if (option->count() == 0)
+        {
+          return;
+        }
+        (filter->*set)(*value);
+        const T taken = (filter->*get)();
+        if (!(taken == *value))
+        {
+          throw UsageError(OutOfRange(option, filter, get, set));
+        }
+      });
     return option;
   }
 
   /// An on/off property: --name turns it on, --no-name off; the help shows the default.
-  template <class Get, class Set>
+  template<class Get, class Set>
   CLI::Option* Flag(const std::string& name, Get get, Set set, const std::string& help)
   {
     const bool initial = (this->Filter->*get)() != 0;
@@ -117,17 +120,19 @@ public:
     CLI::Option* option = this->App.add_flag(name + ",!--no-" + name.substr(2), *value, help);
     option->option_text(initial ? "(on)" : "(off)");
     F* filter = this->Filter;
-    this->Appliers.push_back([=]() {
-      if (option->count() > 0)
+    this->Appliers.push_back(
+      [=]()
       {
-        (filter->*set)(*value ? 1 : 0);
-      }
-    });
+        if (option->count() > 0)
+        {
+          (filter->*set)(*value ? 1 : 0);
+        }
+      });
     return option;
   }
 
   /// An enumeration property: one of the named \p choices.
-  template <class Get, class Set>
+  template<class Get, class Set>
   CLI::Option* Choice(const std::string& names, Get get, Set set,
     const std::vector<std::pair<std::string, int>>& choices, const std::string& help)
   {
@@ -145,7 +150,8 @@ public:
     CLI::Option* option = this->App.add_option(names, *value, help);
     // Names to numbers, case-insensitively; anything else is refused with the list.
     option->transform(CLI::Validator(
-      [choices, known](std::string& input) -> std::string {
+      [choices, known](std::string& input) -> std::string
+      {
         const std::string lower = CLI::detail::to_lower(input);
         for (const auto& choice : choices)
         {
@@ -160,12 +166,14 @@ public:
       "", ""));
     option->option_text(known + "=" + current);
     F* filter = this->Filter;
-    this->Appliers.push_back([=]() {
-      if (option->count() > 0)
+    this->Appliers.push_back(
+      [=]()
       {
-        (filter->*set)(*value);
-      }
-    });
+        if (option->count() > 0)
+        {
+          (filter->*set)(*value);
+        }
+      });
     return option;
   }
 
@@ -186,12 +194,12 @@ public:
 
 private:
   /// The type a getter of F returns (VTK's getters may or may not be const).
-  template <class Get>
+  template<class Get>
   using ValueOf = std::decay_t<decltype((std::declval<F&>().*std::declval<Get>())())>;
 
   /// "--radius -1: out of range; the accepted range is [1e-09, 1.79769e+308]", the
   /// range found by setting the extremes and reading back what the filter kept.
-  template <class Get, class Set>
+  template<class Get, class Set>
   static std::string OutOfRange(CLI::Option* option, F* filter, Get get, Set set)
   {
     using T = ValueOf<Get>;
@@ -207,17 +215,19 @@ private:
       return name + " " + given + ": not accepted";
     }
     const bool nan = given.find_first_of("nN") != std::string::npos &&
-      given.find_first_of("aA") != std::string::npos;
+                     given.find_first_of("aA") != std::string::npos;
     if (nan)
     {
       return name + " " + given + ": not a number";
     }
     // VTK's clamps use VTK_DOUBLE_MAX (1e299) or the type's limits as "no bound".
-    const bool noLow = static_cast<double>(low) <= -1e299 || low == std::numeric_limits<T>::lowest();
+    const bool noLow =
+      static_cast<double>(low) <= -1e299 || low == std::numeric_limits<T>::lowest();
     const bool noHigh = static_cast<double>(high) >= 1e299 || high == std::numeric_limits<T>::max();
     const std::string range = noHigh ? "at least " + FormatNumber(low)
-      : noLow                        ? "at most " + FormatNumber(high)
-                                     : "in [" + FormatNumber(low) + ", " + FormatNumber(high) + "]";
+                              : noLow
+                                ? "at most " + FormatNumber(high)
+                                : "in [" + FormatNumber(low) + ", " + FormatNumber(high) + "]";
     return name + " " + given + ": out of range; it must be " + range;
   }
 
@@ -258,12 +268,13 @@ protected:
   virtual std::string Describe(vtkDataObject* output) = 0;
 
   /// Reads \p path with vtkLeavenMeshReader. \throw std::runtime_error with the reader's message.
-  static vtkSmartPointer<vtkAlgorithm> ReadMesh(const std::string& path, bool requireSurface = true);
+  static vtkSmartPointer<vtkAlgorithm> ReadMesh(
+    const std::string& path, bool requireSurface = true);
   /// Whether INPUT must be a surface (a particle file for `quality`).
   virtual bool InputIsSurface() const { return true; }
 
   /// The options shared by every Leaven filter: --normalize, --scale, --output-frame.
-  template <class F>
+  template<class F>
   static void BindPreparation(Options<F>& options);
 
 private:
@@ -280,7 +291,7 @@ private:
 };
 
 /// A subcommand running filter F.
-template <class F>
+template<class F>
 class FilterCommand : public Command
 {
 protected:
@@ -310,7 +321,7 @@ private:
 };
 
 //------------------------------------------------------------------------------
-template <class F>
+template<class F>
 void Command::BindPreparation(Options<F>& options)
 {
   using A = vtkLeavenAlgorithm;
@@ -324,20 +335,23 @@ void Command::BindPreparation(Options<F>& options)
     "per-axis factors applied after the normalisation: one for all axes, or three (X Y Z); "
     "each > 0");
   option->expected(1, 3)->type_name("X [Y Z]")->default_str(
-    s[0] == s[1] && s[1] == s[2] ? FormatNumber(s[0])
-                                 : FormatNumber(s[0]) + " " + FormatNumber(s[1]) + " " + FormatNumber(s[2]));
-  options.Then([=]() {
-    if (scale->empty())
+    s[0] == s[1] && s[1] == s[2]
+      ? FormatNumber(s[0])
+      : FormatNumber(s[0]) + " " + FormatNumber(s[1]) + " " + FormatNumber(s[2]));
+  options.Then(
+    [=]()
     {
-      return;
-    }
-    if (scale->size() == 2)
-    {
-      throw UsageError("--scale takes one factor or three (X Y Z), not two");
-    }
-    const std::vector<double>& v = *scale;
-    filter->SetScale(v[0], v.size() == 3 ? v[1] : v[0], v.size() == 3 ? v[2] : v[0]);
-  });
+      if (scale->empty())
+      {
+        return;
+      }
+      if (scale->size() == 2)
+      {
+        throw UsageError("--scale takes one factor or three (X Y Z), not two");
+      }
+      const std::vector<double>& v = *scale;
+      filter->SetScale(v[0], v.size() == 3 ? v[1] : v[0], v.size() == 3 ? v[2] : v[0]);
+    });
   options.Choice("--output-frame", &A::GetOutputFrame, &A::SetOutputFrame,
     { { "input", A::INPUT_UNITS }, { "prepared", A::PREPARED } },
     "write the result in the input's coordinates (input) or in the prepared frame "

@@ -88,8 +88,8 @@ protected:
       "after the trials, fill every gap so that the sampling is maximal");
     o.Number("--density", &Filter::GetDensity, &Filter::SetDensity, "FACTOR",
       "candidate density rho_S: rho_S * area / (pi d^2) candidates are drawn");
-    o.Number("--trials", &Filter::GetTrials, &Filter::SetTrials, "N",
-      "candidates tried per grid cell");
+    o.Number(
+      "--trials", &Filter::GetTrials, &Filter::SetTrials, "N", "candidates tried per grid cell");
     o.Number("--seed", &Filter::GetSeed, &Filter::SetSeed, "N",
       "random seed: the same seed gives the same samples, whatever the number of threads");
     o.Number("-j,--threads", &Filter::GetNumberOfThreads, &Filter::SetNumberOfThreads, "N",
@@ -107,7 +107,7 @@ protected:
 
 //------------------------------------------------------------------------------
 /// What the grid and blue-noise samplers share (vtkLeavenVolumeAlgorithm).
-template <class F>
+template<class F>
 class VolumeCommand : public FilterCommand<F>
 {
 protected:
@@ -227,8 +227,10 @@ protected:
       "clearance and the 2r spacing, and fill the gaps again");
     o.Number("--relax-iterations", &Filter::GetRelaxIterations, &Filter::SetRelaxIterations, "N",
       "relaxation iterations");
-    o.Flag("--density-statistics", &Filter::GetComputeDensityStatistics, &Filter::SetComputeDensityStatistics,
-      "measure the interior's SPH density (mean, spread, rest volume and mass; always with --relax)");
+    o.Flag("--density-statistics", &Filter::GetComputeDensityStatistics,
+      &Filter::SetComputeDensityStatistics,
+      "measure the interior's SPH density (mean, spread, rest volume and mass; always with "
+      "--relax)");
     o.Number("--density", &Filter::GetDensity, &Filter::SetDensity, "FACTOR",
       "rho_V: candidates per cell of side 2r / sqrt(3)");
     o.Number("--trials", &Filter::GetTrials, &Filter::SetTrials, "N", "dart-throwing rounds");
@@ -259,10 +261,10 @@ protected:
       "image cells along the longest side of the padded box (cubic cells)");
     o.Number("--tolerance,--sdf-tolerance", &Filter::GetTolerance, &Filter::SetTolerance,
       "FRACTION", "target error near the surface, relative to the bounding-box diagonal");
-    o.Number("--max-depth,--sdf-max-depth", &Filter::GetMaximumDepth, &Filter::SetMaximumDepth,
-      "N", "octree depth limit");
-    o.Number("--max-degree,--sdf-max-degree", &Filter::GetMaximumDegree,
-      &Filter::SetMaximumDegree, "N", "polynomial degree limit per octree leaf");
+    o.Number("--max-depth,--sdf-max-depth", &Filter::GetMaximumDepth, &Filter::SetMaximumDepth, "N",
+      "octree depth limit");
+    o.Number("--max-degree,--sdf-max-degree", &Filter::GetMaximumDegree, &Filter::SetMaximumDegree,
+      "N", "polynomial degree limit per octree leaf");
     o.Number("--padding", &Filter::GetPadding, &Filter::SetPadding, "FRACTION",
       "growth of the bounding box on each side, relative to its longest side: the region the "
       "field covers and the image shows");
@@ -346,7 +348,8 @@ protected:
   {
     std::string text = DescribeParticles(output, "particles measured", 1.0);
     auto* fd = output ? output->GetFieldData() : nullptr;
-    for (const char* name : { "MinimumSpacingRatio", "LargestGapRatio", "FractionInside", "DensitySpread" })
+    for (const char* name :
+      { "MinimumSpacingRatio", "LargestGapRatio", "FractionInside", "DensitySpread" })
     {
       vtkDataArray* array = fd ? fd->GetArray(name) : nullptr;
       if (array && array->GetNumberOfTuples() > 0)

@@ -34,11 +34,11 @@ class OutputWindow : public vtkOutputWindow
 public:
   static OutputWindow* New();
   vtkTypeMacro(OutputWindow, vtkOutputWindow);
-  void DisplayText(const char* text) override
+  void DisplayText(const char* text) override { std::fprintf(stderr, "%s\n", text ? text : ""); }
+  void DisplayErrorText(const char* text) override
   {
-    std::fprintf(stderr, "%s\n", text ? text : "");
+    Diagnostics::Get().AddError(text ? text : "");
   }
-  void DisplayErrorText(const char* text) override { Diagnostics::Get().AddError(text ? text : ""); }
   void DisplayWarningText(const char* text) override
   {
     Diagnostics::Get().AddWarning(text ? text : "");
@@ -68,7 +68,7 @@ std::string CleanVtkMessage(const std::string& text)
 {
   std::string message = text;
   if (message.compare(0, 7, "ERROR: ") == 0 || message.compare(0, 9, "Warning: ") == 0 ||
-    message.compare(0, 17, "Generic Warning: ") == 0)
+      message.compare(0, 17, "Generic Warning: ") == 0)
   {
     const auto newline = message.find('\n');
     message = newline == std::string::npos ? "" : message.substr(newline + 1);
@@ -77,7 +77,7 @@ std::string CleanVtkMessage(const std::string& text)
   const auto open = message.find(" (0x");
   const auto close = message.find("): ");
   if (open != std::string::npos && close != std::string::npos && open < close &&
-    message.find_first_of(" \n") == open)
+      message.find_first_of(" \n") == open)
   {
     message = message.substr(close + 3);
   }
@@ -161,7 +161,7 @@ void ProgressBar::Update(const std::string& stage, double fraction)
   const int permille = static_cast<int>(fraction * 1000);
   const auto now = std::chrono::steady_clock::now();
   if (this->Drawn && stage == this->LastStage &&
-    (permille == this->LastPermille || now - this->LastDraw < std::chrono::milliseconds(100)))
+      (permille == this->LastPermille || now - this->LastDraw < std::chrono::milliseconds(100)))
   {
     return;
   }

@@ -1,6 +1,6 @@
-// leaven: the command-line tool. `leaven surface|grid|bluenoise|sdf|quality INPUT -o OUTPUT [options]`;
-// `leaven SUBCOMMAND --help` lists a subcommand's options with their defaults.
-// Exit codes: 0 success, 1 failure (input, sampling, output), 2 bad usage, 130 interrupted.
+// leaven: the command-line tool. `leaven surface|grid|bluenoise|sdf|quality INPUT -o OUTPUT
+// [options]`; `leaven SUBCOMMAND --help` lists a subcommand's options with their defaults. Exit
+// codes: 0 success, 1 failure (input, sampling, output), 2 bad usage, 130 interrupted.
 
 #include "LeavenCommand.h"
 #include "LeavenCommands.h"

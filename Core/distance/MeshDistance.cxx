@@ -22,8 +22,12 @@ using TriangleList = std::vector<Triangle>;
 using Primitive = CGAL::AABB_triangle_primitive<Kernel, TriangleList::const_iterator>;
 using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
 
-Point toCgal(const Vec3& p) { return Point(p.x(), p.y(), p.z()); }
-Vec3 fromCgal(const Point& p) { return Vec3(p.x(), p.y(), p.z()); }
+Point toCgal(const Vec3& p) {
+  return Point(p.x(), p.y(), p.z());
+}
+Vec3 fromCgal(const Point& p) {
+  return Vec3(p.x(), p.y(), p.z());
+}
 
 Vec3 closestOnTriangle(const Vec3& p, const Triangle& t) {
   return leaven::closestOnTriangle(p, fromCgal(t.vertex(0)), fromCgal(t.vertex(1)), fromCgal(t.vertex(2))).point;
@@ -77,8 +81,8 @@ struct ClosestTraits {
 
 struct MeshDistance::Impl {
   TriangleMesh mesh;
-  TriangleList triangles;            // non-degenerate triangles, in tree order
-  std::vector<std::int32_t> meshId;  // triangles[i] is mesh triangle meshId[i]
+  TriangleList triangles;           // non-degenerate triangles, in tree order
+  std::vector<std::int32_t> meshId; // triangles[i] is mesh triangle meshId[i]
   Tree tree;
 
   std::int32_t idOf(TriangleList::const_iterator it) const { return meshId[it - triangles.begin()]; }
@@ -88,7 +92,7 @@ struct MeshDistance::Impl {
   TriangleList::const_iterator entryOf(const Closest& hint) const {
     const auto e = static_cast<std::size_t>(hint.entry);
     return hint.entry >= 0 && e < triangles.size() && meshId[e] == hint.triangle ? triangles.cbegin() + hint.entry
-                                                                                : triangles.cend();
+                                                                                 : triangles.cend();
   }
 
   /// The closest point, starting from the point of triangle \p hint closest
@@ -151,7 +155,9 @@ double MeshDistance::distance(const Vec3& p) const {
 namespace {
 /// The squared bound of anyWithin(): slightly below radius^2, so that a
 /// triangle exactly at the radius does not count.
-double withinBound2(double radius) { return radius * radius * (1.0 - 1e-15); }
+double withinBound2(double radius) {
+  return radius * radius * (1.0 - 1e-15);
+}
 } // namespace
 
 bool MeshDistance::anyWithin(const Vec3& p, double radius) const {
@@ -207,8 +213,12 @@ void MeshDistance::trianglesNear(const Box3& box, double radius, std::vector<std
   impl_->tree.traversal(toCgal(box.center()), traits);
 }
 
-std::size_t MeshDistance::entryCount() const { return impl_->triangles.size(); }
+std::size_t MeshDistance::entryCount() const {
+  return impl_->triangles.size();
+}
 
-const TriangleMesh& MeshDistance::mesh() const { return impl_->mesh; }
+const TriangleMesh& MeshDistance::mesh() const {
+  return impl_->mesh;
+}
 
 } // namespace leaven

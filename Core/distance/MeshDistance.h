@@ -14,10 +14,10 @@ namespace leaven {
 class MeshDistance {
 public:
   struct Closest {
-    Vec3 point;          ///< closest point on the mesh
+    Vec3 point;                 ///< closest point on the mesh
     std::int32_t triangle = -1; ///< triangle it lies on
     double squaredDistance = 0.0;
-    std::int32_t entry = -1;    ///< the triangle's place in the tree (for hints)
+    std::int32_t entry = -1; ///< the triangle's place in the tree (for hints)
   };
 
   /// Keeps a copy of the mesh geometry. Degenerate (zero-area) triangles are

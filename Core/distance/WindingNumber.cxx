@@ -34,11 +34,11 @@ constexpr int sym(int i, int j) {
 }
 
 struct Node {
-  Vec3 centre = Vec3::Zero();   // area-weighted centre x0
-  double radiusSquared = 0.0;   // max |v - x0|^2 over the node's vertices
-  Vec3 m0 = Vec3::Zero();       // sum of area vectors
-  std::array<double, 9> m1{};   // sum (c - x0)_i a_k, [i * 3 + k]
-  std::array<double, 18> m2{};  // sum a_k ((c - x0)_i (c - x0)_j + S_ij), [sym(i, j) * 3 + k]
+  Vec3 centre = Vec3::Zero();  // area-weighted centre x0
+  double radiusSquared = 0.0;  // max |v - x0|^2 over the node's vertices
+  Vec3 m0 = Vec3::Zero();      // sum of area vectors
+  std::array<double, 9> m1{};  // sum (c - x0)_i a_k, [i * 3 + k]
+  std::array<double, 18> m2{}; // sum a_k ((c - x0)_i (c - x0)_j + S_ij), [sym(i, j) * 3 + k]
   std::int32_t left = -1, right = -1;
   std::int32_t begin = 0, end = 0;
 };
@@ -46,8 +46,8 @@ struct Node {
 struct TriangleData {
   Vec3 v[3];
   Vec3 centroid;
-  Vec3 area;                  // area vector = area * unit normal
-  std::array<double, 6> S{};  // (1/12) sum_v (v - c)(v - c)^T, symmetric
+  Vec3 area;                 // area vector = area * unit normal
+  std::array<double, 6> S{}; // (1/12) sum_v (v - c)(v - c)^T, symmetric
 };
 
 /// An unbalanced edge: a segment carrying a net current of |count| (the
@@ -108,7 +108,7 @@ struct WindingNumber::Impl {
   double beta = 2.0;
   std::vector<TriangleData> triangles; // in tree order
   std::vector<Node> nodes;
-  std::vector<Current> currents;        // in tree order
+  std::vector<Current> currents; // in tree order
   std::vector<CurrentNode> currentNodes;
 
   void buildCurrents(std::int32_t node, std::int32_t begin, std::int32_t end);
@@ -198,8 +198,9 @@ void WindingNumber::Impl::buildCurrents(std::int32_t index, std::int32_t begin, 
   int axis = 0;
   box.sizes().maxCoeff(&axis);
   const std::int32_t mid = begin + (end - begin) / 2;
-  std::nth_element(currents.begin() + begin, currents.begin() + mid, currents.begin() + end,
-                   [axis](const Current& x, const Current& y) { return x.a[axis] + x.b[axis] < y.a[axis] + y.b[axis]; });
+  std::nth_element(
+      currents.begin() + begin, currents.begin() + mid, currents.begin() + end,
+      [axis](const Current& x, const Current& y) { return x.a[axis] + x.b[axis] < y.a[axis] + y.b[axis]; });
   const auto left = static_cast<std::int32_t>(currentNodes.size());
   currentNodes.emplace_back();
   currentNodes.emplace_back();
@@ -284,9 +285,13 @@ WindingNumber::~WindingNumber() = default;
 WindingNumber::WindingNumber(WindingNumber&&) noexcept = default;
 WindingNumber& WindingNumber::operator=(WindingNumber&&) noexcept = default;
 
-double WindingNumber::beta() const { return impl_->beta; }
+double WindingNumber::beta() const {
+  return impl_->beta;
+}
 
-double WindingNumber::operator()(const Vec3& q) const { return impl_->evaluate(q, impl_->beta); }
+double WindingNumber::operator()(const Vec3& q) const {
+  return impl_->evaluate(q, impl_->beta);
+}
 
 bool WindingNumber::atLeastHalf(const Vec3& q, double orientation) const {
   constexpr double kQuickBeta = 1.0, kQuickMargin = 0.25;
@@ -356,7 +361,9 @@ double WindingNumber::gradientBound(const Vec3& q, double radius) const {
   return bound;
 }
 
-std::size_t WindingNumber::unbalancedEdges() const { return impl_->currents.size(); }
+std::size_t WindingNumber::unbalancedEdges() const {
+  return impl_->currents.size();
+}
 
 double WindingNumber::exact(const Vec3& q) const {
   double sum = 0.0;

@@ -13,8 +13,8 @@ namespace {
 
 using Mask = VolumeDomain::ConstraintMask;
 
-constexpr Mask kWalls = 1;                // invert: the padded box's walls
-constexpr int kFirstMeshBit = 1;          // bit 1: the mesh; bits 2..63: obstacles
+constexpr Mask kWalls = 1;       // invert: the padded box's walls
+constexpr int kFirstMeshBit = 1; // bit 1: the mesh; bits 2..63: obstacles
 constexpr std::size_t kMaximumObstacles = 62;
 /// A sphere touching the surface counts as clear; this relative slack absorbs
 /// the rounding of lattice positions and of the distance computation.
@@ -42,9 +42,9 @@ struct VolumeDomain::Impl {
   const SignedDistanceField* field = nullptr;
   VolumeDomainOptions options;
   Box3 samplingBox;
-  Box3 wallPass;   // invert: where the walls' clearance is met
-  std::vector<SurfaceConstraint> surfaces;  // [0] the mesh, then the obstacles
-  double t = 0.0;  // enforced clearance; 0 with signOnly
+  Box3 wallPass;                           // invert: where the walls' clearance is met
+  std::vector<SurfaceConstraint> surfaces; // [0] the mesh, then the obstacles
+  double t = 0.0;                          // enforced clearance; 0 with signOnly
   bool signOnly = false;
   double volume = 0.0;
   mutable std::atomic<std::size_t> exactQueries{0};
@@ -89,8 +89,8 @@ struct VolumeDomain::Impl {
   /// (SignedDistanceField::exactInside()). \p holds, if given, receives the
   /// radius of a ball around p over which the side is known to hold, found
   /// afresh (not from the memo, so that it does not depend on the memo).
-  bool sideOf(const SurfaceConstraint& s, const Vec3& p, double clear, const MeshDistance::Closest* c,
-              SideMemo* memo, double* holds = nullptr) const {
+  bool sideOf(const SurfaceConstraint& s, const Vec3& p, double clear, const MeshDistance::Closest* c, SideMemo* memo,
+              double* holds = nullptr) const {
     using Entry = SideMemo::Entry;
     if (const Entry* e = holds ? nullptr : memoSide(s, p, memo))
       return e->inside;
@@ -115,7 +115,8 @@ struct VolumeDomain::Impl {
   /// The memo's last closest point on s's mesh when it was found near p
   /// (within a few clearances), else nullptr.
   const MeshDistance::Closest* hintFor(const SurfaceConstraint& s, const Vec3& p, const SideMemo* memo) const {
-    if (!memo || memo->hintField_ != s.field || !((p - memo->hintPoint_).squaredNorm() < kHintReach * kHintReach * t * t))
+    if (!memo || memo->hintField_ != s.field ||
+        !((p - memo->hintPoint_).squaredNorm() < kHintReach * kHintReach * t * t))
       return nullptr;
     return &memo->hint_;
   }
@@ -235,8 +236,7 @@ VolumeDomain::VolumeDomain(const SignedDistanceField& field, const VolumeDomainO
   // from the bounding faces; an open mesh's inside is only cut to its bounds
   // (the sampling box).
   const bool closed = !field.stats().signJumpsOffSurface;
-  d.surfaces.push_back({&field, !options.invert,
-                        grown(bounds, options.invert ? d.t : (closed ? -d.t : 0.0)), closed});
+  d.surfaces.push_back({&field, !options.invert, grown(bounds, options.invert ? d.t : (closed ? -d.t : 0.0)), closed});
   for (const auto& o : options.obstacles)
     d.surfaces.push_back({o.get(), false, grown(o->meshBounds(), d.t), !o->stats().signJumpsOffSurface});
 
@@ -245,13 +245,16 @@ VolumeDomain::VolumeDomain(const SignedDistanceField& field, const VolumeDomainO
 }
 
 VolumeDomain::ConstraintMask VolumeDomain::allConstraints() const {
-  const Mask surfaces = impl_->surfaces.size() >= 63 ? ~Mask(0) >> 1
-                                                     : ((Mask(1) << impl_->surfaces.size()) - 1);
+  const Mask surfaces = impl_->surfaces.size() >= 63 ? ~Mask(0) >> 1 : ((Mask(1) << impl_->surfaces.size()) - 1);
   return (surfaces << kFirstMeshBit) | (impl_->options.invert ? kWalls : 0);
 }
 
-bool VolumeDomain::contains(const Vec3& p) const { return contains(p, allConstraints()); }
-bool VolumeDomain::contains(const Vec3& p, SideMemo& memo) const { return contains(p, allConstraints(), &memo); }
+bool VolumeDomain::contains(const Vec3& p) const {
+  return contains(p, allConstraints());
+}
+bool VolumeDomain::contains(const Vec3& p, SideMemo& memo) const {
+  return contains(p, allConstraints(), &memo);
+}
 
 bool VolumeDomain::contains(const Vec3& p, ConstraintMask pending, SideMemo* memo) const {
   const Impl& d = *impl_;
@@ -328,12 +331,26 @@ VolumeDomain::Region VolumeDomain::classify(const Box3& box, ConstraintMask& pen
   return pending ? Region::Mixed : Region::Inside;
 }
 
-const Box3& VolumeDomain::samplingBox() const { return impl_->samplingBox; }
-const Box3& VolumeDomain::wallBox() const { return impl_->wallPass; }
-const VolumeDomainOptions& VolumeDomain::options() const { return impl_->options; }
-const SignedDistanceField& VolumeDomain::field() const { return *impl_->field; }
-std::size_t VolumeDomain::exactQueries() const { return impl_->exactQueries.load(std::memory_order_relaxed); }
-double VolumeDomain::clearance() const { return impl_->t; }
-double VolumeDomain::volume() const { return impl_->volume; }
+const Box3& VolumeDomain::samplingBox() const {
+  return impl_->samplingBox;
+}
+const Box3& VolumeDomain::wallBox() const {
+  return impl_->wallPass;
+}
+const VolumeDomainOptions& VolumeDomain::options() const {
+  return impl_->options;
+}
+const SignedDistanceField& VolumeDomain::field() const {
+  return *impl_->field;
+}
+std::size_t VolumeDomain::exactQueries() const {
+  return impl_->exactQueries.load(std::memory_order_relaxed);
+}
+double VolumeDomain::clearance() const {
+  return impl_->t;
+}
+double VolumeDomain::volume() const {
+  return impl_->volume;
+}
 
 } // namespace leaven

@@ -18,10 +18,10 @@
 namespace leaven {
 
 struct VolumeDomainOptions {
-  double radius = 0.02;            ///< particle radius r (prepared frame)
-  double surfaceClearance = 1.0;   ///< keep SDF < -surfaceClearance * r (0: centre inside)
-  bool invert = false;             ///< sample between the mesh and the padded box instead
-  double boxPadding = 1.0;         ///< invert: bounding box grown by boxPadding * r on each side
+  double radius = 0.02;          ///< particle radius r (prepared frame)
+  double surfaceClearance = 1.0; ///< keep SDF < -surfaceClearance * r (0: centre inside)
+  bool invert = false;           ///< sample between the mesh and the padded box instead
+  double boxPadding = 1.0;       ///< invert: bounding box grown by boxPadding * r on each side
   /// Closed meshes (in the same prepared frame) no particle may enter or come
   /// closer to than surfaceClearance * r.
   std::vector<std::shared_ptr<const SignedDistanceField>> obstacles;

@@ -16,8 +16,8 @@
 namespace leaven {
 
 struct PreparationOptions {
-  bool normalize = false;     ///< centre and scale so the longest bounding-box side is 1
-  Vec3 scale = Vec3::Ones();  ///< per-axis factor applied after normalisation (all > 0)
+  bool normalize = false;    ///< centre and scale so the longest bounding-box side is 1
+  Vec3 scale = Vec3::Ones(); ///< per-axis factor applied after normalisation (all > 0)
 };
 
 /// The paper's preparation (section 4, Table 1): normalise, then scale
@@ -31,8 +31,8 @@ inline PreparationOptions normalisedPreparation(double scale = 1.0) {
 
 /// Where sampler output is expressed.
 enum class OutputFrame {
-  Prepared,   ///< the normalised and scaled frame the sampling parameters refer to
-  InputUnits  ///< mapped back to the coordinates of the input mesh
+  Prepared,  ///< the normalised and scaled frame the sampling parameters refer to
+  InputUnits ///< mapped back to the coordinates of the input mesh
 };
 
 /// p_prepared = scale .* p_input + translation (a diagonal affine map).

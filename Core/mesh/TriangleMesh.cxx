@@ -18,11 +18,11 @@
 
 namespace leaven {
 
-TriangleMesh TriangleMesh::fromArrays(const double* xyz, std::size_t numVertices,
-                                      const std::int64_t* indices, std::size_t numTriangles,
-                                      const std::int64_t* vertexIds) {
+TriangleMesh TriangleMesh::fromArrays(const double* xyz, std::size_t numVertices, const std::int64_t* indices,
+                                      std::size_t numTriangles, const std::int64_t* vertexIds) {
   if (numVertices > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
-    throw InvalidInput("the mesh has " + std::to_string(numVertices) + " vertices, more than 32-bit indices can address");
+    throw InvalidInput("the mesh has " + std::to_string(numVertices) +
+                       " vertices, more than 32-bit indices can address");
   TriangleMesh mesh;
   mesh.vertices.resize(numVertices);
   for (std::size_t i = 0; i < numVertices; ++i) {
@@ -263,9 +263,8 @@ MeshReport validateMesh(const TriangleMesh& mesh) {
       if (a != b)
         edges.push_back(a < b ? HalfEdge{a, b, +1} : HalfEdge{b, a, -1});
     }
-  std::sort(edges.begin(), edges.end(), [](const HalfEdge& x, const HalfEdge& y) {
-    return std::tie(x.low, x.high) < std::tie(y.low, y.high);
-  });
+  std::sort(edges.begin(), edges.end(),
+            [](const HalfEdge& x, const HalfEdge& y) { return std::tie(x.low, x.high) < std::tie(y.low, y.high); });
   for (std::size_t i = 0; i < edges.size();) {
     std::size_t j = i;
     int directionSum = 0;

@@ -25,9 +25,8 @@ struct TriangleMesh {
   /// coordinate, or more vertices than 32-bit indices can address. Messages
   /// name vertex i as \p vertexIds[i] when given (the caller's own numbering,
   /// e.g. the input's point ids before unused points were dropped), else as i.
-  static TriangleMesh fromArrays(const double* xyz, std::size_t numVertices,
-                                 const std::int64_t* indices, std::size_t numTriangles,
-                                 const std::int64_t* vertexIds = nullptr);
+  static TriangleMesh fromArrays(const double* xyz, std::size_t numVertices, const std::int64_t* indices,
+                                 std::size_t numTriangles, const std::int64_t* vertexIds = nullptr);
 
   Vec3 corner(std::size_t t, int k) const { return vertices[triangles[t][k]]; }
   /// Twice the triangle's area times its unit normal (right-hand rule).
@@ -105,9 +104,9 @@ struct MeshReport {
   /// Triangles that cross another one (findSelfIntersections()), in increasing
   /// order; searched only when the mesh is otherwise clean and closed.
   std::vector<std::int32_t> selfIntersecting;
-  bool closed = false;                 ///< every edge used by exactly two triangles
-  bool consistentlyOriented = false;   ///< no inconsistent edge
-  double signedVolume = 0.0;           ///< sum of signed tetrahedron volumes (meaningful when closed)
+  bool closed = false;               ///< every edge used by exactly two triangles
+  bool consistentlyOriented = false; ///< no inconsistent edge
+  double signedVolume = 0.0;         ///< sum of signed tetrahedron volumes (meaningful when closed)
   double area = 0.0;
 
   /// Closed, manifold, consistently oriented, free of degenerate/duplicate triangles and not self-intersecting.

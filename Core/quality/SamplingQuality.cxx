@@ -1,10 +1,10 @@
 #include "quality/SamplingQuality.h"
 
+#include "sdf/SignedDistanceField.h"
+#include "sph/ParticleVolume.h"
 #include "support/Errors.h"
 #include "support/Parallel.h"
-#include "sph/ParticleVolume.h"
 #include "support/RadixSort.h"
-#include "sdf/SignedDistanceField.h"
 
 #include <array>
 #include <chrono>
@@ -15,7 +15,9 @@ namespace leaven {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kOnSurface = 1e-6; ///< a particle within kOnSurface * s of the mesh lies on it
 
@@ -36,12 +38,15 @@ void validate(const std::vector<Vec3>& positions, const SamplingQualityOptions& 
 /// Nearest other particle's distance / s, per particle.
 std::vector<double> spacingRatios(const std::vector<Vec3>& x, const NeighbourBins& bins, double s) {
   std::vector<double> ratio(x.size());
-  parallelFor(0, x.size(), [&](std::size_t i0, std::size_t i1) {
-    for (std::size_t i = i0; i < i1; ++i) {
-      const std::int64_t j = bins.nearest(x[i], static_cast<std::int64_t>(i));
-      ratio[i] = j < 0 ? kNaN : (x[static_cast<std::size_t>(j)] - x[i]).norm() / s;
-    }
-  }, 256);
+  parallelFor(
+      0, x.size(),
+      [&](std::size_t i0, std::size_t i1) {
+        for (std::size_t i = i0; i < i1; ++i) {
+          const std::int64_t j = bins.nearest(x[i], static_cast<std::int64_t>(i));
+          ratio[i] = j < 0 ? kNaN : (x[static_cast<std::size_t>(j)] - x[i]).norm() / s;
+        }
+      },
+      256);
   return ratio;
 }
 
@@ -97,11 +102,14 @@ private:
 /// Exact signed distance of every particle (SignedDistanceWalk per block).
 std::vector<double> signedDistances(const std::vector<Vec3>& x, const SignedDistanceField& field) {
   std::vector<double> sd(x.size());
-  parallelFor(0, x.size(), [&](std::size_t i0, std::size_t i1) {
-    SignedDistanceWalk walk(field);
-    for (std::size_t i = i0; i < i1; ++i)
-      sd[i] = walk(x[i]);
-  }, 256);
+  parallelFor(
+      0, x.size(),
+      [&](std::size_t i0, std::size_t i1) {
+        SignedDistanceWalk walk(field);
+        for (std::size_t i = i0; i < i1; ++i)
+          sd[i] = walk(x[i]);
+      },
+      256);
   return sd;
 }
 
@@ -176,47 +184,53 @@ std::vector<char> inProbeDomain(const ProbeDomain& domain, const SignedDistanceF
   std::int64_t dims[3];
   for (int a = 0; a < 3; ++a)
     dims[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(domain.box.sizes()[a] / cell) + 1, 1, 1 << 20);
-  parallelFor(0, n, [&](std::size_t i0, std::size_t i1) {
-    for (std::size_t i = i0; i < i1; ++i) {
-      p[i] = volumeCandidate(domain.box, seed, first + i);
-      std::int64_t c[3];
-      for (int a = 0; a < 3; ++a)
-        c[a] = std::clamp<std::int64_t>(cellIndex(p[i][a], domain.box.min()[a], domain.box.sizes()[a] / dims[a]), 0,
-                                        dims[a] - 1);
-      keys[i] = mortonKey(c);
-    }
-  }, 4096);
+  parallelFor(
+      0, n,
+      [&](std::size_t i0, std::size_t i1) {
+        for (std::size_t i = i0; i < i1; ++i) {
+          p[i] = volumeCandidate(domain.box, seed, first + i);
+          std::int64_t c[3];
+          for (int a = 0; a < 3; ++a)
+            c[a] = std::clamp<std::int64_t>(cellIndex(p[i][a], domain.box.min()[a], domain.box.sizes()[a] / dims[a]), 0,
+                                            dims[a] - 1);
+          keys[i] = mortonKey(c);
+        }
+      },
+      4096);
   const BufferVector<std::uint32_t> order = radixSortedOrder(std::move(keys));
   std::vector<char> inside(n);
   const double threshold = domain.inverted ? domain.clearance : -domain.clearance;
-  parallelFor(0, n, [&](std::size_t k0, std::size_t k1) {
-    SignedDistanceWalk walk(field);
-    // The last exactly measured candidates of the block, a ring.
-    constexpr int kKept = 4;
-    std::array<Vec3, kKept> kept;
-    kept.fill(Vec3::Constant(std::numeric_limits<double>::infinity()));
-    std::array<double, kKept> keptSd{};
-    int next = 0;
-    for (std::size_t k = k0; k < k1; ++k) {
-      const Vec3& q = p[order[k]];
-      double sd = 0.0, bound = 0.0;
-      int known = -1;
-      for (int m = 0; m < kKept && walk.closed() && known < 0; ++m)
-        if (std::abs(keptSd[m] - threshold) > (q - kept[m]).norm())
-          known = m;
-      if (known >= 0) {
-        sd = keptSd[known]; // farther from the threshold than from q: q is on its side
-      } else if (sd = field.valueAndBound(q, bound); std::abs(sd - threshold) > bound) {
-        // the field's value is on the right side of the threshold
-      } else {
-        sd = walk(q);
-        kept[next] = q;
-        keptSd[next] = sd;
-        next = (next + 1) % kKept;
-      }
-      inside[order[k]] = domain.holds(q, sd);
-    }
-  }, 256);
+  parallelFor(
+      0, n,
+      [&](std::size_t k0, std::size_t k1) {
+        SignedDistanceWalk walk(field);
+        // The last exactly measured candidates of the block, a ring.
+        constexpr int kKept = 4;
+        std::array<Vec3, kKept> kept;
+        kept.fill(Vec3::Constant(std::numeric_limits<double>::infinity()));
+        std::array<double, kKept> keptSd{};
+        int next = 0;
+        for (std::size_t k = k0; k < k1; ++k) {
+          const Vec3& q = p[order[k]];
+          double sd = 0.0, bound = 0.0;
+          int known = -1;
+          for (int m = 0; m < kKept && walk.closed() && known < 0; ++m)
+            if (std::abs(keptSd[m] - threshold) > (q - kept[m]).norm())
+              known = m;
+          if (known >= 0) {
+            sd = keptSd[known]; // farther from the threshold than from q: q is on its side
+          } else if (sd = field.valueAndBound(q, bound); std::abs(sd - threshold) > bound) {
+            // the field's value is on the right side of the threshold
+          } else {
+            sd = walk(q);
+            kept[next] = q;
+            keptSd[next] = sd;
+            next = (next + 1) % kKept;
+          }
+          inside[order[k]] = domain.holds(q, sd);
+        }
+      },
+      256);
   return inside;
 }
 
@@ -248,12 +262,16 @@ std::vector<Vec3> volumeProbes(const ProbeDomain& domain, const SignedDistanceFi
 /// Largest distance from a probe to its nearest particle (infinite without particles, NaN without probes).
 double largestGap(const std::vector<Vec3>& probes, const std::vector<Vec3>& x, const NeighbourBins& bins) {
   std::vector<double> gap(probes.size(), 0.0);
-  parallelFor(0, probes.size(), [&](std::size_t i0, std::size_t i1) {
-    for (std::size_t i = i0; i < i1; ++i) {
-      const std::int64_t j = bins.nearest(probes[i]);
-      gap[i] = j < 0 ? std::numeric_limits<double>::infinity() : (x[static_cast<std::size_t>(j)] - probes[i]).norm();
-    }
-  }, 256);
+  parallelFor(
+      0, probes.size(),
+      [&](std::size_t i0, std::size_t i1) {
+        for (std::size_t i = i0; i < i1; ++i) {
+          const std::int64_t j = bins.nearest(probes[i]);
+          gap[i] =
+              j < 0 ? std::numeric_limits<double>::infinity() : (x[static_cast<std::size_t>(j)] - probes[i]).norm();
+        }
+      },
+      256);
   double worst = probes.empty() ? kNaN : 0.0;
   for (double g : gap)
     worst = std::max(worst, g);

@@ -7,11 +7,11 @@
 /// (>= 1 for a valid Poisson-disk set), and measureSamplingQuality(): all of
 /// it, per particle and summarised, for any particle set and optionally its mesh.
 
+#include "mesh/TriangleMesh.h"
+#include "sph/SphDensity.h"
 #include "support/PointGrid.h"
 #include "support/Progress.h"
 #include "support/RandomStream.h"
-#include "sph/SphDensity.h"
-#include "mesh/TriangleMesh.h"
 
 #include <algorithm>
 #include <cmath>
@@ -69,18 +69,18 @@ enum class ParticleSetKind {
 const char* particleSetKindName(ParticleSetKind kind);
 
 struct SamplingQualityOptions {
-  double spacing = 0.0;          ///< s: the intended minimum distance between centres; required (> 0)
-  double radius = 0.0;           ///< r, for Clearance and the volume probes' depth; 0 = s / 2
-  double restDensity = 0.0;      ///< rho_0 of the densities; 0: relative densities rho / rho_0
+  double spacing = 0.0;     ///< s: the intended minimum distance between centres; required (> 0)
+  double radius = 0.0;      ///< r, for Clearance and the volume probes' depth; 0 = s / 2
+  double restDensity = 0.0; ///< rho_0 of the densities; 0: relative densities rho / rho_0
   /// Random probes for the largest gap (with a mesh only): on the surface for a surface set, or
   /// where a centre may go for a volume set (uniform candidates in a box, the first this many inside).
   std::size_t probes = 100000;
-  std::uint64_t seed = 0;        ///< of the probes
+  std::uint64_t seed = 0; ///< of the probes
   ParticleSetKind kind = ParticleSetKind::Automatic;
   /// Volume probes (and fractionInDomain): at least surfaceClearance * r from the surface, the
   /// samplers' rule, less a relative 1e-6 (radii read from float arrays).
   double surfaceClearance = 1.0;
-  int threads = 0;               ///< 0 = all
+  int threads = 0; ///< 0 = all
 };
 
 /// Per particle (in the input order) and summaries; lengths in the particles' unit.
@@ -91,20 +91,20 @@ struct SamplingQualityReport {
   std::vector<double> clearance;      ///< with a mesh: |signedDistance| / r; else empty
 
   ParticleSetKind kind = ParticleSetKind::Automatic; ///< as resolved (Automatic without a mesh)
-  double minimumSpacingRatio = 0.0;   ///< smallest spacingRatio (>= 1: the spacing holds); NaN below 2 particles
+  double minimumSpacingRatio = 0.0; ///< smallest spacingRatio (>= 1: the spacing holds); NaN below 2 particles
   double meanSpacingRatio = 0.0;
-  std::size_t probes = 0;             ///< probes used (0 without a mesh, or when no candidate lies in the domain)
-  double largestGap = 0.0;            ///< largest distance from a probe to its nearest particle (NaN without probes)
-  double largestGapRatio = 0.0;       ///< largestGap / s: <= 1 for a maximal set
-  double fractionInside = 0.0;        ///< particles with signedDistance < 0, over all (with a mesh)
-  double fractionInDomain = 0.0;      ///< particles where the set's rule puts them: on the surface (within
-                                      ///< 1e-6 s), or on their side with the probes' clearance (with a mesh)
-  double maximumSurfaceDistance = 0.0;///< largest |signedDistance| (with a mesh)
+  std::size_t probes = 0;              ///< probes used (0 without a mesh, or when no candidate lies in the domain)
+  double largestGap = 0.0;             ///< largest distance from a probe to its nearest particle (NaN without probes)
+  double largestGapRatio = 0.0;        ///< largestGap / s: <= 1 for a maximal set
+  double fractionInside = 0.0;         ///< particles with signedDistance < 0, over all (with a mesh)
+  double fractionInDomain = 0.0;       ///< particles where the set's rule puts them: on the surface (within
+                                       ///< 1e-6 s), or on their side with the probes' clearance (with a mesh)
+  double maximumSurfaceDistance = 0.0; ///< largest |signedDistance| (with a mesh)
   /// Density over the interior particles: with a mesh and a volume set, those
   /// at least the kernel's support (2s) from the surface (and, inverted, from
   /// the box's walls); otherwise all particles.
   DensityStatistics densityStats;
-  double interiorDepth = 0.0;         ///< the depth above (0: all particles)
+  double interiorDepth = 0.0; ///< the depth above (0: all particles)
   double secondsNeighbours = 0.0, secondsDistance = 0.0, secondsProbes = 0.0;
 };
 

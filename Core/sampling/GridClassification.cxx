@@ -32,10 +32,10 @@ public:
   /// With \p distances, run() also gives the mesh's exact signed distance of
   /// the points that pass (distances()).
   BrickWorker(const LatticeLayout& lattice, const BrickGrid& bricks, const std::vector<Surface>& surfaces,
-              const VolumeDomain& domain, const std::vector<std::vector<Neighbour>>& neighbours, double clearance, double band,
-              bool signOnly, bool distances)
-      : lattice_(lattice), bricks_(bricks), surfaces_(surfaces), domain_(domain), neighbours_(neighbours), clearance_(clearance), band_(band),
-        signOnly_(signOnly), distances_(distances),
+              const VolumeDomain& domain, const std::vector<std::vector<Neighbour>>& neighbours, double clearance,
+              double band, bool signOnly, bool distances)
+      : lattice_(lattice), bricks_(bricks), surfaces_(surfaces), domain_(domain), neighbours_(neighbours),
+        clearance_(clearance), band_(band), signOnly_(signOnly), distances_(distances),
         far_(lattice, *surfaces.front().triangles, surfaces.front().field->exact()) {}
 
   /// Fills alive() (one byte per point of the brick) with the decisions.
@@ -56,8 +56,8 @@ public:
   const std::vector<std::uint8_t>& alive() const { return alive_; }
   const Block& brick() const { return brick_; }
   std::size_t localIndex(std::int64_t i, std::int64_t j, std::int64_t k, int m) const {
-    return static_cast<std::size_t>((((k - brick_.lo[2]) * dims_[1] + (j - brick_.lo[1])) * dims_[0] +
-                                     (i - brick_.lo[0])) * lattice_.sites + m);
+    return static_cast<std::size_t>(
+        (((k - brick_.lo[2]) * dims_[1] + (j - brick_.lo[1])) * dims_[0] + (i - brick_.lo[0])) * lattice_.sites + m);
   }
 
 private:
@@ -193,7 +193,8 @@ private:
       if (mesh && state_[idx] == kNear)
         meshDistance_[idx] = dist_[idx]; // exact: the point's candidate list was complete
       const bool distanceOk = signOnly_ || state_[idx] == kFar || dist_[idx] >= clearance_;
-      alive_[idx] = distanceOk && passes(s, sign_[idx] != 0 ? sign_[idx] : closestSign(s, idx, lattice_.position(i, j, k, m)));
+      alive_[idx] =
+          distanceOk && passes(s, sign_[idx] != 0 ? sign_[idx] : closestSign(s, idx, lattice_.position(i, j, k, m)));
       any |= alive_[idx] != 0;
     });
     return any;
@@ -215,9 +216,9 @@ private:
     }
     // Split the axes at least half as long as the longest (physically).
     const BlockSplit halves(lattice_, b);
-    const Block (&child)[8] = halves.child;
-    const bool (&exists)[8] = halves.exists;
-    const bool (&split)[3] = halves.split;
+    const Block(&child)[8] = halves.child;
+    const bool(&exists)[8] = halves.exists;
+    const bool(&split)[3] = halves.split;
     Box3 childBox[8];
     for (int c = 0; c < 8; ++c)
       if (exists[c])
@@ -288,8 +289,8 @@ private:
     order_.clear();
     for (std::size_t k = cb; k < ce; ++k)
       order_.push_back({squaredDistance(tris[cand_[k]].box, box), cand_[k]});
-    std::sort(order_.begin(), order_.end(), [](const std::pair<double, std::int32_t>& x,
-                                                const std::pair<double, std::int32_t>& y) { return x < y; });
+    std::sort(order_.begin(), order_.end(),
+              [](const std::pair<double, std::int32_t>& x, const std::pair<double, std::int32_t>& y) { return x < y; });
     leaf_.clear();
     for (const auto& o : order_)
       leaf_.push_back({o.first, tris[o.second].box, o.second});
@@ -373,8 +374,7 @@ private:
         for (std::size_t g = 0; g < groups_.size(); ++g) {
           if (done_[g])
             continue;
-          const int found =
-            groups_[g].single ? pointNeighbourSign(s, groups_[g]) : blockNeighbourSign(s, groups_[g]);
+          const int found = groups_[g].single ? pointNeighbourSign(s, groups_[g]) : blockNeighbourSign(s, groups_[g]);
           if (found != 0) {
             assign(groups_[g], found);
             done_[g] = 1;
@@ -423,9 +423,10 @@ private:
     const std::size_t cell = g.point / static_cast<std::size_t>(lattice_.sites);
     const int m = static_cast<int>(g.point % static_cast<std::size_t>(lattice_.sites));
     const std::int64_t i = brick_.lo[0] + static_cast<std::int64_t>(cell % static_cast<std::size_t>(dims_[0]));
-    const std::int64_t j =
-      brick_.lo[1] + static_cast<std::int64_t>((cell / static_cast<std::size_t>(dims_[0])) % static_cast<std::size_t>(dims_[1]));
-    const std::int64_t k = brick_.lo[2] + static_cast<std::int64_t>(cell / static_cast<std::size_t>(dims_[0] * dims_[1]));
+    const std::int64_t j = brick_.lo[1] + static_cast<std::int64_t>((cell / static_cast<std::size_t>(dims_[0])) %
+                                                                    static_cast<std::size_t>(dims_[1]));
+    const std::int64_t k =
+        brick_.lo[2] + static_cast<std::int64_t>(cell / static_cast<std::size_t>(dims_[0] * dims_[1]));
     const Box3 box(g.position, g.position);
     for (const Neighbour& nb : neighbours_[m])
       if (const int found = signIfReaching(s, i + nb.di, j + nb.dj, k + nb.dk, nb.site, box, g.radius))
@@ -550,16 +551,17 @@ void classifyPointByPoint(const LatticeLayout& lattice, const VolumeDomain& doma
 }
 
 void classifyBricks(const LatticeLayout& lattice, const BrickGrid& bricks, const std::vector<Surface>& surfaces,
-                    const VolumeDomain& domain, double clearance, double band, bool signOnly, std::vector<std::uint64_t>& bits,
-                    std::vector<std::vector<double>>* distances, VolumeGridSamples::Stats& st,
-                    const Progress& progress) {
+                    const VolumeDomain& domain, double clearance, double band, bool signOnly,
+                    std::vector<std::uint64_t>& bits, std::vector<std::vector<double>>* distances,
+                    VolumeGridSamples::Stats& st, const Progress& progress) {
   const auto neighbours = nearestNeighbours(lattice);
   std::mutex mutex;
   Counters total;
   parallelForWithProgress(
       bricks.size(),
       [&](std::size_t begin, std::size_t end) {
-        BrickWorker worker(lattice, bricks, surfaces, domain, neighbours, clearance, band, signOnly, distances != nullptr);
+        BrickWorker worker(lattice, bricks, surfaces, domain, neighbours, clearance, band, signOnly,
+                           distances != nullptr);
         Counters n;
         for (std::size_t id = begin; id < end; ++id) {
           if (!worker.run(id, n))

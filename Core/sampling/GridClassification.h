@@ -21,8 +21,8 @@ void classifyPointByPoint(const LatticeLayout& lattice, const VolumeDomain& doma
 /// Decides every brick into the bitset; with \p distances, also keeps each
 /// brick's signed distances (of its passing points, in local order).
 void classifyBricks(const LatticeLayout& lattice, const BrickGrid& bricks, const std::vector<Surface>& surfaces,
-                    const VolumeDomain& domain, double clearance, double band, bool signOnly, std::vector<std::uint64_t>& bits,
-                    std::vector<std::vector<double>>* distances, VolumeGridSamples::Stats& st,
-                    const Progress& progress);
+                    const VolumeDomain& domain, double clearance, double band, bool signOnly,
+                    std::vector<std::uint64_t>& bits, std::vector<std::vector<double>>* distances,
+                    VolumeGridSamples::Stats& st, const Progress& progress);
 
 } // namespace leaven::grid

@@ -48,8 +48,9 @@ public:
     for (std::int64_t k = brick.lo[2]; k < brick.hi[2]; k += top_)
       for (std::int64_t j = brick.lo[1]; j < brick.hi[1]; j += top_)
         for (std::int64_t i = brick.lo[0]; i < brick.hi[0]; i += top_) {
-          const Block b{{i, j, k},
-                        {std::min(i + top_, brick.hi[0]), std::min(j + top_, brick.hi[1]), std::min(k + top_, brick.hi[2])}};
+          const Block b{
+              {i, j, k},
+              {std::min(i + top_, brick.hi[0]), std::min(j + top_, brick.hi[1]), std::min(k + top_, brick.hi[2])}};
           if (!needed(b))
             continue;
           const Box3 box = siteBox(lattice_, b);
@@ -70,8 +71,10 @@ private:
   static double slack(const Vec3& c, double length) { return 1e-10 * (c.cwiseAbs().maxCoeff() + length); }
 
   std::size_t index(std::int64_t i, std::int64_t j, std::int64_t k, int m) const {
-    return static_cast<std::size_t>((((k - brick_.lo[2]) * brick_.cells(1) + (j - brick_.lo[1])) * brick_.cells(0) +
-                                     (i - brick_.lo[0])) * lattice_.sites + m);
+    return static_cast<std::size_t>(
+        (((k - brick_.lo[2]) * brick_.cells(1) + (j - brick_.lo[1])) * brick_.cells(0) + (i - brick_.lo[0])) *
+            lattice_.sites +
+        m);
   }
 
   bool needed(const Block& b) const {
@@ -129,7 +132,8 @@ private:
   std::size_t reference(const Vec3& offset, std::size_t cb, std::size_t ce, std::size_t nearest) const {
     const double offset2 = offset.squaredNorm(), offsetNorm = std::sqrt(offset2);
     auto upper = [&](std::size_t k) {
-      return std::min(distance_[k] + gx_[k] * offset.x() + gy_[k] * offset.y() + gz_[k] * offset.z() + offset2 * inv2d_[k],
+      return std::min(distance_[k] + gx_[k] * offset.x() + gy_[k] * offset.y() + gz_[k] * offset.z() +
+                          offset2 * inv2d_[k],
                       distance_[k] + offsetNorm);
     };
     std::size_t best = nearest;
@@ -189,7 +193,9 @@ private:
   double pointDistance(const Vec3& p, const Vec3& c, double eps) {
     const Vec3 delta = p - c;
     const double delta2 = delta.squaredNorm(), deltaNorm = std::sqrt(delta2);
-    auto linear = [&](std::size_t k) { return distance_[k] + gx_[k] * delta.x() + gy_[k] * delta.y() + gz_[k] * delta.z(); };
+    auto linear = [&](std::size_t k) {
+      return distance_[k] + gx_[k] * delta.x() + gy_[k] * delta.y() + gz_[k] * delta.z();
+    };
     // The least upper bound: candidates with d - |delta| above it cannot have it (upper >= exact >= d - |delta|).
     std::size_t first = order_.front().second;
     double leastUpper = std::numeric_limits<double>::infinity();
@@ -236,8 +242,8 @@ private:
   std::vector<double>* dist_ = nullptr;
   Block brick_{};
   MeshDistance::Closest hint_;
-  std::vector<std::int32_t> cand_;                 // a stack of candidate lists, one per open block
-  std::vector<double> distance_, gx_, gy_, gz_, inv2d_;  // beside cand_: the data at the block centre
+  std::vector<std::int32_t> cand_;                      // a stack of candidate lists, one per open block
+  std::vector<double> distance_, gx_, gy_, gz_, inv2d_; // beside cand_: the data at the block centre
   std::vector<std::pair<double, std::size_t>> order_;
   std::uint64_t evaluations_ = 0;
 };

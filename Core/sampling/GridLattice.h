@@ -15,7 +15,7 @@
 namespace leaven::grid {
 
 constexpr std::int64_t kBrickCells = 16; // brick edge, in cells
-constexpr int kLeafPoints = 8;            // blocks with at most this many points are evaluated point by point
+constexpr int kLeafPoints = 8;           // blocks with at most this many points are evaluated point by point
 
 /// The lattice laid over the sampling box. Cells are indexed locally from 0
 /// (global index = first + local). The bitset holds one bit per lattice point,
@@ -81,15 +81,19 @@ struct BlockSplit {
 
 /// The box spanned by a block's lattice points (contains every computed position).
 inline Box3 siteBox(const LatticeLayout& lattice, const Block& b) {
-  return Box3(Vec3(lattice.coordinate(0, b.lo[0], lattice.siteMin.x()), lattice.coordinate(1, b.lo[1], lattice.siteMin.y()),
+  return Box3(Vec3(lattice.coordinate(0, b.lo[0], lattice.siteMin.x()),
+                   lattice.coordinate(1, b.lo[1], lattice.siteMin.y()),
                    lattice.coordinate(2, b.lo[2], lattice.siteMin.z())),
-              Vec3(lattice.coordinate(0, b.hi[0] - 1, lattice.siteMax.x()), lattice.coordinate(1, b.hi[1] - 1, lattice.siteMax.y()),
+              Vec3(lattice.coordinate(0, b.hi[0] - 1, lattice.siteMax.x()),
+                   lattice.coordinate(1, b.hi[1] - 1, lattice.siteMax.y()),
                    lattice.coordinate(2, b.hi[2] - 1, lattice.siteMax.z())));
 }
 /// The box of a block's cells (contains its site box).
 inline Box3 cellBox(const LatticeLayout& lattice, const Block& b) {
-  return Box3(Vec3(lattice.coordinate(0, b.lo[0], 0.0), lattice.coordinate(1, b.lo[1], 0.0), lattice.coordinate(2, b.lo[2], 0.0)),
-              Vec3(lattice.coordinate(0, b.hi[0], 0.0), lattice.coordinate(1, b.hi[1], 0.0), lattice.coordinate(2, b.hi[2], 0.0)));
+  return Box3(Vec3(lattice.coordinate(0, b.lo[0], 0.0), lattice.coordinate(1, b.lo[1], 0.0),
+                   lattice.coordinate(2, b.lo[2], 0.0)),
+              Vec3(lattice.coordinate(0, b.hi[0], 0.0), lattice.coordinate(1, b.hi[1], 0.0),
+                   lattice.coordinate(2, b.hi[2], 0.0)));
 }
 
 struct BrickGrid {
@@ -102,7 +106,8 @@ struct BrickGrid {
     const std::int64_t b = static_cast<std::int64_t>(id);
     const std::int64_t bi = b % n[0], bj = (b / n[0]) % n[1], bk = b / (n[0] * n[1]);
     return Block{{bi * kBrickCells, bj * kBrickCells, bk * kBrickCells},
-                 {std::min(lattice.count[0], (bi + 1) * kBrickCells), std::min(lattice.count[1], (bj + 1) * kBrickCells),
+                 {std::min(lattice.count[0], (bi + 1) * kBrickCells),
+                  std::min(lattice.count[1], (bj + 1) * kBrickCells),
                   std::min(lattice.count[2], (bk + 1) * kBrickCells)}};
   }
 };

@@ -67,10 +67,13 @@ void binTriangles(Surface& s, const LatticeLayout& lattice, const BrickGrid& bri
   std::vector<std::atomic<std::uint32_t>> counts(bricks.size());
   for (auto& c : counts)
     c.store(0, std::memory_order_relaxed);
-  parallelFor(0, nt, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t t = begin; t < end; ++t)
-      forBricks(t, [&](std::size_t id) { counts[id].fetch_add(1, std::memory_order_relaxed); });
-  }, 256);
+  parallelFor(
+      0, nt,
+      [&](std::size_t begin, std::size_t end) {
+        for (std::size_t t = begin; t < end; ++t)
+          forBricks(t, [&](std::size_t id) { counts[id].fetch_add(1, std::memory_order_relaxed); });
+      },
+      256);
   s.binStart.assign(bricks.size() + 1, 0);
   std::uint64_t total = 0;
   for (std::size_t b = 0; b < bricks.size(); ++b) {
@@ -82,17 +85,23 @@ void binTriangles(Surface& s, const LatticeLayout& lattice, const BrickGrid& bri
   }
   s.binStart[bricks.size()] = static_cast<std::uint32_t>(total);
   s.bins.resize(static_cast<std::size_t>(total));
-  parallelFor(0, nt, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t t = begin; t < end; ++t)
-      forBricks(t, [&](std::size_t id) {
-        s.bins[counts[id].fetch_add(1, std::memory_order_relaxed)] = static_cast<std::int32_t>(t);
-      });
-  }, 256);
+  parallelFor(
+      0, nt,
+      [&](std::size_t begin, std::size_t end) {
+        for (std::size_t t = begin; t < end; ++t)
+          forBricks(t, [&](std::size_t id) {
+            s.bins[counts[id].fetch_add(1, std::memory_order_relaxed)] = static_cast<std::int32_t>(t);
+          });
+      },
+      256);
   // Sorted, so ties between equidistant triangles break the same way every run.
-  parallelFor(0, bricks.size(), [&](std::size_t begin, std::size_t end) {
-    for (std::size_t b = begin; b < end; ++b)
-      std::sort(s.bins.begin() + s.binStart[b], s.bins.begin() + s.binStart[b + 1]);
-  }, 64);
+  parallelFor(
+      0, bricks.size(),
+      [&](std::size_t begin, std::size_t end) {
+        for (std::size_t b = begin; b < end; ++b)
+          std::sort(s.bins.begin() + s.binStart[b], s.bins.begin() + s.binStart[b + 1]);
+      },
+      64);
 }
 
 Surface makeSurface(const SignedDistanceField& field, bool wantInside, double clearance) {

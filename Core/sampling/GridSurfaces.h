@@ -17,16 +17,18 @@
 namespace leaven::grid {
 
 struct Triangle {
-  Box3 box;        // what the filters read first
-  Vec3 normal;     // unit
-  Vec3 absNormal;  // |normal| per component
-  double offset;   // normal . a
+  Box3 box;       // what the filters read first
+  Vec3 normal;    // unit
+  Vec3 absNormal; // |normal| per component
+  double offset;  // normal . a
   Vec3 a, b, c;
   std::int32_t id; // mesh triangle
 };
 
 /// The closest point of triangle t to p (the shared ClosestPoint.h).
-inline ClosestOnTriangle closest(const Vec3& p, const Triangle& t) { return closestOnTriangle(p, t.a, t.b, t.c); }
+inline ClosestOnTriangle closest(const Vec3& p, const Triangle& t) {
+  return closestOnTriangle(p, t.a, t.b, t.c);
+}
 
 /// A lower bound of the distance between a box and a triangle: that of the
 /// triangle's bounding box, and that of its plane.
@@ -42,9 +44,9 @@ inline bool mayComeWithin(const Triangle& t, const Box3& box, double band) {
 /// exact distance sees them (entry e of the field's MeshDistance is
 /// triangles[e]), with the field's pseudonormals and orientation. O(T).
 struct MeshData {
-  std::vector<Triangle> triangles;                 // non-degenerate ones, as MeshDistance keeps
-  const sdf::PseudoNormals* normals = nullptr;     // the field's, when it signs by pseudonormals
-  double orientation = 1.0;                        // the field's: -1 for a mesh wound inward
+  std::vector<Triangle> triangles;             // non-degenerate ones, as MeshDistance keeps
+  const sdf::PseudoNormals* normals = nullptr; // the field's, when it signs by pseudonormals
+  double orientation = 1.0;                    // the field's: -1 for a mesh wound inward
 };
 
 std::shared_ptr<const MeshData> meshData(const SignedDistanceField& field);

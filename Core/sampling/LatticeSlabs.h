@@ -18,8 +18,8 @@
 namespace leaven {
 
 struct PlaneWorkOptions {
-  double z0 = 0.0;        ///< z of plane 0
-  double dz = 1.0;        ///< distance between planes
+  double z0 = 0.0; ///< z of plane 0
+  double dz = 1.0; ///< distance between planes
   std::int64_t planes = 0;
   double pointArea = 1.0; ///< area per lattice point in a plane (cell x * cell y / sites per plane)
   double bandWidth = 0.0; ///< width of the band around the contour whose points need exact distances

@@ -32,8 +32,8 @@ PoissonGrid::PoissonGrid(const Box3& bounds, double minimumDistance)
     brickCounts_[a] = static_cast<std::uint64_t>(bricks);
     if (!(bricks < static_cast<double>(kAxisMask)))
       throw InvalidInput("the minimum distance " + std::to_string(minimumDistance) +
-                         " is too small for an object of size " + std::to_string(extent[a]) +
-                         ": more than " + std::to_string(kAxisMask) + " bricks along one axis");
+                         " is too small for an object of size " + std::to_string(extent[a]) + ": more than " +
+                         std::to_string(kAxisMask) + " bricks along one axis");
   }
   if (static_cast<double>(brickCounts_[0]) * brickCounts_[1] * brickCounts_[2] * kPhases > 1.8e19)
     throw InvalidInput("the minimum distance " + std::to_string(minimumDistance) + " is too small for this object");
@@ -43,8 +43,8 @@ PoissonGrid::PoissonGrid(const Box3& bounds, double minimumDistance)
 std::uint64_t PoissonGrid::brickKeyOfSortKey(std::uint64_t sortKey) const {
   const std::uint64_t brick = sortKey / kPhases;
   return packBrickKey(static_cast<std::int64_t>(brick % brickCounts_[0]),
-                   static_cast<std::int64_t>((brick / brickCounts_[0]) % brickCounts_[1]),
-                   static_cast<std::int64_t>(brick / (brickCounts_[0] * brickCounts_[1])));
+                      static_cast<std::int64_t>((brick / brickCounts_[0]) % brickCounts_[1]),
+                      static_cast<std::int64_t>(brick / (brickCounts_[0] * brickCounts_[1])));
 }
 
 std::array<std::int64_t, 3> PoissonGrid::brickCoordinates(const Vec3& p) const {
@@ -143,33 +143,38 @@ void PoissonGrid::setBricks(std::vector<std::uint64_t> keys) {
   // All bricks new, numbered in key order: neighbour (di, dj, dk) of brick key
   // k is key k + delta, monotone in k, so each of the 27 offsets is one
   // merge-like sweep over the sorted keys.
-  parallelFor(0, total, [&](std::size_t first, std::size_t last) {
-    int slot = 0;
-    for (int dk = -1; dk <= 1; ++dk)
-      for (int dj = -1; dj <= 1; ++dj)
-        for (int di = -1; di <= 1; ++di, ++slot) {
-          const std::int64_t delta = di + dj * (std::int64_t{1} << kBitsPerAxis) + dk * (std::int64_t{1} << (2 * kBitsPerAxis));
-          auto valid = [&](std::size_t b) {
-            const auto c = unpackBrickKey(keys_[b]);
-            return c[0] + di >= 0 && c[1] + dj >= 0 && c[2] + dk >= 0;
-          };
-          auto target = [&](std::size_t b) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(keys_[b]) + delta); };
-          std::size_t p = static_cast<std::size_t>(
-              std::lower_bound(keys_.begin(), keys_.end(), valid(first) ? target(first) : 0) - keys_.begin());
-          for (std::size_t b = first; b < last; ++b) {
-            if (!valid(b)) { // a brick on the grid's edge (the margin makes this rare)
-              neighbours_[b][slot] = -1;
-              continue;
+  parallelFor(
+      0, total,
+      [&](std::size_t first, std::size_t last) {
+        int slot = 0;
+        for (int dk = -1; dk <= 1; ++dk)
+          for (int dj = -1; dj <= 1; ++dj)
+            for (int di = -1; di <= 1; ++di, ++slot) {
+              const std::int64_t delta =
+                  di + dj * (std::int64_t{1} << kBitsPerAxis) + dk * (std::int64_t{1} << (2 * kBitsPerAxis));
+              auto valid = [&](std::size_t b) {
+                const auto c = unpackBrickKey(keys_[b]);
+                return c[0] + di >= 0 && c[1] + dj >= 0 && c[2] + dk >= 0;
+              };
+              auto target = [&](std::size_t b) {
+                return static_cast<std::uint64_t>(static_cast<std::int64_t>(keys_[b]) + delta);
+              };
+              std::size_t p = static_cast<std::size_t>(
+                  std::lower_bound(keys_.begin(), keys_.end(), valid(first) ? target(first) : 0) - keys_.begin());
+              for (std::size_t b = first; b < last; ++b) {
+                if (!valid(b)) { // a brick on the grid's edge (the margin makes this rare)
+                  neighbours_[b][slot] = -1;
+                  continue;
+                }
+                const std::uint64_t t = target(b);
+                while (p < total && keys_[p] < t)
+                  ++p;
+                neighbours_[b][slot] = (p < total && keys_[p] == t) ? static_cast<std::int32_t>(p) : -1;
+              }
             }
-            const std::uint64_t t = target(b);
-            while (p < total && keys_[p] < t)
-              ++p;
-            neighbours_[b][slot] = (p < total && keys_[p] == t) ? static_cast<std::int32_t>(p) : -1;
-          }
-        }
-  }, 4096);
+      },
+      4096);
 }
-
 
 const std::array<PoissonGrid::Stencil, PoissonGrid::kPhases>& PoissonGrid::stencils() {
   static const auto table = [] {
@@ -190,7 +195,7 @@ const std::array<PoissonGrid::Stencil, PoissonGrid::kPhases>& PoissonGrid::stenc
               continue;
             int slot = 0, loc = 0, stride = 1;
             for (int axis = 0; axis < 3; ++axis) {
-              const int c = a[axis] + d[axis];               // -2..4
+              const int c = a[axis] + d[axis];              // -2..4
               const int bo = c < 0 ? -1 : (c >= 3 ? 1 : 0); // brick offset
               slot += (bo + 1) * stride;
               loc += (c - 3 * bo) * stride;

@@ -35,8 +35,8 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
-#include <memory>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace leaven {
@@ -104,9 +104,7 @@ public:
   /// Number of a brick, or -1.
   std::int32_t findBrick(std::uint64_t key) const;
 
-  bool occupied(const Cell& c) const {
-    return (occupancy_[c.brick].load(std::memory_order_relaxed) >> c.local) & 1u;
-  }
+  bool occupied(const Cell& c) const { return (occupancy_[c.brick].load(std::memory_order_relaxed) >> c.local) & 1u; }
   const Vec3& sample(const Cell& c) const { return samples_[slots_[c.brick][c.local]].p; }
   std::int32_t tag(const Cell& c) const { return samples_[slots_[c.brick][c.local]].tag; }
   /// Puts a sample in an empty cell. \p tag >= 0 (e.g. a triangle id). During
@@ -245,11 +243,11 @@ private:
     std::int32_t tag;
   };
 
-  std::vector<std::uint64_t> keys_;         // key of brick b
-  std::vector<std::uint64_t> sortedKeys_;   // the keys in increasing order
-  std::vector<std::int32_t> sortedBricks_;  // the brick of sortedKeys_[i]
+  std::vector<std::uint64_t> keys_;        // key of brick b
+  std::vector<std::uint64_t> sortedKeys_;  // the keys in increasing order
+  std::vector<std::int32_t> sortedBricks_; // the brick of sortedKeys_[i]
   BufferVector<BrickNeighbours> neighbours_;
-  BufferVector<std::array<std::uint32_t, kPhases>> slots_; // sample numbers, set when placed (see occupancy_)
+  BufferVector<std::array<std::uint32_t, kPhases>> slots_;  // sample numbers, set when placed (see occupancy_)
   std::unique_ptr<std::atomic<std::uint32_t>[]> occupancy_; // bit l: cell l holds a sample
   std::unique_ptr<Sample[]> samples_;                       // room for 27 x bricks, touched as placed
   std::atomic<std::size_t> placed_{0};

@@ -1,10 +1,10 @@
 #include "sampling/SurfaceSampler.h"
 
 #include "sampling/BallCover.h"
+#include "sampling/PoissonGrid.h"
 #include "support/Errors.h"
 #include "support/Memory.h"
 #include "support/Parallel.h"
-#include "sampling/PoissonGrid.h"
 #include "support/RadixSort.h"
 #include "support/RandomStream.h"
 #include "support/Uninitialized.h"
@@ -36,7 +36,9 @@ double geodesicDistance(const Vec3& p, const Vec3& np, const Vec3& q, const Vec3
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 /// "Closer than d" in the chosen norm. The geodesic approximation is never
 /// shorter than the Euclidean distance, so it is only evaluated below d.
@@ -107,8 +109,8 @@ constexpr double kMaximumCandidates = 4.0e9;
 /// \p cellKeys holds their phase keys in that order. (Reading candidates
 /// through \p order costs the trials less than gathering a sorted copy.)
 BufferVector<Candidate> generateCandidates(const TriangleMesh& mesh, const std::vector<double>& areas, double area,
-                                          double expected, std::uint64_t seed, const PoissonGrid& grid,
-                                          std::vector<std::uint64_t>& cellKeys, BufferVector<std::uint32_t>& order) {
+                                           double expected, std::uint64_t seed, const PoissonGrid& grid,
+                                           std::vector<std::uint64_t>& cellKeys, BufferVector<std::uint32_t>& order) {
   const std::size_t nt = mesh.triangles.size();
   std::vector<std::size_t> offset(nt + 1, 0);
   for (std::size_t t = 0; t < nt; ++t) {
@@ -118,40 +120,46 @@ BufferVector<Candidate> generateCandidates(const TriangleMesh& mesh, const std::
   const std::size_t count = offset[nt];
   BufferVector<Candidate> raw(count);
   std::vector<std::uint64_t> keys(count);
-  parallelFor(0, nt, [&](std::size_t t0, std::size_t t1) {
-    for (std::size_t t = t0; t < t1; ++t) {
-      RandomStream rng(seed, t);
-      rng.discard(1);
-      const Vec3 a = mesh.corner(t, 0), b = mesh.corner(t, 1), c = mesh.corner(t, 2);
-      for (std::size_t i = offset[t]; i < offset[t + 1]; ++i) {
-        const double s = std::sqrt(rng.uniform());
-        const double u = 1.0 - s, v = rng.uniform() * s, w = 1.0 - u - v;
-        const Vec3 p = u * a + v * b + w * c;
-        raw[i] = {p, static_cast<std::int32_t>(t)};
-        keys[i] = grid.phaseSortKey(grid.cellCoordinates(p));
-      }
-    }
-  }, 64);
+  parallelFor(
+      0, nt,
+      [&](std::size_t t0, std::size_t t1) {
+        for (std::size_t t = t0; t < t1; ++t) {
+          RandomStream rng(seed, t);
+          rng.discard(1);
+          const Vec3 a = mesh.corner(t, 0), b = mesh.corner(t, 1), c = mesh.corner(t, 2);
+          for (std::size_t i = offset[t]; i < offset[t + 1]; ++i) {
+            const double s = std::sqrt(rng.uniform());
+            const double u = 1.0 - s, v = rng.uniform() * s, w = 1.0 - u - v;
+            const Vec3 p = u * a + v * b + w * c;
+            raw[i] = {p, static_cast<std::int32_t>(t)};
+            keys[i] = grid.phaseSortKey(grid.cellCoordinates(p));
+          }
+        }
+      },
+      64);
 
   order = radixSortedOrder(std::move(keys), &cellKeys);
   // Within a cell the radix sort keeps triangle order: shuffle each run with
   // the cell's own stream. A block shuffles the runs that start in it.
-  parallelFor(0, count, [&](std::size_t i0, std::size_t i1) {
-    std::size_t i = i0;
-    while (i > 0 && i < i1 && cellKeys[i] == cellKeys[i - 1])
-      ++i;
-    while (i < i1) {
-      std::size_t j = i + 1;
-      while (j < count && cellKeys[j] == cellKeys[i])
-        ++j;
-      if (j - i > 1) {
-        RandomStream rng(seed ^ 0xC2B2AE3D27D4EB4FULL, grid.cellSortKeyOfPhaseKey(cellKeys[i]));
-        for (std::size_t k = i; k + 1 < j; ++k)
-          std::swap(order[k], order[k + rng.below(j - k)]);
-      }
-      i = j;
-    }
-  }, 16384);
+  parallelFor(
+      0, count,
+      [&](std::size_t i0, std::size_t i1) {
+        std::size_t i = i0;
+        while (i > 0 && i < i1 && cellKeys[i] == cellKeys[i - 1])
+          ++i;
+        while (i < i1) {
+          std::size_t j = i + 1;
+          while (j < count && cellKeys[j] == cellKeys[i])
+            ++j;
+          if (j - i > 1) {
+            RandomStream rng(seed ^ 0xC2B2AE3D27D4EB4FULL, grid.cellSortKeyOfPhaseKey(cellKeys[i]));
+            for (std::size_t k = i; k + 1 < j; ++k)
+              std::swap(order[k], order[k + rng.below(j - k)]);
+          }
+          i = j;
+        }
+      },
+      16384);
   return raw;
 }
 
@@ -239,8 +247,8 @@ private:
       if (toCentre2 >= reach * reach)
         continue;
       // Covering the corners means covering the centre, which is nearer than d then.
-      if (single && toCentre2 < d_ * d_ && metric_.closer(a, tri_, s.p, s.triangle) && metric_.closer(b, tri_, s.p, s.triangle) &&
-          metric_.closer(c, tri_, s.p, s.triangle)) {
+      if (single && toCentre2 < d_ * d_ && metric_.closer(a, tri_, s.p, s.triangle) &&
+          metric_.closer(b, tri_, s.p, s.triangle) && metric_.closer(c, tri_, s.p, s.triangle)) {
         near.resize(start);
         return false;
       }
@@ -397,13 +405,14 @@ private:
 /// within reach), with the lists shrinking level by level.
 class GapFiller {
 public:
-  static constexpr double kLeafFraction = 1.0 / 16.0;  ///< leaf diameter / d (see GapSearch)
-  static constexpr double kSettleFraction = 1.0 / 2.0; ///< below this diameter / d, sub-triangles are decided whole (see GapSearch)
+  static constexpr double kLeafFraction = 1.0 / 16.0; ///< leaf diameter / d (see GapSearch)
+  static constexpr double kSettleFraction =
+      1.0 / 2.0; ///< below this diameter / d, sub-triangles are decided whole (see GapSearch)
   static constexpr int kGapPointsPerCell = 8;
   static constexpr int kMaximumRounds = 64;
 
-  GapFiller(const TriangleMesh& mesh, const std::vector<Vec3>& normals, PoissonGrid& grid,
-            const SurfaceMetric& metric, std::uint64_t seed)
+  GapFiller(const TriangleMesh& mesh, const std::vector<Vec3>& normals, PoissonGrid& grid, const SurfaceMetric& metric,
+            std::uint64_t seed)
       : mesh_(mesh), normals_(normals), grid_(grid), metric_(metric), seed_(seed) {}
 
   /// Triangles and pieces examined, over all rounds.
@@ -476,33 +485,37 @@ private:
         box.extend(x);
       return Box3(box.min() - Vec3::Constant(d), box.max() + Vec3::Constant(d));
     };
-    parallelForWithProgress(pieces.size(), [&](std::size_t i0, std::size_t i1) {
-      std::vector<NearSample> near, group;
-      GapSearch search(metric_, d, kLeafFraction * d, kSettleFraction * d, seed_ ^ round);
-      for (std::size_t i = i0; i < i1;) {
-        const std::uint64_t brick = PoissonGrid::brickKeyOf(grid_.cellCoordinates(centreOf(pieces[i])));
-        std::size_t j = i + 1;
-        Box3 all = reachOf(pieces[i]);
-        while (j < i1 && PoissonGrid::brickKeyOf(grid_.cellCoordinates(centreOf(pieces[j]))) == brick)
-          all.extend(reachOf(pieces[j++]));
-        group.clear();
-        grid_.forEachSampleNear(all, [&](const Vec3& p, std::int32_t tag) { group.push_back({p, tag}); });
-        for (; i < j; ++i) {
-          const Piece& piece = pieces[i];
-          const Vec3& n = normals_[piece.triangle];
-          const Box3 box = reachOf(piece);
-          const Vec3 centre = centreOf(piece);
-          const double spread = std::sqrt(std::max(
-              {(piece.a - centre).squaredNorm(), (piece.b - centre).squaredNorm(), (piece.c - centre).squaredNorm()}));
-          const double reach2 = (d + spread) * (d + spread);
-          near.clear();
-          for (const NearSample& q : group)
-            if (box.contains(q.p) && std::abs(n.dot(q.p - piece.a)) < d && (q.p - centre).squaredNorm() < reach2)
-              near.push_back(q);
-          search.run(piece, near, found[i], open[i]);
-        }
-      }
-    }, progress, 16);
+    parallelForWithProgress(
+        pieces.size(),
+        [&](std::size_t i0, std::size_t i1) {
+          std::vector<NearSample> near, group;
+          GapSearch search(metric_, d, kLeafFraction * d, kSettleFraction * d, seed_ ^ round);
+          for (std::size_t i = i0; i < i1;) {
+            const std::uint64_t brick = PoissonGrid::brickKeyOf(grid_.cellCoordinates(centreOf(pieces[i])));
+            std::size_t j = i + 1;
+            Box3 all = reachOf(pieces[i]);
+            while (j < i1 && PoissonGrid::brickKeyOf(grid_.cellCoordinates(centreOf(pieces[j]))) == brick)
+              all.extend(reachOf(pieces[j++]));
+            group.clear();
+            grid_.forEachSampleNear(all, [&](const Vec3& p, std::int32_t tag) { group.push_back({p, tag}); });
+            for (; i < j; ++i) {
+              const Piece& piece = pieces[i];
+              const Vec3& n = normals_[piece.triangle];
+              const Box3 box = reachOf(piece);
+              const Vec3 centre = centreOf(piece);
+              const double spread =
+                  std::sqrt(std::max({(piece.a - centre).squaredNorm(), (piece.b - centre).squaredNorm(),
+                                      (piece.c - centre).squaredNorm()}));
+              const double reach2 = (d + spread) * (d + spread);
+              near.clear();
+              for (const NearSample& q : group)
+                if (box.contains(q.p) && std::abs(n.dot(q.p - piece.a)) < d && (q.p - centre).squaredNorm() < reach2)
+                  near.push_back(q);
+              search.run(piece, near, found[i], open[i]);
+            }
+          }
+        },
+        progress, 16);
   }
 
   /// The gap points grouped by cell, a few per cell chosen at random (seeded
@@ -514,8 +527,8 @@ private:
     for (std::size_t i = 0; i < pieces.size(); ++i)
       for (const Vec3& p : found[i]) {
         const auto cell = grid_.cellCoordinates(p);
-        keys.push_back({PoissonGrid::brickKeyOf(cell), static_cast<std::uint32_t>(PoissonGrid::localOf(cell)),
-                        points.size()});
+        keys.push_back(
+            {PoissonGrid::brickKeyOf(cell), static_cast<std::uint32_t>(PoissonGrid::localOf(cell)), points.size()});
         points.push_back({p, pieces[i].triangle});
       }
     std::sort(keys.begin(), keys.end());
@@ -551,21 +564,23 @@ private:
     for (std::size_t i = 0; i < gaps.size(); ++i)
       byPhase[gaps[i].local].push_back(i);
     for (const auto& phase : byPhase)
-      parallelFor(0, phase.size(), [&](std::size_t i0, std::size_t i1) {
-        for (std::size_t i = i0; i < i1; ++i) {
-          const CellGaps& g = gaps[phase[i]];
-          const PoissonGrid::Cell cell{grid_.findBrick(g.brick), g.local};
-          for (const Candidate& cand : g.points) {
-            const bool conflict = grid_.anyNeighbour(cell, [&](const Vec3& q, std::int32_t tq) {
-              return metric_.closer(cand.p, cand.triangle, q, tq);
-            });
-            if (!conflict) {
-              grid_.place(cell, cand.p, cand.triangle);
-              break;
+      parallelFor(
+          0, phase.size(),
+          [&](std::size_t i0, std::size_t i1) {
+            for (std::size_t i = i0; i < i1; ++i) {
+              const CellGaps& g = gaps[phase[i]];
+              const PoissonGrid::Cell cell{grid_.findBrick(g.brick), g.local};
+              for (const Candidate& cand : g.points) {
+                const bool conflict = grid_.anyNeighbour(
+                    cell, [&](const Vec3& q, std::int32_t tq) { return metric_.closer(cand.p, cand.triangle, q, tq); });
+                if (!conflict) {
+                  grid_.place(cell, cand.p, cand.triangle);
+                  break;
+                }
+              }
             }
-          }
-        }
-      }, 64);
+          },
+          64);
   }
 
   const TriangleMesh& mesh_;
@@ -580,7 +595,8 @@ private:
 
 std::vector<std::string> validateOptions(const SurfaceOptions& o) {
   std::vector<std::string> warnings;
-  resolveLength(o.minimumDistance, Box3(Vec3::Zero(), Vec3::Ones()), "MinimumDistance"); // sign and finiteness; 0 = automatic
+  resolveLength(o.minimumDistance, Box3(Vec3::Zero(), Vec3::Ones()),
+                "MinimumDistance"); // sign and finiteness; 0 = automatic
   requirePositive("Density", o.density);
   requireAtLeast("Trials", o.trials, 1);
   requireInRange("DistanceNorm", static_cast<long long>(o.norm), 0, 1);
@@ -624,8 +640,9 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
   if (wanted > kMaximumCandidates)
     throw LimitExceeded(what + ", more than the " + formatNumber(kMaximumCandidates) +
                         " candidates the sampler can index; raise MinimumDistance or lower Density");
-  checkMemory(what + ", which", wanted * kBytesPerCandidate +
-                                    samples * (kBytesPerSample + static_cast<double>(options.extraBytesPerSample)),
+  checkMemory(what + ", which",
+              wanted * kBytesPerCandidate +
+                  samples * (kBytesPerSample + static_cast<double>(options.extraBytesPerSample)),
               options.memoryLimit);
   const SurfaceMetric metric(options.norm, normals, d);
 
@@ -643,8 +660,8 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
     constexpr int kPhases = PoissonGrid::kPhases;
     std::array<std::size_t, kPhases + 1> phaseBegin;
     for (int p = 0; p <= kPhases; ++p)
-      phaseBegin[p] = static_cast<std::size_t>(
-          std::lower_bound(keys.begin(), keys.end(), grid.firstPhaseKey(p)) - keys.begin());
+      phaseBegin[p] =
+          static_cast<std::size_t>(std::lower_bound(keys.begin(), keys.end(), grid.firstPhaseKey(p)) - keys.begin());
     std::array<std::vector<std::uint64_t>, kPhases> phaseBricks; // brick key of each cell
     std::array<std::vector<std::size_t>, kPhases> phaseRuns;     // first candidate of each cell
     parallelFor(0, kPhases, [&](std::size_t p0, std::size_t p1) {
@@ -660,17 +677,20 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
       std::vector<std::vector<std::uint64_t>> lists(phaseBricks.begin(), phaseBricks.end());
       while (lists.size() > 1) {
         std::vector<std::vector<std::uint64_t>> merged((lists.size() + 1) / 2);
-        parallelFor(0, merged.size(), [&](std::size_t m0, std::size_t m1) {
-          for (std::size_t m = m0; m < m1; ++m) {
-            if (2 * m + 1 == lists.size()) {
-              merged[m].swap(lists[2 * m]);
-              continue;
-            }
-            const auto &x = lists[2 * m], &y = lists[2 * m + 1];
-            merged[m].reserve(std::max(x.size(), y.size()));
-            std::set_union(x.begin(), x.end(), y.begin(), y.end(), std::back_inserter(merged[m]));
-          }
-        }, 1);
+        parallelFor(
+            0, merged.size(),
+            [&](std::size_t m0, std::size_t m1) {
+              for (std::size_t m = m0; m < m1; ++m) {
+                if (2 * m + 1 == lists.size()) {
+                  merged[m].swap(lists[2 * m]);
+                  continue;
+                }
+                const auto &x = lists[2 * m], &y = lists[2 * m + 1];
+                merged[m].reserve(std::max(x.size(), y.size()));
+                std::set_union(x.begin(), x.end(), y.begin(), y.end(), std::back_inserter(merged[m]));
+              }
+            },
+            1);
         lists.swap(merged);
       }
       grid.setBricks(std::move(lists.front()));
@@ -704,28 +724,31 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
     constexpr std::size_t kPrefetch = 8;
     for (int t = 0; t < options.trials; ++t) {
       for (const auto& phase : byPhase)
-        parallelFor(0, phase.size(), [&](std::size_t i0, std::size_t i1) {
-          for (std::size_t i = i0; i < i1; ++i) {
-            if (i + kPrefetch < i1) { // candidates lie in triangle order: fetch ahead
-              const CandidateCell& ahead = cells[phase[i + kPrefetch]];
-              if (ahead.begin + static_cast<std::size_t>(t) < ahead.end)
-                __builtin_prefetch(&candidates[order[ahead.begin + static_cast<std::size_t>(t)]]);
-            }
-            CandidateCell& c = cells[phase[i]];
-            const std::size_t k = c.begin + static_cast<std::size_t>(t);
-            if (k >= c.end || grid.occupied(c.cell))
-              continue;
-            const Candidate& cand = candidates[order[k]];
-            const PoissonGrid::Cell last = c.rejectedBy;
-            if (last.brick >= 0 && metric.closer(cand.p, cand.triangle, grid.sample(last), grid.tag(last)))
-              continue;
-            c.rejectedBy = grid.firstNeighbour(c.cell, [&](const Vec3& q, std::int32_t tq) {
-              return metric.closer(cand.p, cand.triangle, q, tq);
-            });
-            if (c.rejectedBy.brick < 0)
-              grid.place(c.cell, cand.p, cand.triangle);
-          }
-        }, 256);
+        parallelFor(
+            0, phase.size(),
+            [&](std::size_t i0, std::size_t i1) {
+              for (std::size_t i = i0; i < i1; ++i) {
+                if (i + kPrefetch < i1) { // candidates lie in triangle order: fetch ahead
+                  const CandidateCell& ahead = cells[phase[i + kPrefetch]];
+                  if (ahead.begin + static_cast<std::size_t>(t) < ahead.end)
+                    __builtin_prefetch(&candidates[order[ahead.begin + static_cast<std::size_t>(t)]]);
+                }
+                CandidateCell& c = cells[phase[i]];
+                const std::size_t k = c.begin + static_cast<std::size_t>(t);
+                if (k >= c.end || grid.occupied(c.cell))
+                  continue;
+                const Candidate& cand = candidates[order[k]];
+                const PoissonGrid::Cell last = c.rejectedBy;
+                if (last.brick >= 0 && metric.closer(cand.p, cand.triangle, grid.sample(last), grid.tag(last)))
+                  continue;
+                c.rejectedBy = grid.firstNeighbour(c.cell, [&](const Vec3& q, std::int32_t tq) {
+                  return metric.closer(cand.p, cand.triangle, q, tq);
+                });
+                if (c.rejectedBy.brick < 0)
+                  grid.place(c.cell, cand.p, cand.triangle);
+              }
+            },
+            256);
       // Cells that got a sample or have no candidate left drop out of the later trials.
       parallelFor(0, kPhases, [&](std::size_t p0, std::size_t p1) {
         for (std::size_t p = p0; p < p1; ++p)

@@ -20,15 +20,16 @@ enum class DistanceNorm {
 };
 
 struct SurfaceOptions {
-  double minimumDistance = 0.0;  ///< d, in the prepared frame; 0 = automatic (kAutomaticLengthFraction of the longest side)
-  double density = 40.0;         ///< rho_S: candidates = rho_S * area / (pi d^2)
-  int trials = 10;               ///< n: candidates tried per cell
+  double minimumDistance =
+      0.0;               ///< d, in the prepared frame; 0 = automatic (kAutomaticLengthFraction of the longest side)
+  double density = 40.0; ///< rho_S: candidates = rho_S * area / (pi d^2)
+  int trials = 10;       ///< n: candidates tried per cell
   DistanceNorm norm = DistanceNorm::Euclidean;
   std::uint64_t seed = 0;
-  bool fillGaps = true;          ///< after the trials, fill every gap (maximal sampling)
-  int threads = 0;               ///< 0 = all; more than available is clamped (validateOptions() warns)
+  bool fillGaps = true; ///< after the trials, fill every gap (maximal sampling)
+  int threads = 0;      ///< 0 = all; more than available is clamped (validateOptions() warns)
   PreparationOptions preparation;
-    OutputFrame outputFrame = OutputFrame::InputUnits;
+  OutputFrame outputFrame = OutputFrame::InputUnits;
   /// Bytes the sampling may need (candidates, grid, output); 0 = the default
   /// of Memory.h (half the usable memory). Checked before allocating.
   std::uint64_t memoryLimit = 0;
@@ -38,21 +39,21 @@ struct SurfaceOptions {
 };
 
 struct SurfaceSamples {
-  std::vector<Vec3> positions;          ///< in the output frame
-  std::vector<Vec3> normals;            ///< unit normal of the triangle each sample lies on
-  std::vector<std::int32_t> triangles;  ///< input triangle id of each sample
-  double minimumDistance = 0.0;         ///< d used, in the prepared frame (resolved when automatic)
-  double radius = 0.0;                  ///< d expressed in the output frame (uniform scale; else prepared d)
-  AxisAlignedMap toPrepared;            ///< input frame -> prepared frame
+  std::vector<Vec3> positions;         ///< in the output frame
+  std::vector<Vec3> normals;           ///< unit normal of the triangle each sample lies on
+  std::vector<std::int32_t> triangles; ///< input triangle id of each sample
+  double minimumDistance = 0.0;        ///< d used, in the prepared frame (resolved when automatic)
+  double radius = 0.0;                 ///< d expressed in the output frame (uniform scale; else prepared d)
+  AxisAlignedMap toPrepared;           ///< input frame -> prepared frame
 
   struct Stats {
-    double area = 0.0;                  ///< prepared-frame surface area
+    double area = 0.0; ///< prepared-frame surface area
     std::size_t candidates = 0;
-    std::size_t cells = 0;              ///< cells holding at least one candidate
-    std::size_t afterTrials = 0;        ///< samples placed by the n trials
-    std::size_t afterFill = 0;          ///< samples after the fill pass (= afterTrials without it)
+    std::size_t cells = 0;       ///< cells holding at least one candidate
+    std::size_t afterTrials = 0; ///< samples placed by the n trials
+    std::size_t afterFill = 0;   ///< samples after the fill pass (= afterTrials without it)
     int fillRounds = 0;
-    std::size_t fillPieceVisits = 0;    ///< triangles (first round) and pieces of them the fill examined, over its rounds
+    std::size_t fillPieceVisits = 0; ///< triangles (first round) and pieces of them the fill examined, over its rounds
     double secondsTrials = 0.0;
     double secondsFill = 0.0;
   } stats;
@@ -69,8 +70,7 @@ std::vector<std::string> validateOptions(const SurfaceOptions& options);
 /// when the estimated memory exceeds options.memoryLimit (before allocating);
 /// Aborted.
 /// Output order is fixed by the seed (sorted by cell), whatever the thread count.
-SurfaceSamples sampleSurface(const TriangleMesh& mesh, const SurfaceOptions& options,
-                             const Progress& progress = {});
+SurfaceSamples sampleSurface(const TriangleMesh& mesh, const SurfaceOptions& options, const Progress& progress = {});
 
 /// The geodesic approximation of Bowers et al. between p (normal np) and q (normal nq).
 double geodesicDistance(const Vec3& p, const Vec3& np, const Vec3& q, const Vec3& nq);

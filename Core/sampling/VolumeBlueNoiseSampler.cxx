@@ -1,21 +1,21 @@
 #include "sampling/VolumeBlueNoiseSampler.h"
 
 #include "sampling/BallCover.h"
+#include "sampling/PoissonGrid.h"
+#include "sph/SphDensity.h"
+#include "sph/SphRelaxation.h"
 #include "support/Errors.h"
 #include "support/Memory.h"
 #include "support/Parallel.h"
 #include "support/PointGrid.h"
-#include "sampling/PoissonGrid.h"
 #include "support/RadixSort.h"
 #include "support/RandomStream.h"
-#include "sph/SphDensity.h"
-#include "sph/SphRelaxation.h"
 #include "support/Validation.h"
 
 #include <algorithm>
 #include <chrono>
-#include <stdexcept>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 namespace leaven {
@@ -23,7 +23,9 @@ namespace leaven {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 /// Bytes per cell the domain may reach: its brick's state (144 bytes for
 /// 27 cells), key and slots in the grid, the fill's pending list and gap.
@@ -52,8 +54,8 @@ int roundIterations(int total, int cycles, int done) {
 /// Which cells of a brick the domain may reach, and which it holds entirely.
 struct BrickState {
   std::uint64_t key;
-  std::uint32_t inside;  ///< bit l: cell l entirely in the domain (no per-candidate test)
-  std::uint32_t outside; ///< bit l: cell l entirely outside (never sampled)
+  std::uint32_t inside;      ///< bit l: cell l entirely in the domain (no per-candidate test)
+  std::uint32_t outside;     ///< bit l: cell l entirely outside (never sampled)
   std::uint32_t blocked = 0; ///< bit l: one particle covers all of cell l, so its later candidates would fail
   /// The particle that rejected cell l's last candidate (brick index * 32 +
   /// local cell, or ~0): tested first for the next one, it is most often in
@@ -87,39 +89,43 @@ std::vector<BrickState> classifyBricks(const PoissonGrid& grid, const VolumeDoma
     return Box3(first.min(), first.min() + Vec3::Constant(3.0 * h * static_cast<double>(n)));
   };
   std::vector<std::vector<BrickState>> perBlock(blocks);
-  parallelForWithProgress(blocks, [&](std::size_t b0, std::size_t b1) {
-    for (std::size_t b = b0; b < b1; ++b) {
-      const std::int64_t I = static_cast<std::int64_t>(b) % nb[0], J = (static_cast<std::int64_t>(b) / nb[0]) % nb[1],
-                         K = static_cast<std::int64_t>(b) / (nb[0] * nb[1]);
-      const std::int64_t bi0 = blo[0] + I * kBlock, bj0 = blo[1] + J * kBlock, bk0 = blo[2] + K * kBlock;
-      VolumeDomain::SideMemo memo; // the boxes below are nested: sides carry over
-      const VolumeDomain::Region blockRegion = domain.classify(brickBox(bi0, bj0, bk0, kBlock), memo);
-      if (blockRegion == VolumeDomain::Region::Outside)
-        continue;
-      for (std::int64_t bk = bk0; bk < std::min(bk0 + kBlock, blo[2] + bcount[2]); ++bk)
-        for (std::int64_t bj = bj0; bj < std::min(bj0 + kBlock, blo[1] + bcount[1]); ++bj)
-          for (std::int64_t bi = bi0; bi < std::min(bi0 + kBlock, blo[0] + bcount[0]); ++bi) {
-            const std::uint64_t key = PoissonGrid::brickKeyOf({3 * bi, 3 * bj, 3 * bk});
-            VolumeDomain::Region region = blockRegion;
-            if (region == VolumeDomain::Region::Mixed)
-              region = domain.classify(brickBox(bi, bj, bk, 1), memo);
-            if (region == VolumeDomain::Region::Outside)
-              continue;
-            BrickState state{key, region == VolumeDomain::Region::Inside ? kAllCells : 0u, 0u};
-            state.rejectedBy.fill(~0u);
-            if (region == VolumeDomain::Region::Mixed)
-              for (int l = 0; l < PoissonGrid::kPhases; ++l) {
-                const VolumeDomain::Region cell = domain.classify(grid.cellBox(key, l), memo);
-                if (cell == VolumeDomain::Region::Inside)
-                  state.inside |= 1u << l;
-                else if (cell == VolumeDomain::Region::Outside)
-                  state.outside |= 1u << l;
+  parallelForWithProgress(
+      blocks,
+      [&](std::size_t b0, std::size_t b1) {
+        for (std::size_t b = b0; b < b1; ++b) {
+          const std::int64_t I = static_cast<std::int64_t>(b) % nb[0],
+                             J = (static_cast<std::int64_t>(b) / nb[0]) % nb[1],
+                             K = static_cast<std::int64_t>(b) / (nb[0] * nb[1]);
+          const std::int64_t bi0 = blo[0] + I * kBlock, bj0 = blo[1] + J * kBlock, bk0 = blo[2] + K * kBlock;
+          VolumeDomain::SideMemo memo; // the boxes below are nested: sides carry over
+          const VolumeDomain::Region blockRegion = domain.classify(brickBox(bi0, bj0, bk0, kBlock), memo);
+          if (blockRegion == VolumeDomain::Region::Outside)
+            continue;
+          for (std::int64_t bk = bk0; bk < std::min(bk0 + kBlock, blo[2] + bcount[2]); ++bk)
+            for (std::int64_t bj = bj0; bj < std::min(bj0 + kBlock, blo[1] + bcount[1]); ++bj)
+              for (std::int64_t bi = bi0; bi < std::min(bi0 + kBlock, blo[0] + bcount[0]); ++bi) {
+                const std::uint64_t key = PoissonGrid::brickKeyOf({3 * bi, 3 * bj, 3 * bk});
+                VolumeDomain::Region region = blockRegion;
+                if (region == VolumeDomain::Region::Mixed)
+                  region = domain.classify(brickBox(bi, bj, bk, 1), memo);
+                if (region == VolumeDomain::Region::Outside)
+                  continue;
+                BrickState state{key, region == VolumeDomain::Region::Inside ? kAllCells : 0u, 0u};
+                state.rejectedBy.fill(~0u);
+                if (region == VolumeDomain::Region::Mixed)
+                  for (int l = 0; l < PoissonGrid::kPhases; ++l) {
+                    const VolumeDomain::Region cell = domain.classify(grid.cellBox(key, l), memo);
+                    if (cell == VolumeDomain::Region::Inside)
+                      state.inside |= 1u << l;
+                    else if (cell == VolumeDomain::Region::Outside)
+                      state.outside |= 1u << l;
+                  }
+                if (state.outside != kAllCells)
+                  perBlock[b].push_back(state);
               }
-            if (state.outside != kAllCells)
-              perBlock[b].push_back(state);
-          }
-    }
-  }, progress, 1);
+        }
+      },
+      progress, 1);
   std::vector<BrickState> all;
   for (auto& v : perBlock)
     all.insert(all.end(), v.begin(), v.end());
@@ -155,9 +161,9 @@ constexpr int kMaximumNear = 128; // > the 116 cells of a conflict stencil
 
 /// What findGap() knows of a box's place in the domain.
 enum class Known {
-  Inside,  ///< entirely in the domain: no domain test below
-  Mixed,   ///< classified Mixed already: its children are not
-  Unknown  ///< classify before going on
+  Inside, ///< entirely in the domain: no domain test below
+  Mixed,  ///< classified Mixed already: its children are not
+  Unknown ///< classify before going on
 };
 
 /// Squared distance from p to the farthest corner of \p box: a ball around p
@@ -284,7 +290,8 @@ std::vector<std::string> validateOptions(const VolumeBlueNoiseOptions& o) {
   requireAtLeast("Trials", o.trials, 1);
   requireAtLeast("RelaxIterations", o.relaxIterations, 0);
   requireNonNegative("RestDensity", o.restDensity); // 0: none given (relative densities, no Mass)
-  requireAtLeast("MaximumParticles", static_cast<long long>(std::min<std::uint64_t>(o.maximumParticles, 1ull << 62)), 1);
+  requireAtLeast("MaximumParticles", static_cast<long long>(std::min<std::uint64_t>(o.maximumParticles, 1ull << 62)),
+                 1);
   checkThreads("NumberOfThreads", o.threads, warnings);
   validateOutputMapping(o.toPrepared, o.outputFrame);
   return warnings;
@@ -300,9 +307,8 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
   result.stats.volume = domain.volume();
   // A random close packing holds fewer particles than a simple cubic lattice; refuse before trying.
   const double estimate = result.stats.volume / (d * d * d);
-  const std::string what = describeLength("Radius", r, options.toPrepared) + " gives about " +
-                           formatNumber(estimate) + " particles in a volume of " + formatNumber(result.stats.volume) +
-                           " (prepared frame)";
+  const std::string what = describeLength("Radius", r, options.toPrepared) + " gives about " + formatNumber(estimate) +
+                           " particles in a volume of " + formatNumber(result.stats.volume) + " (prepared frame)";
   if (estimate > static_cast<double>(options.maximumParticles))
     throw LimitExceeded(what + ", above MaximumParticles " + std::to_string(options.maximumParticles) +
                         "; raise the radius or the limit");
@@ -344,37 +350,42 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
       for (int local = 0; local < PoissonGrid::kPhases; ++local) {
         // A trial takes about a second on a million particles: report (and answer an abort) per phase.
         trialProgress.report((t + static_cast<double>(local) / PoissonGrid::kPhases) / options.trials);
-        parallelFor(0, states.size(), [&](std::size_t b0, std::size_t b1) {
-          VolumeDomain::SideMemo memo;
-          for (std::size_t b = b0; b < b1; ++b) {
-            BrickState& s = states[b]; // only this thread touches brick b in this phase
-            const PoissonGrid::Cell cell{static_cast<std::int32_t>(b), local};
-            if ((((s.outside | s.blocked) >> local) & 1u) || grid.occupied(cell) ||
-                t >= candidates.count(s.key, local))
-              continue;
-            const Box3 cellBox = grid.cellBox(s.key, local);
-            const Vec3 p = candidates.draw(s.key, local, cellBox, t);
-            // The conflict test first: it is cheap, and most late candidates fail it,
-            // which spares them the domain test (an exact query near the surface).
-            PoissonGrid::Cell blocker{-1, 0};
-            const std::uint32_t last = s.rejectedBy[local];
-            if (last != ~0u) {
-              const PoissonGrid::Cell c{static_cast<std::int32_t>(last >> 5), static_cast<int>(last & 31u)};
-              if ((p - grid.sample(c)).squaredNorm() < d2)
-                blocker = c;
-            }
-            if (blocker.brick < 0)
-              blocker = grid.firstNeighbour(cell, [&](const Vec3& q, std::int32_t) { return (p - q).squaredNorm() < d2; });
-            if (blocker.brick >= 0) {
-              s.rejectedBy[local] = static_cast<std::uint32_t>(blocker.brick) << 5 | static_cast<std::uint32_t>(blocker.local);
-              if (farthestCorner2(cellBox, grid.sample(blocker)) < d2)
-                s.blocked |= 1u << local;
-              continue;
-            }
-            if (((s.inside >> local) & 1u) || domain.contains(p, memo))
-              grid.place(cell, p, 0);
-          }
-        }, 256);
+        parallelFor(
+            0, states.size(),
+            [&](std::size_t b0, std::size_t b1) {
+              VolumeDomain::SideMemo memo;
+              for (std::size_t b = b0; b < b1; ++b) {
+                BrickState& s = states[b]; // only this thread touches brick b in this phase
+                const PoissonGrid::Cell cell{static_cast<std::int32_t>(b), local};
+                if ((((s.outside | s.blocked) >> local) & 1u) || grid.occupied(cell) ||
+                    t >= candidates.count(s.key, local))
+                  continue;
+                const Box3 cellBox = grid.cellBox(s.key, local);
+                const Vec3 p = candidates.draw(s.key, local, cellBox, t);
+                // The conflict test first: it is cheap, and most late candidates fail it,
+                // which spares them the domain test (an exact query near the surface).
+                PoissonGrid::Cell blocker{-1, 0};
+                const std::uint32_t last = s.rejectedBy[local];
+                if (last != ~0u) {
+                  const PoissonGrid::Cell c{static_cast<std::int32_t>(last >> 5), static_cast<int>(last & 31u)};
+                  if ((p - grid.sample(c)).squaredNorm() < d2)
+                    blocker = c;
+                }
+                if (blocker.brick < 0)
+                  blocker = grid.firstNeighbour(
+                      cell, [&](const Vec3& q, std::int32_t) { return (p - q).squaredNorm() < d2; });
+                if (blocker.brick >= 0) {
+                  s.rejectedBy[local] =
+                      static_cast<std::uint32_t>(blocker.brick) << 5 | static_cast<std::uint32_t>(blocker.local);
+                  if (farthestCorner2(cellBox, grid.sample(blocker)) < d2)
+                    s.blocked |= 1u << local;
+                  continue;
+                }
+                if (((s.inside >> local) & 1u) || domain.contains(p, memo))
+                  grid.place(cell, p, 0);
+              }
+            },
+            256);
       }
       trialProgress.report(static_cast<double>(t + 1) / options.trials);
     }
@@ -402,24 +413,27 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
         // The search is most of a round: report (and answer an abort) within it.
         const auto fillFraction = [](int done) { return std::min(1.0, done / 4.0); };
         const Progress searchProgress = fillProgress.sub(fillFraction(rounds - 1), fillFraction(rounds));
-        parallelForWithProgress(pending.size(), [&](std::size_t i0, std::size_t i1) {
-          std::array<NearSample, kMaximumNear> near;
-          VolumeDomain::SideMemo memo;
-          for (std::size_t i = i0; i < i1; ++i) {
-            const PoissonGrid::Cell& c = pending[i];
-            if (grid.occupied(c) || ((states[c.brick].blocked >> c.local) & 1u))
-              continue; // its own particle, or another one, covers all of it
-            int n = 0;
-            grid.anyNeighbour(c, [&](const Vec3& q, std::int32_t) {
-              near[n++] = {q};
-              return false;
-            });
-            // The setup classified this cell: start from there.
-            const bool inside = (states[c.brick].inside >> c.local) & 1u;
-            hasGap[i] = findGap(grid.cellBox(c), kDepth, near.data(), n, d, domain, memo,
-                                inside ? Known::Inside : Known::Mixed, gaps[i]);
-          }
-        }, searchProgress, 256);
+        parallelForWithProgress(
+            pending.size(),
+            [&](std::size_t i0, std::size_t i1) {
+              std::array<NearSample, kMaximumNear> near;
+              VolumeDomain::SideMemo memo;
+              for (std::size_t i = i0; i < i1; ++i) {
+                const PoissonGrid::Cell& c = pending[i];
+                if (grid.occupied(c) || ((states[c.brick].blocked >> c.local) & 1u))
+                  continue; // its own particle, or another one, covers all of it
+                int n = 0;
+                grid.anyNeighbour(c, [&](const Vec3& q, std::int32_t) {
+                  near[n++] = {q};
+                  return false;
+                });
+                // The setup classified this cell: start from there.
+                const bool inside = (states[c.brick].inside >> c.local) & 1u;
+                hasGap[i] = findGap(grid.cellBox(c), kDepth, near.data(), n, d, domain, memo,
+                                    inside ? Known::Inside : Known::Mixed, gaps[i]);
+              }
+            },
+            searchProgress, 256);
         std::array<std::vector<std::size_t>, PoissonGrid::kPhases> byPhase;
         std::size_t found = 0;
         for (std::size_t i = 0; i < pending.size(); ++i)
@@ -430,16 +444,19 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
         if (found == 0)
           break;
         for (const auto& phase : byPhase)
-          parallelFor(0, phase.size(), [&](std::size_t k0, std::size_t k1) {
-            for (std::size_t k = k0; k < k1; ++k) {
-              const std::size_t i = phase[k];
-              const Vec3& p = gaps[i];
-              const bool conflict = grid.anyNeighbour(
-                  pending[i], [&](const Vec3& q, std::int32_t) { return (p - q).squaredNorm() < d2; });
-              if (!conflict)
-                grid.place(pending[i], p, tag);
-            }
-          }, 256);
+          parallelFor(
+              0, phase.size(),
+              [&](std::size_t k0, std::size_t k1) {
+                for (std::size_t k = k0; k < k1; ++k) {
+                  const std::size_t i = phase[k];
+                  const Vec3& p = gaps[i];
+                  const bool conflict = grid.anyNeighbour(
+                      pending[i], [&](const Vec3& q, std::int32_t) { return (p - q).squaredNorm() < d2; });
+                  if (!conflict)
+                    grid.place(pending[i], p, tag);
+                }
+              },
+              256);
         std::vector<PoissonGrid::Cell> next;
         next.reserve(found);
         for (std::size_t i = 0; i < pending.size(); ++i)
@@ -486,9 +503,9 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
           movable = nearParticles(result.positions, seeds, kActiveReach * r);
         }
         const std::vector<Vec3> before = result.positions;
-        const SphRelaxationStats rs = relaxSphDensity(
-            result.positions, domain, measure, ro,
-            progress.sub(0.9 + 0.09 * cycle / cycles, 0.9 + 0.09 * (cycle + 0.8) / cycles), movable);
+        const SphRelaxationStats rs =
+            relaxSphDensity(result.positions, domain, measure, ro,
+                            progress.sub(0.9 + 0.09 * cycle / cycles, 0.9 + 0.09 * (cycle + 0.8) / cycles), movable);
         if (cycle == 0)
           result.stats.before = rs.before;
         result.stats.relaxIterations += rs.iterations;
@@ -517,43 +534,46 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
           std::vector<PoissonGrid::Cell> cells(count);
           std::vector<std::vector<BrickBits>> blockedBits(blocks), nearBits(blocks);
           // Seconds on a million particles: answer an abort within.
-          parallelForWithProgress(blocks, [&](std::size_t b0, std::size_t b1) {
-            for (std::size_t blk = b0; blk < b1; ++blk)
-              for (std::size_t i = blk * kBlock; i < std::min(count, (blk + 1) * kBlock); ++i) {
-                const Vec3& p = result.positions[i];
-                const auto c = grid.cellCoordinates(p);
-                cells[i] = {grid.findBrick(PoissonGrid::brickKeyOf(c)), PoissonGrid::localOf(c)};
-                for (int k = -1; k <= 1; ++k)
-                  for (int j = -1; j <= 1; ++j)
-                    for (int l = -1; l <= 1; ++l) {
-                      const std::array<std::int64_t, 3> nc{c[0] + l, c[1] + j, c[2] + k};
-                      const std::uint64_t key = PoissonGrid::brickKeyOf(nc);
-                      const int local = PoissonGrid::localOf(nc);
-                      if (farthestCorner2(grid.cellBox(key, local), p) >= d2)
-                        continue;
-                      const std::int32_t nb = grid.findBrick(key);
-                      if (nb >= 0)
-                        blockedBits[blk].push_back({nb, 1u << local});
-                    }
-                if (cycle == 0 || p == before[i])
-                  continue;
-                const auto o = grid.cellCoordinates(before[i]);
-                for (std::int64_t bk = (o[2] - 2) / 3; bk <= (o[2] + 2) / 3; ++bk)
-                  for (std::int64_t bj = (o[1] - 2) / 3; bj <= (o[1] + 2) / 3; ++bj)
-                    for (std::int64_t bi = (o[0] - 2) / 3; bi <= (o[0] + 2) / 3; ++bi) {
-                      const std::int32_t nb = grid.findBrick(PoissonGrid::brickKeyOf({3 * bi, 3 * bj, 3 * bk}));
-                      if (nb < 0)
-                        continue;
-                      std::uint32_t mask = 0;
-                      for (int l = 0; l < PoissonGrid::kPhases; ++l) {
-                        const std::int64_t ci = 3 * bi + l % 3, cj = 3 * bj + (l / 3) % 3, ck = 3 * bk + l / 9;
-                        if (std::abs(ci - o[0]) <= 2 && std::abs(cj - o[1]) <= 2 && std::abs(ck - o[2]) <= 2)
-                          mask |= 1u << l;
-                      }
-                      nearBits[blk].push_back({nb, mask});
-                    }
-              }
-          }, refillProgress.sub(0.0, 0.2), 1);
+          parallelForWithProgress(
+              blocks,
+              [&](std::size_t b0, std::size_t b1) {
+                for (std::size_t blk = b0; blk < b1; ++blk)
+                  for (std::size_t i = blk * kBlock; i < std::min(count, (blk + 1) * kBlock); ++i) {
+                    const Vec3& p = result.positions[i];
+                    const auto c = grid.cellCoordinates(p);
+                    cells[i] = {grid.findBrick(PoissonGrid::brickKeyOf(c)), PoissonGrid::localOf(c)};
+                    for (int k = -1; k <= 1; ++k)
+                      for (int j = -1; j <= 1; ++j)
+                        for (int l = -1; l <= 1; ++l) {
+                          const std::array<std::int64_t, 3> nc{c[0] + l, c[1] + j, c[2] + k};
+                          const std::uint64_t key = PoissonGrid::brickKeyOf(nc);
+                          const int local = PoissonGrid::localOf(nc);
+                          if (farthestCorner2(grid.cellBox(key, local), p) >= d2)
+                            continue;
+                          const std::int32_t nb = grid.findBrick(key);
+                          if (nb >= 0)
+                            blockedBits[blk].push_back({nb, 1u << local});
+                        }
+                    if (cycle == 0 || p == before[i])
+                      continue;
+                    const auto o = grid.cellCoordinates(before[i]);
+                    for (std::int64_t bk = (o[2] - 2) / 3; bk <= (o[2] + 2) / 3; ++bk)
+                      for (std::int64_t bj = (o[1] - 2) / 3; bj <= (o[1] + 2) / 3; ++bj)
+                        for (std::int64_t bi = (o[0] - 2) / 3; bi <= (o[0] + 2) / 3; ++bi) {
+                          const std::int32_t nb = grid.findBrick(PoissonGrid::brickKeyOf({3 * bi, 3 * bj, 3 * bk}));
+                          if (nb < 0)
+                            continue;
+                          std::uint32_t mask = 0;
+                          for (int l = 0; l < PoissonGrid::kPhases; ++l) {
+                            const std::int64_t ci = 3 * bi + l % 3, cj = 3 * bj + (l / 3) % 3, ck = 3 * bk + l / 9;
+                            if (std::abs(ci - o[0]) <= 2 && std::abs(cj - o[1]) <= 2 && std::abs(ck - o[2]) <= 2)
+                              mask |= 1u << l;
+                          }
+                          nearBits[blk].push_back({nb, mask});
+                        }
+                  }
+              },
+              refillProgress.sub(0.0, 0.2), 1);
           for (std::size_t i = 0; i < count; ++i) {
             if (cells[i].brick < 0 || grid.occupied(cells[i]))
               throw std::logic_error("relaxation: a particle left the sampled cells, or two share a cell");
@@ -577,7 +597,8 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
           result.stats.secondsRefill += secondsSince(t4);
         }
       }
-      result.stats.minimumDistanceAfterRelax = PointGrid(result.positions, 2 * d).minimumPairDistance(2 * d) / d; // cells of 2d: 27 to search
+      result.stats.minimumDistanceAfterRelax =
+          PointGrid(result.positions, 2 * d).minimumPairDistance(2 * d) / d; // cells of 2d: 27 to search
       progress.report(0.993);
     }
     if (relaxing || options.computeDensityStatistics) {
@@ -585,9 +606,8 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
       const NeighbourBins bins(result.positions, measure.kernel().support());
       const std::vector<double> densities = sphDensities(result.positions, bins, measure);
       progress.report(0.996); // the statistics take seconds on a million particles: answer an abort between
-      result.stats.after =
-          densityStatistics(densities, interiorParticles(result.positions, domain, measure.interiorDepth(),
-                                                         progress.sub(0.996, 1.0)));
+      result.stats.after = densityStatistics(
+          densities, interiorParticles(result.positions, domain, measure.interiorDepth(), progress.sub(0.996, 1.0)));
       if (!relaxing)
         result.stats.before = result.stats.after;
       // The volume per particle that puts the interior at rest density by this

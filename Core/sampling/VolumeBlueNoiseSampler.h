@@ -22,10 +22,10 @@
 /// added, and their fill searches only the cells within 2r of where a
 /// particle moved from (a gap can only open there: the packing was maximal).
 
-#include "mesh/MeshPreparation.h"
-#include "support/Progress.h"
-#include "sph/SphDensity.h"
 #include "domain/VolumeDomain.h"
+#include "mesh/MeshPreparation.h"
+#include "sph/SphDensity.h"
+#include "support/Progress.h"
 
 #include <cstdint>
 #include <memory>
@@ -40,18 +40,18 @@ namespace leaven {
 constexpr double kBlueNoiseFieldTolerance = 1e-2;
 
 struct VolumeBlueNoiseOptions {
-  double radius = 0.02;          ///< particle radius r (prepared frame); minimum distance 2r
-  double density = 10.0;         ///< rho_V: candidates per cell (the paper recommends rho_V = trials)
-  int trials = 10;               ///< n
+  double radius = 0.02;  ///< particle radius r (prepared frame); minimum distance 2r
+  double density = 10.0; ///< rho_V: candidates per cell (the paper recommends rho_V = trials)
+  int trials = 10;       ///< n
   std::uint64_t seed = 0;
   double surfaceClearance = 1.0; ///< keep SDF < -surfaceClearance * r (0: centre inside)
   bool invert = false;           ///< sample between the mesh and the padded box instead
   double boxPadding = 1.0;       ///< invert: the bounding box grown by boxPadding * r on each side
   /// Closed meshes' fields (same prepared frame) no particle may enter or come closer to than surfaceClearance * r.
   std::vector<std::shared_ptr<const SignedDistanceField>> obstacles;
-  bool maximal = true;           ///< after the trials, fill every gap (maximal Poisson-disk packing)
-  bool relax = false;            ///< move particles toward uniform SPH density (SphRelaxation.h), then refill
-  int relaxIterations = 20;      ///< over the three rounds of relaxation and refill: 10, 6 and 4
+  bool maximal = true;      ///< after the trials, fill every gap (maximal Poisson-disk packing)
+  bool relax = false;       ///< move particles toward uniform SPH density (SphRelaxation.h), then refill
+  int relaxIterations = 20; ///< over the three rounds of relaxation and refill: 10, 6 and 4
   /// Measure the SPH density statistics (stats.before, after, restVolume, suggestedMass; O(n k) plus a
   /// depth query per particle). Relax measures them whatever this says; without either they stay 0.
   bool computeDensityStatistics = false;
@@ -59,14 +59,14 @@ struct VolumeBlueNoiseOptions {
   /// relative, rho / rho_0, and suggestedMass is 0. Relaxation does not depend on it.
   double restDensity = 0.0;
   std::uint64_t maximumParticles = 250'000'000; ///< refuse above this (estimated from the volume)
-  int threads = 0;               ///< 0 = all; more than available is clamped (validateOptions() warns)
+  int threads = 0;                              ///< 0 = all; more than available is clamped (validateOptions() warns)
   /// Bytes the sampling may need (cells, particles, statistics); 0 = the
   /// default of Memory.h (half the usable memory). Checked before allocating.
   std::uint64_t memoryLimit = 0;
   /// Bytes the caller allocates per output particle (the filters' points,
   /// cells and arrays), counted in the budget too.
   std::size_t extraBytesPerParticle = 0;
-  AxisAlignedMap toPrepared;     ///< the field's preparation (input -> prepared frame), for outputFrame
+  AxisAlignedMap toPrepared; ///< the field's preparation (input -> prepared frame), for outputFrame
   OutputFrame outputFrame = OutputFrame::InputUnits;
 };
 
@@ -75,21 +75,21 @@ struct VolumeBlueNoiseSamples {
   double radius = 0.0;         ///< r in the output frame (uniform map; else the prepared r)
 
   struct Stats {
-    std::size_t cells = 0;          ///< cells the domain may reach
-    std::size_t insideCells = 0;    ///< of which entirely inside (no per-candidate test)
+    std::size_t cells = 0;       ///< cells the domain may reach
+    std::size_t insideCells = 0; ///< of which entirely inside (no per-candidate test)
     std::size_t afterTrials = 0;
-    std::size_t afterFill = 0;      ///< = afterTrials without the fill
+    std::size_t afterFill = 0; ///< = afterTrials without the fill
     int fillRounds = 0;
-    double volume = 0.0;            ///< sampled region's volume without obstacles (prepared frame)
-    double latticeRatio = 0.0;      ///< count / (volume / (2r)^3): 1 = a simple cubic lattice's count
+    double volume = 0.0;       ///< sampled region's volume without obstacles (prepared frame)
+    double latticeRatio = 0.0; ///< count / (volume / (2r)^3): 1 = a simple cubic lattice's count
     /// With density statistics (computeDensityStatistics or relax): the SPH density
     /// (SphDensity.h: cubic spline, h = 2r, mass rho_0 (2r)^3) of the interior particles
     /// (deeper than 4r), before and after relaxation and refill (after = before without
     /// relaxation); relative to rho_0 without a rest density. Else all 0.
     DensityStatistics before, after;
-    int relaxIterations = 0;        ///< relaxation iterations run
-    int refillRounds = 0;           ///< fill rounds after relaxation
-    std::size_t refilled = 0;       ///< particles the fill added after relaxation
+    int relaxIterations = 0;                ///< relaxation iterations run
+    int refillRounds = 0;                   ///< fill rounds after relaxation
+    std::size_t refilled = 0;               ///< particles the fill added after relaxation
     double minimumDistanceAfterRelax = 0.0; ///< smallest pair distance / 2r after relaxation (0 without it)
     /// With density statistics: the volume per particle that starts the interior at rest density
     /// by that measure, 1 / mean sum_j W (output frame), and rho_0 times it (0 without a rest density).

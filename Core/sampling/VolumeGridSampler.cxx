@@ -26,14 +26,17 @@ std::vector<std::uint64_t> rowOffsets(const LatticeLayout& lattice, const std::v
   const std::size_t rows = static_cast<std::size_t>(lattice.rows());
   const std::size_t wpr = static_cast<std::size_t>(lattice.wordsPerRow);
   std::vector<std::uint64_t> offset(rows + 1, 0);
-  parallelFor(0, rows, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t r = begin; r < end; ++r) {
-      std::uint64_t c = 0;
-      for (std::size_t w = 0; w < wpr; ++w)
-        c += static_cast<std::uint64_t>(__builtin_popcountll(bits[r * wpr + w]));
-      offset[r + 1] = c;
-    }
-  }, 256);
+  parallelFor(
+      0, rows,
+      [&](std::size_t begin, std::size_t end) {
+        for (std::size_t r = begin; r < end; ++r) {
+          std::uint64_t c = 0;
+          for (std::size_t w = 0; w < wpr; ++w)
+            c += static_cast<std::uint64_t>(__builtin_popcountll(bits[r * wpr + w]));
+          offset[r + 1] = c;
+        }
+      },
+      256);
   for (std::size_t r = 0; r < rows; ++r)
     offset[r + 1] += offset[r];
   return offset;
@@ -58,11 +61,14 @@ struct Emission {
   std::vector<double> signedDistance{};
 
   void run(const Progress& progress) {
-    parallelForWithProgress(bricks.size(), [&](std::size_t begin, std::size_t end) {
-      MeshDistance::Closest hint;
-      for (std::size_t id = begin; id < end; ++id)
-        brick(id, hint);
-    }, progress, 8);
+    parallelForWithProgress(
+        bricks.size(),
+        [&](std::size_t begin, std::size_t end) {
+          MeshDistance::Closest hint;
+          for (std::size_t id = begin; id < end; ++id)
+            brick(id, hint);
+        },
+        progress, 8);
   }
 
   static int popcount(std::uint64_t w) { return __builtin_popcountll(w); }
@@ -111,10 +117,14 @@ struct Emission {
 
 const char* latticeName(Lattice lattice) {
   switch (lattice) {
-  case Lattice::SimpleCubic: return "SimpleCubic";
-  case Lattice::BodyCenteredCubic: return "BodyCenteredCubic";
-  case Lattice::FaceCenteredCubic: return "FaceCenteredCubic";
-  case Lattice::HexagonalClosePacked: return "HexagonalClosePacked";
+  case Lattice::SimpleCubic:
+    return "SimpleCubic";
+  case Lattice::BodyCenteredCubic:
+    return "BodyCenteredCubic";
+  case Lattice::FaceCenteredCubic:
+    return "FaceCenteredCubic";
+  case Lattice::HexagonalClosePacked:
+    return "HexagonalClosePacked";
   }
   return "unknown";
 }
@@ -173,7 +183,8 @@ std::vector<std::string> validateOptions(const VolumeGridOptions& o) {
   validateOptions(makeDomainOptions(o));
   requireInRange("Lattice", static_cast<long long>(o.lattice), 0, 3);
   requireInRange("LatticeOrigin", static_cast<long long>(o.origin), 0, 1);
-  requireAtLeast("MaximumParticles", static_cast<long long>(std::min<std::uint64_t>(o.maximumParticles, 1ull << 62)), 1);
+  requireAtLeast("MaximumParticles", static_cast<long long>(std::min<std::uint64_t>(o.maximumParticles, 1ull << 62)),
+                 1);
   checkThreads("NumberOfThreads", o.threads, warnings);
   validateOutputMapping(o.toPrepared, o.outputFrame);
   requireAtLeast("number of pieces", o.pieces, 1);
@@ -264,9 +275,9 @@ void checkEstimates(const VolumeGridOptions& options, double volume, double esti
 /// The brick-by-brick classification (GridClassification.h) against the mesh
 /// and the obstacles, each surface's triangles binned to the bricks first.
 void classifyNearSurfaces(const LatticeLayout& lattice, const BrickGrid& bricks, const SignedDistanceField& field,
-                          const VolumeDomain& domain, const VolumeGridOptions& options, std::vector<std::uint64_t>& bits,
-                          std::vector<std::vector<double>>& distances, VolumeGridSamples::Stats& st,
-                          const Progress& progress) {
+                          const VolumeDomain& domain, const VolumeGridOptions& options,
+                          std::vector<std::uint64_t>& bits, std::vector<std::vector<double>>& distances,
+                          VolumeGridSamples::Stats& st, const Progress& progress) {
   // Points closer than band to a surface get their exact distance from a
   // complete candidate list; band exceeds the clearance and the nearest-
   // neighbour distance, so a point farther than band shares the side of its
@@ -320,8 +331,8 @@ VolumeGridSamples sampleVolumeGrid(const SignedDistanceField& field, const Volum
     out.cellCount[a] = lattice.count[a];
   }
   const bool inputUnits = options.outputFrame == OutputFrame::InputUnits;
-  out.radius = inputUnits && options.toPrepared.isUniform() ? options.radius / options.toPrepared.scale.x()
-                                                            : options.radius;
+  out.radius =
+      inputUnits && options.toPrepared.isUniform() ? options.radius / options.toPrepared.scale.x() : options.radius;
   if (lattice.count[2] == 0)
     return out; // a piece with no plane (more pieces than planes)
 
@@ -338,7 +349,8 @@ VolumeGridSamples sampleVolumeGrid(const SignedDistanceField& field, const Volum
     BrickGrid bricks;
     for (int a = 0; a < 3; ++a)
       bricks.n[a] = (lattice.count[a] + kBrickCells - 1) / kBrickCells;
-    std::vector<std::uint64_t> bits(static_cast<std::size_t>(lattice.rows() * static_cast<std::uint64_t>(lattice.wordsPerRow)), 0);
+    std::vector<std::uint64_t> bits(
+        static_cast<std::size_t>(lattice.rows() * static_cast<std::uint64_t>(lattice.wordsPerRow)), 0);
     std::vector<std::vector<double>> distances; // per brick, with signedDistance: its passing points' values
     if (openSurface) {
       const auto t1 = Clock::now();
@@ -356,8 +368,8 @@ VolumeGridSamples sampleVolumeGrid(const SignedDistanceField& field, const Volum
     if (st.count > options.maximumParticles)
       throw LimitExceeded(std::to_string(st.count) + " particles are above MaximumParticles " +
                           std::to_string(options.maximumParticles) + "; use a larger radius or raise the limit");
-    checkMemory(describeLength("Radius", options.radius, options.toPrepared) + " gives " +
-                    std::to_string(st.count) + " particles, which",
+    checkMemory(describeLength("Radius", options.radius, options.toPrepared) + " gives " + std::to_string(st.count) +
+                    " particles, which",
                 static_cast<double>(bits.size()) * 8.0 + static_cast<double>(st.count) * perParticle,
                 options.memoryLimit);
     Emission e{lattice, bricks, bits, offset, inputUnits, options.toPrepared};
@@ -373,7 +385,8 @@ VolumeGridSamples sampleVolumeGrid(const SignedDistanceField& field, const Volum
     out.signedDistance = std::move(e.signedDistance);
     st.secondsEmit = secondsSince(t2);
   });
-  st.densityRatio = st.volume > 0.0 ? static_cast<double>(st.count) * lattice.geometry.volumePerPoint() / st.volume : 0.0;
+  st.densityRatio =
+      st.volume > 0.0 ? static_cast<double>(st.count) * lattice.geometry.volumePerPoint() / st.volume : 0.0;
   return out;
 }
 

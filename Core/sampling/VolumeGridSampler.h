@@ -54,9 +54,9 @@
 /// shared meshes, which costs more than the sampling itself. Emission goes
 /// brick by brick, each brick writing its particles at their rows' offsets.
 ///
+#include "domain/VolumeDomain.h"
 #include "mesh/MeshPreparation.h"
 #include "support/Progress.h"
-#include "domain/VolumeDomain.h"
 
 #include <cstdint>
 #include <memory>
@@ -69,10 +69,10 @@ class SignedDistanceField;
 
 /// Lattices of spheres of radius r whose nearest-neighbour distance is exactly 2r.
 enum class Lattice {
-  SimpleCubic,          ///< cube side 2r, one point at each cell centre (the paper's)
-  BodyCenteredCubic,    ///< cube side 4r / sqrt(3), 2 points per cell (packing 0.68)
-  FaceCenteredCubic,    ///< cube side 2 sqrt(2) r, 4 points per cell (packing 0.74)
-  HexagonalClosePacked  ///< ABAB layers along z, ideal c / a; 4 points per orthorhombic cell (packing 0.74)
+  SimpleCubic,         ///< cube side 2r, one point at each cell centre (the paper's)
+  BodyCenteredCubic,   ///< cube side 4r / sqrt(3), 2 points per cell (packing 0.68)
+  FaceCenteredCubic,   ///< cube side 2 sqrt(2) r, 4 points per cell (packing 0.74)
+  HexagonalClosePacked ///< ABAB layers along z, ideal c / a; 4 points per orthorhombic cell (packing 0.74)
 };
 
 /// Where the lattice is anchored.
@@ -103,11 +103,11 @@ const char* latticeName(Lattice lattice);
 constexpr double kGridFieldTolerance = 0.0;
 
 struct VolumeGridOptions {
-  double radius = 0.02;             ///< particle radius r, in the prepared frame
+  double radius = 0.02; ///< particle radius r, in the prepared frame
   Lattice lattice = Lattice::SimpleCubic;
-  double surfaceClearance = 1.0;    ///< keep a particle where its clearance >= surfaceClearance * r (0: centre inside)
-  bool invert = false;              ///< sample between the mesh and the box instead
-  double boxPadding = 1.0;          ///< invert: the bounding box grown by boxPadding * r on each side
+  double surfaceClearance = 1.0; ///< keep a particle where its clearance >= surfaceClearance * r (0: centre inside)
+  bool invert = false;           ///< sample between the mesh and the box instead
+  double boxPadding = 1.0;       ///< invert: the bounding box grown by boxPadding * r on each side
   LatticeOrigin origin = LatticeOrigin::BoundingBox;
   /// Closed meshes' fields (same prepared frame) no particle may enter or come closer to than surfaceClearance * r.
   std::vector<std::shared_ptr<const SignedDistanceField>> obstacles;
@@ -118,7 +118,7 @@ struct VolumeGridOptions {
   /// Refuse (InvalidInput) when the count exceeds this: before sampling when the
   /// estimate (volume / volume per point) is 25% above it, else after counting.
   std::uint64_t maximumParticles = 250'000'000;
-  int threads = 0;                  ///< 0 = all; more than available is clamped (validateOptions() warns)
+  int threads = 0; ///< 0 = all; more than available is clamped (validateOptions() warns)
   /// Bytes the sampling may need (the lattice's bitset, the particles); 0 =
   /// the default of Memory.h (half the usable memory). Checked before
   /// allocating, from the estimate and again from the exact count.
@@ -126,7 +126,7 @@ struct VolumeGridOptions {
   /// Bytes the caller allocates per output particle (the filters' points,
   /// cells and arrays), counted in the budget too.
   std::size_t extraBytesPerParticle = 0;
-  AxisAlignedMap toPrepared;        ///< the field's preparation (input -> prepared frame), for outputFrame
+  AxisAlignedMap toPrepared; ///< the field's preparation (input -> prepared frame), for outputFrame
   OutputFrame outputFrame = OutputFrame::InputUnits;
   /// Distributed sampling: sample piece \c piece of \c pieces only, a slab
   /// of whole lattice planes along z (LatticeSlabs.h, balanced by estimated
@@ -137,11 +137,12 @@ struct VolumeGridOptions {
 };
 
 struct VolumeGridSamples {
-  std::vector<Vec3> positions;       ///< in the output frame, sorted by lattice index (k, j, i, m)
-  std::vector<double> signedDistance;///< exact signed distance to the mesh at each particle (prepared frame; empty unless requested)
-  double radius = 0.0;               ///< r in the output frame (uniform map; else the prepared r)
-  LatticeGeometry lattice;           ///< in the prepared frame
-  Vec3 anchor = Vec3::Zero();        ///< lattice anchor (prepared frame)
+  std::vector<Vec3> positions; ///< in the output frame, sorted by lattice index (k, j, i, m)
+  std::vector<double>
+      signedDistance;  ///< exact signed distance to the mesh at each particle (prepared frame; empty unless requested)
+  double radius = 0.0; ///< r in the output frame (uniform map; else the prepared r)
+  LatticeGeometry lattice;                ///< in the prepared frame
+  Vec3 anchor = Vec3::Zero();             ///< lattice anchor (prepared frame)
   std::int64_t firstIndex[3] = {0, 0, 0}; ///< lowest cell index (i, j, k) of the sampled range (this piece's slab)
   std::int64_t cellCount[3] = {0, 0, 0};  ///< cells per axis of the sampled range (this piece's slab)
 
@@ -162,7 +163,7 @@ struct VolumeGridSamples {
     double densityRatio = 0.0;        ///< count * volumePerPoint / volume (1 = lattice rest density)
     double secondsBins = 0.0;         ///< triangle lists per brick
     double secondsClassify = 0.0;
-    double secondsEmit = 0.0;         ///< positions (and, for open meshes, signed distances)
+    double secondsEmit = 0.0; ///< positions (and, for open meshes, signed distances)
   } stats;
 };
 

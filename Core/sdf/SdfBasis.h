@@ -23,18 +23,25 @@ constexpr int kMaxDegree = 10;
 constexpr int kMaxPoints = kMaxDegree + 2;
 constexpr int kMaxCoefficients = (kMaxDegree + 1) * (kMaxDegree + 2) * (kMaxDegree + 3) / 6;
 
-constexpr int coefficientCount(int p) { return (p + 1) * (p + 2) * (p + 3) / 6; }
+constexpr int coefficientCount(int p) {
+  return (p + 1) * (p + 2) * (p + 3) / 6;
+}
 
 /// sqrt((2n + 1) / 2) for n = 0..12: the factors that make Legendre_n orthonormal.
-inline constexpr double kLegendreScale[13] = {0.70710678118654757, 1.2247448713915889, 1.5811388300841898, 1.8708286933869707, 2.1213203435596424, 2.3452078799117149, 2.5495097567963922, 2.7386127875258306, 2.9154759474226504, 3.082207001484488, 3.2403703492039302, 3.3911649915626341, 3.5355339059327378};
+inline constexpr double kLegendreScale[13] = {
+    0.70710678118654757, 1.2247448713915889, 1.5811388300841898, 1.8708286933869707, 2.1213203435596424,
+    2.3452078799117149,  2.5495097567963922, 2.7386127875258306, 2.9154759474226504, 3.082207001484488,
+    3.2403703492039302,  3.3911649915626341, 3.5355339059327378};
 static_assert(kMaxPoints < 13, "extend kLegendreScale");
 
 /// sqrt((2n + 1) / 2): the factor that makes Legendre_n orthonormal.
-inline double legendreScale(int n) { return kLegendreScale[n]; }
+inline double legendreScale(int n) {
+  return kLegendreScale[n];
+}
 
 /// Orthonormal Legendre values P0..Pp at x, and optionally their derivatives.
 inline void legendre(double x, int p, double* v, double* dv = nullptr) {
-  double pm1 = 1.0, pn = x;    // Legendre_{n-1}, Legendre_n
+  double pm1 = 1.0, pn = x;     // Legendre_{n-1}, Legendre_n
   double dpm1 = 0.0, dpn = 1.0; // their derivatives
   v[0] = legendreScale(0);
   if (dv)

@@ -89,12 +89,12 @@ namespace leaven::sdf {
 
 namespace {
 
-constexpr double kParityGuard = 0.3;     // weight of the degree p - 1 norm in the estimate
-constexpr double kRmsToMax = 3.0;        // typical maximum / RMS of a fitting error (measured; see the benchmark)
-constexpr int kChildDegreeDrop = 1;      // children of a split start this much below the parent's degree
-constexpr double kTrustMargin = 0.25;    // winding number distance from 1/2 to trust a side
-constexpr double kOnSurface = 1e-12;     // a sample this close (relative to the diagonal) is on the surface: no gradient
-                                         // (its direction would be the closest point's rounding)
+constexpr double kParityGuard = 0.3;  // weight of the degree p - 1 norm in the estimate
+constexpr double kRmsToMax = 3.0;     // typical maximum / RMS of a fitting error (measured; see the benchmark)
+constexpr int kChildDegreeDrop = 1;   // children of a split start this much below the parent's degree
+constexpr double kTrustMargin = 0.25; // winding number distance from 1/2 to trust a side
+constexpr double kOnSurface = 1e-12;  // a sample this close (relative to the diagonal) is on the surface: no gradient
+                                      // (its direction would be the closest point's rounding)
 
 /// An exact sample: signed distance and its gradient (zero on the surface, see kOnSurface).
 struct Sample {
@@ -207,22 +207,22 @@ private:
     double u = 0.0;
   };
   struct Fit {
-    int degree = 0;              // of the fit (its samples)
-    int kept = 0;                // of the stored coefficients (<= degree after trimming)
+    int degree = 0; // of the fit (its samples)
+    int kept = 0;   // of the stored coefficients (<= degree after trimming)
     std::vector<double> coefficients;
     std::vector<Sample> samples; // at the (degree + 1)^3 Gauss points
     double estimate = 0.0;       // weighted error / allowance, see estimateError(); refine when > 1
   };
   struct Leaf {
-    LeafCell cell;               // integer corner at depth kMaxDepth units
+    LeafCell cell; // integer corner at depth kMaxDepth units
     Vec3 min = Vec3::Zero();
     double size = 0.0;
     std::int32_t node = 0;
     Centre centre;
-    std::array<Sample, 27> lattice; // exact at the 3 x 3 x 3 lattice, index 9 a + 3 b + c (a along x)
+    std::array<Sample, 27> lattice;         // exact at the 3 x 3 x 3 lattice, index 9 a + 3 b + c (a along x)
     std::array<float, 27> latticeWinding{}; // winding number at the lattice (winding mode)
-    int latticeSign = 0;            // +-1 when every lattice point is on that side with margin (winding mode)
-    bool signJump = false;          // the sign jumps inside (no polynomial fits it): not refined, bound infinite
+    int latticeSign = 0;                    // +-1 when every lattice point is on that side with margin (winding mode)
+    bool signJump = false; // the sign jumps inside (no polynomial fits it): not refined, bound infinite
     Fit fit;
     double target = 0.0;
   };
@@ -344,7 +344,8 @@ Builder::Leaf Builder::makeLeaf(const LeafCell& cell, const LatticePoint* points
   }
   leaf.centre.closest = at[13]->closest;
   leaf.centre.u = std::sqrt(leaf.centre.closest.squaredDistance);
-  leaf.target = options_.tolerance * diagonal_ + options_.farFieldSlope * std::max(0.0, leaf.centre.u - std::sqrt(3.0) * half);
+  leaf.target =
+      options_.tolerance * diagonal_ + options_.farFieldSlope * std::max(0.0, leaf.centre.u - std::sqrt(3.0) * half);
   const bool winding = field_.stats.sign == SignMethod::WindingNumber;
   int common = 0;
   bool agree = true;
@@ -621,8 +622,9 @@ void Builder::refine(const Progress& progress, int phase) {
   };
   std::priority_queue<Entry, std::vector<Entry>, decltype(worse)> queue(worse);
   auto ratio = [&](const Leaf& l) {
-    return phase == 0 ? l.fit.estimate
-                      : measuredBound(l, l.fit.coefficients.data(), l.fit.degree) / (options_.boundRefinement * l.target);
+    return phase == 0
+               ? l.fit.estimate
+               : measuredBound(l, l.fit.coefficients.data(), l.fit.degree) / (options_.boundRefinement * l.target);
   };
   auto consider = [&](std::int32_t i) {
     const Leaf& l = leaves_[i];
@@ -662,15 +664,17 @@ void Builder::refine(const Progress& progress, int phase) {
     }
     // Spatial order (deterministic): neighbouring cells share tree paths and
     // triangles in cache (measured: a third less time than queue order).
-    std::sort(work.begin(), work.end(), [&](std::int32_t x, std::int32_t y) {
-        return mortonKey(leaves_[x].cell) < mortonKey(leaves_[y].cell);
-      });
+    std::sort(work.begin(), work.end(),
+              [&](std::int32_t x, std::int32_t y) { return mortonKey(leaves_[x].cell) < mortonKey(leaves_[y].cell); });
     std::vector<Decision> decisions(work.size());
     // In chunks, so that an abort is answered within about 0.1 s of a large batch.
-    parallelForChunked(work.size(), [&](std::size_t begin, std::size_t end) {
-      for (std::size_t i = begin; i < end; ++i)
-        decisions[i] = decide(leaves_[work[i]], phase);
-    }, [&](std::size_t) { progress.report(done); });
+    parallelForChunked(
+        work.size(),
+        [&](std::size_t begin, std::size_t end) {
+          for (std::size_t i = begin; i < end; ++i)
+            decisions[i] = decide(leaves_[work[i]], phase);
+        },
+        [&](std::size_t) { progress.report(done); });
     for (std::size_t i = 0; i < work.size(); ++i) {
       Decision& dec = decisions[i];
       st.distanceQueries += dec.counters.distance;
@@ -679,9 +683,8 @@ void Builder::refine(const Progress& progress, int phase) {
         continue;
       const std::int32_t index = work[i];
       const Growth growth = growthOf(leaves_[index], dec);
-      const std::size_t added = growth.coefficients > growth.removedCoefficients
-                                    ? growth.coefficients - growth.removedCoefficients
-                                    : 0;
+      const std::size_t added =
+          growth.coefficients > growth.removedCoefficients ? growth.coefficients - growth.removedCoefficients : 0;
       if (total + added > options_.maximumCoefficients || bytes + growth.bytes > budget) {
         st.budgetReached = true;
         stop = true;
@@ -702,45 +705,49 @@ void Builder::refine(const Progress& progress, int phase) {
     // Progress: how far the worst ratio has come down (log scale), or how
     // close the budgets are when they will stop it first; never backwards.
     const double worst = queue.empty() ? 1.0 : queue.top().first;
-    done = std::max({done,
-                     firstWorst > 1.0 ? std::clamp(1.0 - std::log(std::max(worst, 1.0)) / std::log(firstWorst), 0.0, 1.0)
-                                      : 1.0,
-                     std::min(1.0, bytes / budget),
-                     std::min(1.0, static_cast<double>(total) / static_cast<double>(options_.maximumCoefficients))});
+    done = std::max(
+        {done,
+         firstWorst > 1.0 ? std::clamp(1.0 - std::log(std::max(worst, 1.0)) / std::log(firstWorst), 0.0, 1.0) : 1.0,
+         std::min(1.0, bytes / budget),
+         std::min(1.0, static_cast<double>(total) / static_cast<double>(options_.maximumCoefficients))});
     progress.report(done);
   }
 }
 
 void Builder::trim() {
   std::vector<std::uint8_t> trimmed(leaves_.size(), 0);
-  parallelFor(0, leaves_.size(), [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) {
-      Leaf& l = leaves_[i];
-      const int p = l.fit.degree;
-      if (l.fit.estimate > 1.0 || p <= 1)
-        continue;
-      // |P_n| <= sqrt((2n + 1) / 2) on [-1, 1]: a sup bound of each degree's part.
-      double sup[kMaxDegree + 1] = {};
-      int m = 0;
-      for (int i = 0; i <= p; ++i)
-        for (int j = 0; j <= p - i; ++j)
-          for (int k = 0; k <= p - i - j; ++k, ++m)
-            sup[i + j + k] += std::abs(l.fit.coefficients[m]) * legendreScale(i) * legendreScale(j) * legendreScale(k);
-      double dropped = 0.0;
-      int q = p;
-      for (int k = p - 1; k >= 1; --k) {
-        dropped += sup[k + 1];
-        if (l.fit.estimate * l.target + dropped > l.target)
-          break;
-        q = k;
-      }
-      if (q < p) {
-        l.fit.coefficients = truncate(l.fit.coefficients, p, q);
-        l.fit.kept = q;
-        trimmed[i] = 1;
-      }
-    }
-  }, 64);
+  parallelFor(
+      0, leaves_.size(),
+      [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+          Leaf& l = leaves_[i];
+          const int p = l.fit.degree;
+          if (l.fit.estimate > 1.0 || p <= 1)
+            continue;
+          // |P_n| <= sqrt((2n + 1) / 2) on [-1, 1]: a sup bound of each degree's part.
+          double sup[kMaxDegree + 1] = {};
+          int m = 0;
+          for (int i = 0; i <= p; ++i)
+            for (int j = 0; j <= p - i; ++j)
+              for (int k = 0; k <= p - i - j; ++k, ++m)
+                sup[i + j + k] +=
+                    std::abs(l.fit.coefficients[m]) * legendreScale(i) * legendreScale(j) * legendreScale(k);
+          double dropped = 0.0;
+          int q = p;
+          for (int k = p - 1; k >= 1; --k) {
+            dropped += sup[k + 1];
+            if (l.fit.estimate * l.target + dropped > l.target)
+              break;
+            q = k;
+          }
+          if (q < p) {
+            l.fit.coefficients = truncate(l.fit.coefficients, p, q);
+            l.fit.kept = q;
+            trimmed[i] = 1;
+          }
+        }
+      },
+      64);
   for (std::uint8_t t : trimmed)
     field_.stats.trimmedLeaves += t;
 }
@@ -823,12 +830,15 @@ double Builder::measuredBound(const Leaf& leaf, const double* c, int p) const {
 
 void Builder::measureBounds(const Progress& progress) {
   Octree& t = field_.tree;
-  parallelForWithProgress(leaves_.size(), [&](std::size_t begin, std::size_t end) {
-    for (std::size_t l = begin; l < end; ++l) {
-      const auto b = octantBounds(leaves_[l], t.coefficients.data() + t.offset[l], t.degree[l]);
-      std::copy(b.begin(), b.end(), t.bound.begin() + 8 * l);
-    }
-  }, progress, 16);
+  parallelForWithProgress(
+      leaves_.size(),
+      [&](std::size_t begin, std::size_t end) {
+        for (std::size_t l = begin; l < end; ++l) {
+          const auto b = octantBounds(leaves_[l], t.coefficients.data() + t.offset[l], t.degree[l]);
+          std::copy(b.begin(), b.end(), t.bound.begin() + 8 * l);
+        }
+      },
+      progress, 16);
 }
 
 void Builder::run() {

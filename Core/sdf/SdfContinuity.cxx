@@ -1,7 +1,7 @@
 #include "sdf/SdfContinuity.h"
 
-#include "support/Parallel.h"
 #include "sdf/SdfBasis.h"
+#include "support/Parallel.h"
 
 #include <Eigen/Core>
 #include <Eigen/IterativeLinearSolvers>
@@ -38,10 +38,10 @@ const EndValues& ends() {
 struct Pair {
   std::int32_t s = 0, b = 0;
   std::int8_t axis = 0;
-  std::int8_t sSide = 0;  // 1: the face is s's +axis face (b's -axis face)
+  std::int8_t sSide = 0;         // 1: the face is s's +axis face (b's -axis face)
   std::int32_t ru = -1, rv = -1; // change-of-interval matrices for the tangential axes (-1: same size)
-  double weight = 0.0;    // (h_s / 2)^2
-  double rho = 1.0;       // h_s / h_b
+  double weight = 0.0;           // (h_s / 2)^2
+  double rho = 1.0;              // h_s / h_b
 };
 
 /// The normal and tangential indices of nested (i, j, k) for a face normal to \p axis.
@@ -140,16 +140,16 @@ std::vector<double> changeOfInterval(int level, std::int64_t k) {
 struct System {
   const Octree* tree = nullptr;
   std::vector<Pair> pairs;
-  std::vector<std::vector<double>> intervals;  // change-of-interval matrices
-  std::vector<std::size_t> incidentStart;      // CSR: pairs touching each leaf
-  std::vector<std::int32_t> incident;          // pair index * 2 + (1 if the leaf is the b side)
-  std::vector<double> leafPenalty;             // mu * (h_K / 2)^2
+  std::vector<std::vector<double>> intervals; // change-of-interval matrices
+  std::vector<std::size_t> incidentStart;     // CSR: pairs touching each leaf
+  std::vector<std::int32_t> incident;         // pair index * 2 + (1 if the leaf is the b side)
+  std::vector<double> leafPenalty;            // mu * (h_K / 2)^2
   double gamma = 0.0;
   Eigen::VectorXd inverseDiagonal;
-  int faceStride = 0;                          // packed 2-D coefficients per jump
+  int faceStride = 0; // packed 2-D coefficients per jump
   int maxDegree = 0;
-  int S = 1;                                   // stride of the dense [u][v] scratch arrays: maxDegree + 1
-  mutable std::vector<double> jumps;           // per pair: value jump then derivative jump, packed
+  int S = 1;                         // stride of the dense [u][v] scratch arrays: maxDegree + 1
+  mutable std::vector<double> jumps; // per pair: value jump then derivative jump, packed
 
   const double* R(std::int32_t i) const { return intervals[i].data(); }
 
@@ -210,58 +210,64 @@ struct System {
   /// Fills `jumps` for coefficients x.
   void computeJumps(const double* x) const {
     jumps.resize(pairs.size() * 2 * static_cast<std::size_t>(faceStride));
-    parallelFor(0, pairs.size(), [&](std::size_t begin, std::size_t end) {
-      double J[kS * kS], Jd[kS * kS];
-      for (std::size_t i = begin; i < end; ++i) {
-        jump(x, pairs[i], J, Jd);
-        pack(J, &jumps[2 * i * faceStride]);
-        pack(Jd, &jumps[(2 * i + 1) * faceStride]);
-      }
-    }, 64);
+    parallelFor(
+        0, pairs.size(),
+        [&](std::size_t begin, std::size_t end) {
+          double J[kS * kS], Jd[kS * kS];
+          for (std::size_t i = begin; i < end; ++i) {
+            jump(x, pairs[i], J, Jd);
+            pack(J, &jumps[2 * i * faceStride]);
+            pack(Jd, &jumps[(2 * i + 1) * faceStride]);
+          }
+        },
+        64);
   }
 
   /// y = A x.
   void apply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
     computeJumps(x.data());
     const EndValues& e = ends();
-    parallelFor(0, tree->leafCount(), [&](std::size_t begin, std::size_t end) {
-      double J[kS * kS], Jd[kS * kS], Jb[kS * kS], Jbd[kS * kS];
-      for (std::size_t leaf = begin; leaf < end; ++leaf) {
-        const std::uint64_t o = tree->offset[leaf];
-        const int p = tree->degree[leaf];
-        double* yl = y.data() + o;
-        const double* xl = x.data() + o;
-        for (int m = 0; m < coefficientCount(p); ++m)
-          yl[m] = leafPenalty[leaf] * xl[m];
-        for (std::size_t r = incidentStart[leaf]; r < incidentStart[leaf + 1]; ++r) {
-          const std::int32_t entry = incident[r];
-          const Pair& q = pairs[entry >> 1];
-          unpack(&jumps[2 * static_cast<std::size_t>(entry >> 1) * faceStride], J);
-          if (gamma > 0.0)
-            unpack(&jumps[(2 * static_cast<std::size_t>(entry >> 1) + 1) * faceStride], Jd);
-          if (!(entry & 1)) {
-            traceTranspose(J, p, q.axis, e.value[q.sSide], q.weight, yl, S);
-            if (gamma > 0.0)
-              traceTranspose(Jd, p, q.axis, e.derivative[q.sSide], q.weight * gamma, yl, S);
-          } else {
-            const int bSide = 1 - q.sSide;
-            const double* jb = J;
-            const double* jbd = Jd;
-            if (q.ru >= 0) {
-              restrictFaceTranspose(J, p, R(q.ru), R(q.rv), Jb, S);
-              jb = Jb;
-              if (gamma > 0.0) {
-                restrictFaceTranspose(Jd, p, R(q.ru), R(q.rv), Jbd, S);
-                jbd = Jbd;
+    parallelFor(
+        0, tree->leafCount(),
+        [&](std::size_t begin, std::size_t end) {
+          double J[kS * kS], Jd[kS * kS], Jb[kS * kS], Jbd[kS * kS];
+          for (std::size_t leaf = begin; leaf < end; ++leaf) {
+            const std::uint64_t o = tree->offset[leaf];
+            const int p = tree->degree[leaf];
+            double* yl = y.data() + o;
+            const double* xl = x.data() + o;
+            for (int m = 0; m < coefficientCount(p); ++m)
+              yl[m] = leafPenalty[leaf] * xl[m];
+            for (std::size_t r = incidentStart[leaf]; r < incidentStart[leaf + 1]; ++r) {
+              const std::int32_t entry = incident[r];
+              const Pair& q = pairs[entry >> 1];
+              unpack(&jumps[2 * static_cast<std::size_t>(entry >> 1) * faceStride], J);
+              if (gamma > 0.0)
+                unpack(&jumps[(2 * static_cast<std::size_t>(entry >> 1) + 1) * faceStride], Jd);
+              if (!(entry & 1)) {
+                traceTranspose(J, p, q.axis, e.value[q.sSide], q.weight, yl, S);
+                if (gamma > 0.0)
+                  traceTranspose(Jd, p, q.axis, e.derivative[q.sSide], q.weight * gamma, yl, S);
+              } else {
+                const int bSide = 1 - q.sSide;
+                const double* jb = J;
+                const double* jbd = Jd;
+                if (q.ru >= 0) {
+                  restrictFaceTranspose(J, p, R(q.ru), R(q.rv), Jb, S);
+                  jb = Jb;
+                  if (gamma > 0.0) {
+                    restrictFaceTranspose(Jd, p, R(q.ru), R(q.rv), Jbd, S);
+                    jbd = Jbd;
+                  }
+                }
+                traceTranspose(jb, p, q.axis, e.value[bSide], -q.weight, yl, S);
+                if (gamma > 0.0)
+                  traceTranspose(jbd, p, q.axis, e.derivative[bSide], -q.weight * gamma * q.rho, yl, S);
               }
             }
-            traceTranspose(jb, p, q.axis, e.value[bSide], -q.weight, yl, S);
-            if (gamma > 0.0)
-              traceTranspose(jbd, p, q.axis, e.derivative[bSide], -q.weight * gamma * q.rho, yl, S);
           }
-        }
-      }
-    }, 16);
+        },
+        16);
   }
 
   /// RMS value jump over the faces, from `jumps` (orthonormal face bases: a sum of squares).
@@ -438,35 +444,38 @@ ContinuityResult enforceContinuity(Octree& tree, const std::vector<LeafCell>& ce
   Eigen::VectorXd diagonal(n);
   {
     const EndValues& e = ends();
-    parallelFor(0, leaves, [&](std::size_t begin, std::size_t end) {
-      for (std::size_t leaf = begin; leaf < end; ++leaf) {
-        const int p = tree.degree[leaf];
-        double* d = diagonal.data() + tree.offset[leaf];
-        for (int m = 0; m < coefficientCount(p); ++m)
-          d[m] = sys.leafPenalty[leaf];
-        for (std::size_t r = sys.incidentStart[leaf]; r < sys.incidentStart[leaf + 1]; ++r) {
-          const std::int32_t entry = sys.incident[r];
-          const Pair& q = sys.pairs[entry >> 1];
-          const bool bigSide = entry & 1;
-          const int side = bigSide ? 1 - q.sSide : q.sSide;
-          forEachTerm(p, q.axis, [&](int m, int nn, int u, int v) {
-            double spread = 1.0; // squared norm of the re-expansion of one face mode
-            if (bigSide && q.ru >= 0) {
-              double su = 0.0, sv = 0.0;
-              for (int a = 0; a <= u; ++a)
-                su += sys.R(q.ru)[u * kS + a] * sys.R(q.ru)[u * kS + a];
-              for (int b = 0; b <= v; ++b)
-                sv += sys.R(q.rv)[v * kS + b] * sys.R(q.rv)[v * kS + b];
-              spread = su * sv;
+    parallelFor(
+        0, leaves,
+        [&](std::size_t begin, std::size_t end) {
+          for (std::size_t leaf = begin; leaf < end; ++leaf) {
+            const int p = tree.degree[leaf];
+            double* d = diagonal.data() + tree.offset[leaf];
+            for (int m = 0; m < coefficientCount(p); ++m)
+              d[m] = sys.leafPenalty[leaf];
+            for (std::size_t r = sys.incidentStart[leaf]; r < sys.incidentStart[leaf + 1]; ++r) {
+              const std::int32_t entry = sys.incident[r];
+              const Pair& q = sys.pairs[entry >> 1];
+              const bool bigSide = entry & 1;
+              const int side = bigSide ? 1 - q.sSide : q.sSide;
+              forEachTerm(p, q.axis, [&](int m, int nn, int u, int v) {
+                double spread = 1.0; // squared norm of the re-expansion of one face mode
+                if (bigSide && q.ru >= 0) {
+                  double su = 0.0, sv = 0.0;
+                  for (int a = 0; a <= u; ++a)
+                    su += sys.R(q.ru)[u * kS + a] * sys.R(q.ru)[u * kS + a];
+                  for (int b = 0; b <= v; ++b)
+                    sv += sys.R(q.rv)[v * kS + b] * sys.R(q.rv)[v * kS + b];
+                  spread = su * sv;
+                }
+                const double rho2 = bigSide ? q.rho * q.rho : 1.0;
+                d[m] += q.weight * spread *
+                        (e.value[side][nn] * e.value[side][nn] +
+                         sys.gamma * rho2 * e.derivative[side][nn] * e.derivative[side][nn]);
+              });
             }
-            const double rho2 = bigSide ? q.rho * q.rho : 1.0;
-            d[m] += q.weight * spread *
-                    (e.value[side][nn] * e.value[side][nn] +
-                     sys.gamma * rho2 * e.derivative[side][nn] * e.derivative[side][nn]);
-          });
-        }
-      }
-    }, 16);
+          }
+        },
+        16);
   }
   sys.inverseDiagonal = diagonal.cwiseInverse();
 

@@ -25,8 +25,8 @@
 /// grow. Cost per iteration: O(faces * p^3), deterministic (each pair's jump
 /// and each leaf's gather is computed by one thread in a fixed order).
 
-#include "support/Progress.h"
 #include "sdf/SdfTree.h"
+#include "support/Progress.h"
 
 namespace leaven::sdf {
 

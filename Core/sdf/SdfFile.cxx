@@ -25,7 +25,9 @@ namespace {
 constexpr char kMagic[8] = {'L', 'V', 'N', 'S', 'D', 'F', '\r', '\n'};
 constexpr std::uint32_t kFormatVersion = 2; // 2: exact fields, signJumpsOffSurface
 
-template <class T> void put(std::ostream& out, const T& v) { out.write(reinterpret_cast<const char*>(&v), sizeof(T)); }
+template <class T> void put(std::ostream& out, const T& v) {
+  out.write(reinterpret_cast<const char*>(&v), sizeof(T));
+}
 template <class T> void putVector(std::ostream& out, const std::vector<T>& v) {
   put<std::uint64_t>(out, v.size());
   if (!v.empty())
@@ -150,9 +152,9 @@ SignedDistanceField SignedDistanceField::load(std::istream& in, const TriangleMe
   o.boundRefinement = get<double>(in);
   validateOptions(o);
   SdfStats& s = d.stats;
-  for (std::size_t* v : {&s.leaves, &s.coefficients, &s.bytes, &s.suspectTriangles, &s.distanceQueries,
-                         &s.windingQueries, &s.pRefinements, &s.hRefinements, &s.trimmedLeaves, &s.leavesAboveTarget,
-                         &s.unboundedLeaves})
+  for (std::size_t* v :
+       {&s.leaves, &s.coefficients, &s.bytes, &s.suspectTriangles, &s.distanceQueries, &s.windingQueries,
+        &s.pRefinements, &s.hRefinements, &s.trimmedLeaves, &s.leavesAboveTarget, &s.unboundedLeaves})
     *v = get<std::uint64_t>(in);
   const auto histogram = getVector<std::uint64_t>(in, kMaxDegree + 1);
   s.degreeHistogram.assign(histogram.begin(), histogram.end());

@@ -25,10 +25,10 @@ struct Octree {
   int depthReached = 0;
 
   std::vector<std::int32_t> nodes;
-  std::vector<std::uint8_t> degree;     ///< per leaf
-  std::vector<std::uint64_t> offset;    ///< per leaf, plus one past the end
+  std::vector<std::uint8_t> degree;  ///< per leaf
+  std::vector<std::uint64_t> offset; ///< per leaf, plus one past the end
   std::vector<double> coefficients;
-  std::vector<double> bound;            ///< per leaf, 8 values: one per octant (bit a set: +half along axis a)
+  std::vector<double> bound; ///< per leaf, 8 values: one per octant (bit a set: +half along axis a)
 
   std::size_t leafCount() const { return degree.size(); }
   /// The octant of reference coordinates xi in [-1, 1]^3.

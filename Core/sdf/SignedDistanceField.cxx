@@ -93,7 +93,8 @@ SignedDistanceField::SignedDistanceField(const TriangleMesh& mesh, const SdfOpti
   const Octree& t = d.tree;
   st.leaves = t.leafCount();
   st.coefficients = t.coefficients.size();
-  st.bytes = t.nodes.size() * sizeof(std::int32_t) + st.leaves * (sizeof(std::uint8_t) + sizeof(std::uint64_t) + 8 * sizeof(double)) +
+  st.bytes = t.nodes.size() * sizeof(std::int32_t) +
+             st.leaves * (sizeof(std::uint8_t) + sizeof(std::uint64_t) + 8 * sizeof(double)) +
              st.coefficients * sizeof(double);
   st.degreeHistogram.assign(options.maximumDegree + 1, 0);
   for (std::uint8_t p : t.degree)
@@ -118,8 +119,12 @@ SignedDistanceField::~SignedDistanceField() = default;
 SignedDistanceField::SignedDistanceField(SignedDistanceField&&) noexcept = default;
 SignedDistanceField& SignedDistanceField::operator=(SignedDistanceField&&) noexcept = default;
 
-double SignedDistanceField::value(const Vec3& p) const { return impl_->evaluate(p, nullptr, nullptr); }
-double SignedDistanceField::value(const Vec3& p, Vec3& gradient) const { return impl_->evaluate(p, &gradient, nullptr); }
+double SignedDistanceField::value(const Vec3& p) const {
+  return impl_->evaluate(p, nullptr, nullptr);
+}
+double SignedDistanceField::value(const Vec3& p, Vec3& gradient) const {
+  return impl_->evaluate(p, &gradient, nullptr);
+}
 double SignedDistanceField::valueAndBound(const Vec3& p, double& bound) const {
   return impl_->evaluate(p, nullptr, &bound);
 }
@@ -139,10 +144,13 @@ double SignedDistanceField::errorBound(const Vec3& p) const {
 void SignedDistanceField::values(const std::vector<Vec3>& points, std::vector<double>& out) const {
   out.resize(points.size());
   withThreads(impl_->options.threads, [&] {
-    parallelFor(0, points.size(), [&](std::size_t begin, std::size_t end) {
-      for (std::size_t i = begin; i < end; ++i)
-        out[i] = impl_->evaluate(points[i], nullptr, nullptr);
-    }, 1024);
+    parallelFor(
+        0, points.size(),
+        [&](std::size_t begin, std::size_t end) {
+          for (std::size_t i = begin; i < end; ++i)
+            out[i] = impl_->evaluate(points[i], nullptr, nullptr);
+        },
+        1024);
   });
 }
 
@@ -191,35 +199,58 @@ bool SignedDistanceField::exactInside(const Vec3& p, double surfaceFree, double&
   return inside;
 }
 
-const Box3& SignedDistanceField::domain() const { return impl_->domain; }
-const Box3& SignedDistanceField::meshBounds() const { return impl_->bounds; }
-const SdfStats& SignedDistanceField::stats() const { return impl_->stats; }
-const SdfOptions& SignedDistanceField::options() const { return impl_->options; }
-const MeshDistance& SignedDistanceField::exact() const { return *impl_->distance; }
-std::uint64_t SignedDistanceField::meshHash() const { return impl_->hash; }
-bool SignedDistanceField::isExact() const { return impl_->exactOnly; }
-double SignedDistanceField::orientation() const { return impl_->orientation; }
-const sdf::PseudoNormals* SignedDistanceField::pseudoNormals() const { return impl_->pseudo.get(); }
-std::size_t SignedDistanceField::buildCount() { return gBuildCount.load(); }
+const Box3& SignedDistanceField::domain() const {
+  return impl_->domain;
+}
+const Box3& SignedDistanceField::meshBounds() const {
+  return impl_->bounds;
+}
+const SdfStats& SignedDistanceField::stats() const {
+  return impl_->stats;
+}
+const SdfOptions& SignedDistanceField::options() const {
+  return impl_->options;
+}
+const MeshDistance& SignedDistanceField::exact() const {
+  return *impl_->distance;
+}
+std::uint64_t SignedDistanceField::meshHash() const {
+  return impl_->hash;
+}
+bool SignedDistanceField::isExact() const {
+  return impl_->exactOnly;
+}
+double SignedDistanceField::orientation() const {
+  return impl_->orientation;
+}
+const sdf::PseudoNormals* SignedDistanceField::pseudoNormals() const {
+  return impl_->pseudo.get();
+}
+std::size_t SignedDistanceField::buildCount() {
+  return gBuildCount.load();
+}
 
 void sampleOnGrid(const SignedDistanceField& field, const GridPoints& grid, double valueFactor,
                   const Vec3& gradientFactor, double* values, double* gradients, const Progress& progress) {
   const std::int64_t nx = grid.count[0], ny = grid.count[1], nz = grid.count[2];
-  parallelForWithProgress(static_cast<std::size_t>(nx * ny * nz), [&](std::size_t begin, std::size_t end) {
-    for (std::size_t id = begin; id < end; ++id) {
-      const auto n = static_cast<std::int64_t>(id);
-      const Vec3 p = grid.origin + grid.spacing * Vec3(static_cast<double>(grid.first[0] + n % nx),
-                                                       static_cast<double>(grid.first[1] + (n / nx) % ny),
-                                                       static_cast<double>(grid.first[2] + n / (nx * ny)));
-      Vec3 df;
-      const double value = field.value(p, df);
-      values[id] = valueFactor * value;
-      const Vec3 dg = valueFactor * df.cwiseProduct(gradientFactor);
-      gradients[3 * id] = dg.x();
-      gradients[3 * id + 1] = dg.y();
-      gradients[3 * id + 2] = dg.z();
-    }
-  }, progress, 256);
+  parallelForWithProgress(
+      static_cast<std::size_t>(nx * ny * nz),
+      [&](std::size_t begin, std::size_t end) {
+        for (std::size_t id = begin; id < end; ++id) {
+          const auto n = static_cast<std::int64_t>(id);
+          const Vec3 p = grid.origin + grid.spacing * Vec3(static_cast<double>(grid.first[0] + n % nx),
+                                                           static_cast<double>(grid.first[1] + (n / nx) % ny),
+                                                           static_cast<double>(grid.first[2] + n / (nx * ny)));
+          Vec3 df;
+          const double value = field.value(p, df);
+          values[id] = valueFactor * value;
+          const Vec3 dg = valueFactor * df.cwiseProduct(gradientFactor);
+          gradients[3 * id] = dg.x();
+          gradients[3 * id + 1] = dg.y();
+          gradients[3 * id + 2] = dg.z();
+        }
+      },
+      progress, 256);
 }
 
 } // namespace leaven

@@ -37,7 +37,8 @@ class PseudoNormals;
 
 /// Which inside/outside test the field uses (see SignMethod).
 enum class SignChoice {
-  Automatic,    ///< pseudonormals for clean closed meshes (validateMesh: no self-intersection either), winding number otherwise
+  Automatic,    ///< pseudonormals for clean closed meshes (validateMesh: no self-intersection either), winding number
+                ///< otherwise
   PseudoNormal, ///< force pseudonormals (only right on clean closed meshes)
   WindingNumber ///< force the generalized winding number
 };
@@ -53,28 +54,28 @@ struct SdfOptions {
   /// errorBound() is 0; only the exact oracles are built. For callers that
   /// query few points, or decide exactly anyway (the grid sampler).
   double tolerance = 1e-3;
-  int maximumDepth = 10;    ///< octree depth limit (root = 0), at most 16
-  int maximumDegree = 6;    ///< polynomial degree limit per leaf, at most 10
-  double padding = 0.1;     ///< box growth on each side, relative to the longest bounding-box side
+  int maximumDepth = 10;                       ///< octree depth limit (root = 0), at most 16
+  int maximumDegree = 6;                       ///< polynomial degree limit per leaf, at most 10
+  double padding = 0.1;                        ///< box growth on each side, relative to the longest bounding-box side
   std::size_t maximumCoefficients = 64u << 20; ///< total coefficient budget
   /// Bytes the build may hold (leaves with their exact samples, the batch
   /// being decided); 0 = the default of Memory.h (half the usable memory).
   /// The refinement stops there (SdfStats::budgetReached), as at the
   /// coefficient budget: a coarser field, never an allocation failure.
   std::uint64_t memoryLimit = 0;
-  int threads = 0;          ///< 0 = all; more than available is clamped
+  int threads = 0; ///< 0 = all; more than available is clamped
 
-  int initialDegree = 2;    ///< degree of the root cells' first fit (1..maximumDegree)
+  int initialDegree = 2; ///< degree of the root cells' first fit (1..maximumDegree)
   /// Far-field weighting: at distance s from the surface the allowed error is
   /// tolerance * diagonal + farFieldSlope * s, so accuracy goes where the
   /// samplers' decisions are made (0 = uniform accuracy).
   double farFieldSlope = 0.05;
   SignChoice sign = SignChoice::Automatic;
-  double windingNumberBeta = 2.0;  ///< far-field accuracy of the fast winding number (Barill et al.)
-  bool continuity = true;          ///< the post-process that removes jumps across leaf faces
-  double continuityPenalty = 0.5;  ///< weight of the change of coefficients against the face jumps
+  double windingNumberBeta = 2.0;        ///< far-field accuracy of the fast winding number (Barill et al.)
+  bool continuity = true;                ///< the post-process that removes jumps across leaf faces
+  double continuityPenalty = 0.5;        ///< weight of the change of coefficients against the face jumps
   double continuityGradientWeight = 0.0; ///< weight of the normal-derivative jumps against the value jumps
-  double boundSafety = 2.0;        ///< factor on the measured error in errorBound()
+  double boundSafety = 2.0;              ///< factor on the measured error in errorBound()
   /// When > 0, a second refinement phase splits leaves whose measured bound
   /// exceeds boundRefinement times their target: tighter bounds (fewer exact
   /// fallbacks) near medial-axis kinks, at a build cost that depends on how
@@ -84,8 +85,8 @@ struct SdfOptions {
 
 /// How inside/outside is decided.
 enum class SignMethod {
-  PseudoNormal,  ///< angle-weighted pseudonormals (clean closed meshes)
-  WindingNumber  ///< fast generalized winding number (open, non-manifold, self-intersecting meshes)
+  PseudoNormal, ///< angle-weighted pseudonormals (clean closed meshes)
+  WindingNumber ///< fast generalized winding number (open, non-manifold, self-intersecting meshes)
 };
 
 struct SdfStats {
@@ -94,8 +95,8 @@ struct SdfStats {
   std::size_t bytes = 0;
   std::vector<std::size_t> degreeHistogram; ///< leaves per degree 0..maximumDegree
   int depthReached = 0;
-  double rootCellSize = 0.0;            ///< side of the cubic root cells (leaf side = rootCellSize / 2^depth)
-  std::array<int, 3> rootCells{};       ///< root cells per axis (the domain is rootCells * rootCellSize)
+  double rootCellSize = 0.0;      ///< side of the cubic root cells (leaf side = rootCellSize / 2^depth)
+  std::array<int, 3> rootCells{}; ///< root cells per axis (the domain is rootCells * rootCellSize)
   double buildSeconds = 0.0;
   SignMethod sign = SignMethod::PseudoNormal;
   /// On boundary / non-manifold / inconsistent edges, degenerate, duplicate or
@@ -103,24 +104,24 @@ struct SdfStats {
   /// them; 0 in an exact field).
   std::size_t suspectTriangles = 0;
 
-  std::size_t distanceQueries = 0;      ///< exact closest-point queries made by the build
-  std::size_t windingQueries = 0;       ///< fast winding number evaluations made by the build
-  std::size_t pRefinements = 0;         ///< degree raised by one
-  std::size_t hRefinements = 0;         ///< cell split into 8
-  std::size_t trimmedLeaves = 0;        ///< leaves whose degree was lowered after the refinement
-  bool budgetReached = false;           ///< maximumCoefficients or memoryLimit stopped the refinement
-  std::size_t leavesAboveTarget = 0;    ///< leaves whose estimate still exceeds their target (depth/degree/budget limits)
-  int continuityIterations = 0;         ///< conjugate gradient iterations (at most 50)
-  double jumpBefore = 0.0;              ///< RMS value jump over shared faces before the post-process
-  double jumpAfter = 0.0;               ///< ... and after
-  std::size_t unboundedLeaves = 0;      ///< leaves with an infinite errorBound (a sign jump off the surface)
+  std::size_t distanceQueries = 0;   ///< exact closest-point queries made by the build
+  std::size_t windingQueries = 0;    ///< fast winding number evaluations made by the build
+  std::size_t pRefinements = 0;      ///< degree raised by one
+  std::size_t hRefinements = 0;      ///< cell split into 8
+  std::size_t trimmedLeaves = 0;     ///< leaves whose degree was lowered after the refinement
+  bool budgetReached = false;        ///< maximumCoefficients or memoryLimit stopped the refinement
+  std::size_t leavesAboveTarget = 0; ///< leaves whose estimate still exceeds their target (depth/degree/budget limits)
+  int continuityIterations = 0;      ///< conjugate gradient iterations (at most 50)
+  double jumpBefore = 0.0;           ///< RMS value jump over shared faces before the post-process
+  double jumpAfter = 0.0;            ///< ... and after
+  std::size_t unboundedLeaves = 0;   ///< leaves with an infinite errorBound (a sign jump off the surface)
   /// The robust sign may change away from the surface, so it is not constant
   /// in surface-free balls (an open mesh: its winding number passes 1/2
   /// across a hole). Octree fields: some leaf found such a jump
   /// (unboundedLeaves > 0). Exact fields: the sign is the winding number and
   /// the mesh is not a cycle (MeshReport::unbalancedEdges > 0).
   bool signJumpsOffSurface = false;
-  double maximumFiniteBound = 0.0;      ///< largest finite errorBound over the leaves (far field: large)
+  double maximumFiniteBound = 0.0; ///< largest finite errorBound over the leaves (far field: large)
   double secondsRefinement = 0.0, secondsContinuity = 0.0, secondsBounds = 0.0;
 };
 
@@ -166,8 +167,8 @@ public:
   /// for its far-field approximation), possibly 0.
   bool exactInside(const Vec3& p, double surfaceFree, double& holdsWithin) const;
 
-  const Box3& domain() const;       ///< padded box the octree covers
-  const Box3& meshBounds() const;   ///< the mesh's own bounding box
+  const Box3& domain() const;     ///< padded box the octree covers
+  const Box3& meshBounds() const; ///< the mesh's own bounding box
   const SdfStats& stats() const;
   const SdfOptions& options() const;
   const MeshDistance& exact() const;

@@ -1,8 +1,8 @@
 #include "sph/ParticleVolume.h"
 
+#include "sph/SphDensity.h"
 #include "support/Errors.h"
 #include "support/Parallel.h"
-#include "sph/SphDensity.h"
 
 #include <chrono>
 #include <cmath>
@@ -12,7 +12,9 @@ namespace leaven {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 /// Output-frame volume of a unit prepared-frame volume.
 double volumeUnit(const AxisAlignedMap& toPrepared, OutputFrame frame) {
@@ -25,10 +27,13 @@ std::vector<Vec3> preparedPositions(const std::vector<Vec3>& positions, const Ax
   if (frame == OutputFrame::Prepared)
     return positions;
   std::vector<Vec3> out(positions.size());
-  parallelFor(0, positions.size(), [&](std::size_t i0, std::size_t i1) {
-    for (std::size_t i = i0; i < i1; ++i)
-      out[i] = toPrepared.apply(positions[i]);
-  }, 65536);
+  parallelFor(
+      0, positions.size(),
+      [&](std::size_t i0, std::size_t i1) {
+        for (std::size_t i = i0; i < i1; ++i)
+          out[i] = toPrepared.apply(positions[i]);
+      },
+      65536);
   return out;
 }
 
@@ -74,16 +79,19 @@ std::vector<char> firstLayer(const std::vector<Vec3>& prepared, const SignedDist
   const double reach = domain.clearance() + spacing;
   const Box3& walls = domain.wallBox();
   std::vector<char> layer(prepared.size());
-  parallelFor(0, prepared.size(), [&](std::size_t i0, std::size_t i1) {
-    for (std::size_t i = i0; i < i1; ++i) {
-      const Vec3& p = prepared[i];
-      bool near = o.invert && std::min((p - walls.min()).minCoeff(), (walls.max() - p).minCoeff()) < spacing;
-      near = near || surfaceWithin(field, p, reach);
-      for (std::size_t k = 0; k < o.obstacles.size() && !near; ++k)
-        near = surfaceWithin(*o.obstacles[k], p, reach);
-      layer[i] = near;
-    }
-  }, 256);
+  parallelFor(
+      0, prepared.size(),
+      [&](std::size_t i0, std::size_t i1) {
+        for (std::size_t i = i0; i < i1; ++i) {
+          const Vec3& p = prepared[i];
+          bool near = o.invert && std::min((p - walls.min()).minCoeff(), (walls.max() - p).minCoeff()) < spacing;
+          near = near || surfaceWithin(field, p, reach);
+          for (std::size_t k = 0; k < o.obstacles.size() && !near; ++k)
+            near = surfaceWithin(*o.obstacles[k], p, reach);
+          layer[i] = near;
+        }
+      },
+      256);
   return layer;
 }
 

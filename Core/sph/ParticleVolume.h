@@ -41,9 +41,9 @@
 /// volume even under a non-uniform Scale). Parallel, deterministic: the
 /// output does not depend on the thread count.
 
+#include "domain/VolumeDomain.h"
 #include "mesh/MeshPreparation.h"
 #include "sdf/SignedDistanceField.h"
-#include "domain/VolumeDomain.h"
 
 #include <memory>
 #include <string>
@@ -57,16 +57,16 @@ struct ParticleVolumeOptions {
 };
 
 struct ParticleVolumes {
-  std::vector<double> volume;     ///< per particle, in the output frame's unit cubed
-  std::string method;             ///< "Lattice", "SphNumberDensity" or "AkinciBoundary"
-  std::string kernel;             ///< "CubicSplineM4", or "" for the lattice
-  double smoothingLength = 0.0;   ///< h (prepared frame); 0 for the lattice
-  double support = 0.0;           ///< 2h (prepared frame); 0 for the lattice
-  double scale = 1.0;             ///< blue noise: the first layer's factor (all particles' without one); else 1
+  std::vector<double> volume;        ///< per particle, in the output frame's unit cubed
+  std::string method;                ///< "Lattice", "SphNumberDensity" or "AkinciBoundary"
+  std::string kernel;                ///< "CubicSplineM4", or "" for the lattice
+  double smoothingLength = 0.0;      ///< h (prepared frame); 0 for the lattice
+  double support = 0.0;              ///< 2h (prepared frame); 0 for the lattice
+  double scale = 1.0;                ///< blue noise: the first layer's factor (all particles' without one); else 1
   std::size_t boundaryParticles = 0; ///< blue noise: particles of the first layer, scaled
-  double rawSum = 0.0;            ///< blue noise: sum of 1 / sum_j W before the scaling (output frame)
-  double target = 0.0;            ///< blue noise: the volume the sum is made equal to (output frame); else 0
-  double sum = 0.0;               ///< sum of volume (output frame)
+  double rawSum = 0.0;               ///< blue noise: sum of 1 / sum_j W before the scaling (output frame)
+  double target = 0.0;               ///< blue noise: the volume the sum is made equal to (output frame); else 0
+  double sum = 0.0;                  ///< sum of volume (output frame)
   double seconds = 0.0;
 };
 
@@ -83,8 +83,8 @@ ParticleVolumes latticeVolumes(std::size_t count, double volumePerPoint, const A
 /// (boundaryParticles = 0). \throw InvalidInput as VolumeDomain does, or for a
 /// domain without volume while there are particles.
 ParticleVolumes blueNoiseVolumes(const std::vector<Vec3>& positions, const SignedDistanceField& field,
-                                 const VolumeDomainOptions& domain, const AxisAlignedMap& toPrepared,
-                                 OutputFrame frame, int threads = 0);
+                                 const VolumeDomainOptions& domain, const AxisAlignedMap& toPrepared, OutputFrame frame,
+                                 int threads = 0);
 
 /// Akinci et al.'s boundary volumes of surface samples of spacing \p spacing
 /// (d, prepared frame). \throw InvalidInput for a spacing that is not finite and positive.

@@ -45,10 +45,13 @@ NeighbourBins::NeighbourBins(const std::vector<Vec3>& points, double cell) : poi
   for (int a = 0; a < 3; ++a)
     dims_[a] = static_cast<std::int64_t>(std::floor(box.sizes()[a] / cell_)) + 3;
   std::vector<std::uint64_t> keys(points.size());
-  parallelFor(0, points.size(), [&](std::size_t i0, std::size_t i1) {
-    for (std::size_t i = i0; i < i1; ++i)
-      keys[i] = linear(clampedBinOf(points[i]));
-  }, 65536);
+  parallelFor(
+      0, points.size(),
+      [&](std::size_t i0, std::size_t i1) {
+        for (std::size_t i = i0; i < i1; ++i)
+          keys[i] = linear(clampedBinOf(points[i]));
+      },
+      65536);
   start_.assign(static_cast<std::size_t>(dims_[0] * dims_[1] * dims_[2]) + 1, 0);
   for (std::uint64_t k : keys)
     ++start_[k + 1];
@@ -133,18 +136,21 @@ std::vector<double> kernelSums(const std::vector<Vec3>& x, const NeighbourBins& 
     throw InvalidInput("kernelSums: the bins must be at least as wide as the kernel's support");
   std::vector<double> sum(x.size());
   const double support2 = w.support() * w.support();
-  parallelFor(0, x.size(), [&](std::size_t i0, std::size_t i1) {
-    for (std::size_t i = i0; i < i1; ++i) {
-      double s = 0.0;
-      bins.forNeighbours(x[i], [&](std::uint32_t j) {
-        // Most of the 27 bins lie beyond the support: W = 0 there, no square root.
-        const double d2 = (x[i] - x[j]).squaredNorm();
-        if (d2 < support2)
-          s += w.value(std::sqrt(d2));
-      });
-      sum[i] = s;
-    }
-  }, 256);
+  parallelFor(
+      0, x.size(),
+      [&](std::size_t i0, std::size_t i1) {
+        for (std::size_t i = i0; i < i1; ++i) {
+          double s = 0.0;
+          bins.forNeighbours(x[i], [&](std::uint32_t j) {
+            // Most of the 27 bins lie beyond the support: W = 0 there, no square root.
+            const double d2 = (x[i] - x[j]).squaredNorm();
+            if (d2 < support2)
+              s += w.value(std::sqrt(d2));
+          });
+          sum[i] = s;
+        }
+      },
+      256);
   return sum;
 }
 

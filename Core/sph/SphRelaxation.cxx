@@ -1,7 +1,7 @@
 #include "sph/SphRelaxation.h"
 
-#include "support/Parallel.h"
 #include "support/Errors.h"
+#include "support/Parallel.h"
 #include "support/RadixSort.h"
 
 #include <algorithm>
@@ -109,36 +109,43 @@ struct PairList {
     first.assign(x.size() + 1, 0);
     progress.report(0.1);
     // Seconds on a million particles: report (and answer an abort) between chunks.
-    parallelForWithProgress(blocks, [&](std::size_t b0, std::size_t b1) {
-      for (std::size_t b = b0; b < b1; ++b) {
-        std::vector<std::uint32_t>& list = perBlock[b];
-        for (std::size_t i = b * kBlock; i < std::min(x.size(), (b + 1) * kBlock); ++i) {
-          const std::size_t before = list.size();
-          if (!wanted[i])
-            continue; // first[i + 1] is 0 already
-          bins.forNeighbours(x[i], rings, [&](std::uint32_t j) {
-            const double d2 = (x[i] - x[j]).squaredNorm();
-            if (j != i && d2 < reach2) {
-              list.push_back(j);
-              if (d2 < near2) { // near pairs first, in their order
-                std::swap(list[before + near[i]], list.back());
-                ++near[i];
-              }
+    parallelForWithProgress(
+        blocks,
+        [&](std::size_t b0, std::size_t b1) {
+          for (std::size_t b = b0; b < b1; ++b) {
+            std::vector<std::uint32_t>& list = perBlock[b];
+            for (std::size_t i = b * kBlock; i < std::min(x.size(), (b + 1) * kBlock); ++i) {
+              const std::size_t before = list.size();
+              if (!wanted[i])
+                continue; // first[i + 1] is 0 already
+              bins.forNeighbours(x[i], rings, [&](std::uint32_t j) {
+                const double d2 = (x[i] - x[j]).squaredNorm();
+                if (j != i && d2 < reach2) {
+                  list.push_back(j);
+                  if (d2 < near2) { // near pairs first, in their order
+                    std::swap(list[before + near[i]], list.back());
+                    ++near[i];
+                  }
+                }
+              });
+              first[i + 1] = list.size() - before;
             }
-          });
-          first[i + 1] = list.size() - before;
-        }
-      }
-    }, progress.sub(0.1, 0.9), 1);
+          }
+        },
+        progress.sub(0.1, 0.9), 1);
     for (std::size_t i = 0; i < x.size(); ++i)
       first[i + 1] += first[i];
     other.resize(first.back());
-    parallelFor(0, blocks, [&](std::size_t b0, std::size_t b1) {
-      for (std::size_t b = b0; b < b1; ++b) {
-        std::copy(perBlock[b].begin(), perBlock[b].end(), other.begin() + static_cast<std::ptrdiff_t>(first[b * kBlock]));
-        std::vector<std::uint32_t>().swap(perBlock[b]);
-      }
-    }, 1);
+    parallelFor(
+        0, blocks,
+        [&](std::size_t b0, std::size_t b1) {
+          for (std::size_t b = b0; b < b1; ++b) {
+            std::copy(perBlock[b].begin(), perBlock[b].end(),
+                      other.begin() + static_cast<std::ptrdiff_t>(first[b * kBlock]));
+            std::vector<std::uint32_t>().swap(perBlock[b]);
+          }
+        },
+        1);
   }
 };
 
@@ -147,10 +154,13 @@ struct PairList {
 std::vector<char> interiorParticles(const std::vector<Vec3>& x, const VolumeDomain& domain, double depth,
                                     const Progress& progress) {
   std::vector<char> interior(x.size());
-  parallelForWithProgress(x.size(), [&](std::size_t i0, std::size_t i1) {
-    for (std::size_t i = i0; i < i1; ++i)
-      interior[i] = deepInDomain(domain, x[i], std::array<double, 1>{depth})[0];
-  }, progress, 256);
+  parallelForWithProgress(
+      x.size(),
+      [&](std::size_t i0, std::size_t i1) {
+        for (std::size_t i = i0; i < i1; ++i)
+          interior[i] = deepInDomain(domain, x[i], std::array<double, 1>{depth})[0];
+      },
+      progress, 256);
   return interior;
 }
 
@@ -165,16 +175,19 @@ void dilate(const std::vector<Vec3>& x, const NeighbourBins& bins, double reach,
   const std::size_t blocks = (from.size() + kBlock - 1) / kBlock;
   std::vector<std::vector<std::uint32_t>> found(blocks);
   const double reach2 = reach * reach;
-  parallelFor(0, blocks, [&](std::size_t b0, std::size_t b1) {
-    for (std::size_t b = b0; b < b1; ++b)
-      for (std::size_t m = b * kBlock; m < std::min(from.size(), (b + 1) * kBlock); ++m) {
-        const Vec3& p = x[from[m]];
-        bins.forNeighbours(p, [&](std::uint32_t j) {
-          if (levels[j] == 0 && (x[j] - p).squaredNorm() < reach2)
-            found[b].push_back(j);
-        });
-      }
-  }, 1);
+  parallelFor(
+      0, blocks,
+      [&](std::size_t b0, std::size_t b1) {
+        for (std::size_t b = b0; b < b1; ++b)
+          for (std::size_t m = b * kBlock; m < std::min(from.size(), (b + 1) * kBlock); ++m) {
+            const Vec3& p = x[from[m]];
+            bins.forNeighbours(p, [&](std::uint32_t j) {
+              if (levels[j] == 0 && (x[j] - p).squaredNorm() < reach2)
+                found[b].push_back(j);
+            });
+          }
+      },
+      1);
   for (const auto& list : found)
     for (std::uint32_t j : list)
       if (levels[j] == 0) {
@@ -185,9 +198,9 @@ void dilate(const std::vector<Vec3>& x, const NeighbourBins& bins, double reach,
 
 } // namespace
 
-SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDomain& domain,
-                                   const SphMeasure& measure, const SphRelaxationOptions& options,
-                                   const Progress& progress, const std::vector<char>& movable) {
+SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDomain& domain, const SphMeasure& measure,
+                                   const SphRelaxationOptions& options, const Progress& progress,
+                                   const std::vector<char>& movable) {
   SphRelaxationStats stats;
   if (positions.empty() || options.iterations <= 0)
     return stats;
@@ -238,10 +251,13 @@ SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDom
     for (std::size_t i = 0; i < n; ++i)
       box.extend(positions[original(i)]);
     std::vector<std::uint64_t> keys(n);
-    parallelFor(0, n, [&](std::size_t i0, std::size_t i1) {
-      for (std::size_t i = i0; i < i1; ++i)
-        keys[i] = mortonKey(positions[original(i)], box.min(), w.support());
-    }, 65536);
+    parallelFor(
+        0, n,
+        [&](std::size_t i0, std::size_t i1) {
+          for (std::size_t i = i0; i < i1; ++i)
+            keys[i] = mortonKey(positions[original(i)], box.min(), w.support());
+        },
+        65536);
     order = radixSortedOrder(std::move(keys));
   }
   std::vector<Vec3> x(n);
@@ -267,17 +283,20 @@ SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDom
   // Shares of the progress: the depths below, the pair list, then the iterations.
   constexpr double kDepthsShare = 0.2, kPairsShare = 0.1;
   // Seconds on a million particles (a bounded triangle search each): report between chunks.
-  parallelForWithProgress(n, [&](std::size_t i0, std::size_t i1) {
-    for (std::size_t i = i0; i < i1; ++i) {
-      if (level[i] < 2)
-        continue;
-      const auto deep = deepInDomain(domain, x[i], std::array<double, 3>{depth, depth - halfSkin, reach});
-      measured[i] = deep[0];
-      constrained[i] = deep[0] || deep[1];
-      if (level[i] == 3)
-        room[i] = deep[2] ? halfSkin * (1.0 - 1e-9) : 0.0;
-    }
-  }, progress.sub(0.0, kDepthsShare), 256);
+  parallelForWithProgress(
+      n,
+      [&](std::size_t i0, std::size_t i1) {
+        for (std::size_t i = i0; i < i1; ++i) {
+          if (level[i] < 2)
+            continue;
+          const auto deep = deepInDomain(domain, x[i], std::array<double, 3>{depth, depth - halfSkin, reach});
+          measured[i] = deep[0];
+          constrained[i] = deep[0] || deep[1];
+          if (level[i] == 3)
+            room[i] = deep[2] ? halfSkin * (1.0 - 1e-9) : 0.0;
+        }
+      },
+      progress.sub(0.0, kDepthsShare), 256);
   std::size_t constraints = 0;
   for (std::size_t i = 0; i < n; ++i) {
     stats.interior += measured[i] != 0;
@@ -311,13 +330,16 @@ SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDom
   }
   std::vector<float> fx(n), fy(n), fz(n), flambda(n);
   const auto copyPositions = [&] {
-    parallelFor(0, n, [&](std::size_t i0, std::size_t i1) {
-      for (std::size_t i = i0; i < i1; ++i) {
-        fx[i] = static_cast<float>(x[i].x() - centre.x());
-        fy[i] = static_cast<float>(x[i].y() - centre.y());
-        fz[i] = static_cast<float>(x[i].z() - centre.z());
-      }
-    }, 4096);
+    parallelFor(
+        0, n,
+        [&](std::size_t i0, std::size_t i1) {
+          for (std::size_t i = i0; i < i1; ++i) {
+            fx[i] = static_cast<float>(x[i].x() - centre.x());
+            fy[i] = static_cast<float>(x[i].y() - centre.y());
+            fz[i] = static_cast<float>(x[i].z() - centre.z());
+          }
+        },
+        4096);
   };
   copyPositions();
   const float inverseHf = static_cast<float>(inverseH), hf = static_cast<float>(w.h);
@@ -330,57 +352,60 @@ SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDom
     // and W' / |d| = -slopeScale t^2 / |d| with t = max(0, 2 - q), which is 0
     // on the skin's pairs. A row with a pair nearer than h (only an input
     // closer than 2r has one) is summed again exactly, in double precision.
-    parallelFor(0, n, [&](std::size_t i0, std::size_t i1) {
-      for (std::size_t i = i0; i < i1; ++i) {
-        if (!constrained[i] && room[i] == 0.0)
-          continue;
-        const std::size_t k0 = pairs.first[i], k1 = pairs.first[i + 1];
-        const float xi = fx[i], yi = fy[i], zi = fz[i];
-        float sum = 0.0f, squares = 0.0f, gx = 0.0f, gy = 0.0f, gz = 0.0f;
-        bool inner = false;
-        for (std::size_t k = k0; k < k1; ++k) {
-          const std::uint32_t j = pairs.other[k];
-          const float dx = xi - fx[j], dy = yi - fy[j], dz = zi - fz[j];
-          const float len = std::sqrt(dx * dx + dy * dy + dz * dz);
-          const float t = std::max(0.0f, 2.0f - len * inverseHf);
-          const float t2 = t * t, slope = t2 / len;
-          inner |= len < hf;
-          sum += t2 * t;
-          squares += t2 * t2; // (slope |d|)^2
-          factor[k] = slope;
-          gx += slope * dx;
-          gy += slope * dy;
-          gz += slope * dz;
-        }
-        double total = sum, squareSum = squares;
-        Vec3 gradient(gx, gy, gz);
-        if (inner) {
-          total = squareSum = 0.0;
-          gradient.setZero();
-          for (std::size_t k = k0; k < k1; ++k) {
-            const Vec3 d = x[i] - x[pairs.other[k]];
-            const double len = d.norm();
-            double value = 0.0, slope = 0.0;
-            if (len >= w.h) {
-              const double t = std::max(0.0, 2.0 - len * inverseH);
-              value = t * t * t;
-              slope = t * t / len;
-            } else if (len > 0.0) {
-              value = 4.0 * w.value(len) / w.sigma;
-              slope = -w.derivative(len) / slopeScale / len;
-            } else {
-              value = 4.0; // W(0)
+    parallelFor(
+        0, n,
+        [&](std::size_t i0, std::size_t i1) {
+          for (std::size_t i = i0; i < i1; ++i) {
+            if (!constrained[i] && room[i] == 0.0)
+              continue;
+            const std::size_t k0 = pairs.first[i], k1 = pairs.first[i + 1];
+            const float xi = fx[i], yi = fy[i], zi = fz[i];
+            float sum = 0.0f, squares = 0.0f, gx = 0.0f, gy = 0.0f, gz = 0.0f;
+            bool inner = false;
+            for (std::size_t k = k0; k < k1; ++k) {
+              const std::uint32_t j = pairs.other[k];
+              const float dx = xi - fx[j], dy = yi - fy[j], dz = zi - fz[j];
+              const float len = std::sqrt(dx * dx + dy * dy + dz * dz);
+              const float t = std::max(0.0f, 2.0f - len * inverseHf);
+              const float t2 = t * t, slope = t2 / len;
+              inner |= len < hf;
+              sum += t2 * t;
+              squares += t2 * t2; // (slope |d|)^2
+              factor[k] = slope;
+              gx += slope * dx;
+              gy += slope * dy;
+              gz += slope * dz;
             }
-            total += value;
-            factor[k] = static_cast<float>(slope);
-            gradient += slope * d;
-            squareSum += slope * slope * len * len;
+            double total = sum, squareSum = squares;
+            Vec3 gradient(gx, gy, gz);
+            if (inner) {
+              total = squareSum = 0.0;
+              gradient.setZero();
+              for (std::size_t k = k0; k < k1; ++k) {
+                const Vec3 d = x[i] - x[pairs.other[k]];
+                const double len = d.norm();
+                double value = 0.0, slope = 0.0;
+                if (len >= w.h) {
+                  const double t = std::max(0.0, 2.0 - len * inverseH);
+                  value = t * t * t;
+                  slope = t * t / len;
+                } else if (len > 0.0) {
+                  value = 4.0 * w.value(len) / w.sigma;
+                  slope = -w.derivative(len) / slopeScale / len;
+                } else {
+                  value = 4.0; // W(0)
+                }
+                total += value;
+                factor[k] = static_cast<float>(slope);
+                gradient += slope * d;
+                squareSum += slope * slope * len * len;
+              }
+            }
+            rho[i] = mass * (w.value(0.0) + 0.25 * w.sigma * total);
+            lambda[i] = slopeScale * slopeScale * (gradient.squaredNorm() + squareSum);
           }
-        }
-        rho[i] = mass * (w.value(0.0) + 0.25 * w.sigma * total);
-        lambda[i] = slopeScale * slopeScale * (gradient.squaredNorm() + squareSum);
-      }
-    }, 256);
+        },
+        256);
     double total = 0.0;
     for (std::size_t i = 0; i < n; ++i)
       if (constrained[i])
@@ -391,45 +416,51 @@ SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDom
     stats.mean = mean;
     // lambda_i = -C_i / sum_k |grad_k C_i|^2, grad_k C_i = (m / rho_bar) grad W.
     const double scale = mass / mean;
-    parallelFor(0, n, [&](std::size_t i0, std::size_t i1) {
-      for (std::size_t i = i0; i < i1; ++i) {
-        const double g2 = lambda[i] * scale * scale;
-        lambda[i] = constrained[i] && g2 > 0.0 ? -(rho[i] / mean - 1.0) / g2 : 0.0;
-        flambda[i] = static_cast<float>(lambda[i]);
-      }
-    }, 4096);
+    parallelFor(
+        0, n,
+        [&](std::size_t i0, std::size_t i1) {
+          for (std::size_t i = i0; i < i1; ++i) {
+            const double g2 = lambda[i] * scale * scale;
+            lambda[i] = constrained[i] && g2 > 0.0 ? -(rho[i] / mean - 1.0) / g2 : 0.0;
+            flambda[i] = static_cast<float>(lambda[i]);
+          }
+        },
+        4096);
     // dx_i = omega (m / rho_bar) sum_j (lambda_i + lambda_j) grad W, capped and
     // kept within the particle's room (halved twice, else dropped).
     const double stepScale = -options.relaxationFactor * scale * slopeScale;
-    parallelFor(0, n, [&](std::size_t i0, std::size_t i1) {
-      for (std::size_t i = i0; i < i1; ++i) {
-        proposed[i] = x[i];
-        if (room[i] == 0.0)
-          continue;
-        const float xi = fx[i], yi = fy[i], zi = fz[i], li = flambda[i];
-        float sx = 0.0f, sy = 0.0f, sz = 0.0f;
-        for (std::size_t k = pairs.first[i]; k < pairs.first[i + 1]; ++k) {
-          const std::uint32_t j = pairs.other[k];
-          const float f = (li + flambda[j]) * factor[k];
-          sx += f * (xi - fx[j]);
-          sy += f * (yi - fy[j]);
-          sz += f * (zi - fz[j]);
-        }
-        Vec3 step(sx, sy, sz);
-        step *= stepScale;
-        step += options.momentum * previous[i]; // heavy ball: a share of the last iteration's move
-        const double length = step.norm();
-        if (!(length > 0.0))
-          continue;
-        if (length > cap)
-          step *= cap / length;
-        for (double f = 1.0; f >= 0.25; f *= 0.5)
-          if ((x[i] + f * step - start[i]).squaredNorm() < room[i] * room[i]) {
-            proposed[i] = x[i] + f * step;
-            break;
+    parallelFor(
+        0, n,
+        [&](std::size_t i0, std::size_t i1) {
+          for (std::size_t i = i0; i < i1; ++i) {
+            proposed[i] = x[i];
+            if (room[i] == 0.0)
+              continue;
+            const float xi = fx[i], yi = fy[i], zi = fz[i], li = flambda[i];
+            float sx = 0.0f, sy = 0.0f, sz = 0.0f;
+            for (std::size_t k = pairs.first[i]; k < pairs.first[i + 1]; ++k) {
+              const std::uint32_t j = pairs.other[k];
+              const float f = (li + flambda[j]) * factor[k];
+              sx += f * (xi - fx[j]);
+              sy += f * (yi - fy[j]);
+              sz += f * (zi - fz[j]);
+            }
+            Vec3 step(sx, sy, sz);
+            step *= stepScale;
+            step += options.momentum * previous[i]; // heavy ball: a share of the last iteration's move
+            const double length = step.norm();
+            if (!(length > 0.0))
+              continue;
+            if (length > cap)
+              step *= cap / length;
+            for (double f = 1.0; f >= 0.25; f *= 0.5)
+              if ((x[i] + f * step - start[i]).squaredNorm() < room[i] * room[i]) {
+                proposed[i] = x[i] + f * step;
+                break;
+              }
           }
-      }
-    }, 256);
+        },
+        256);
     // No pair may end closer than 2r (nor closer than it was). Of a pair that
     // would, the particle that moves farther (the higher index on a tie)
     // yields: its move is undone. Again, next to the moves just undone, until
@@ -442,22 +473,25 @@ SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDom
       if (proposed[i] != x[i])
         check.push_back(static_cast<std::uint32_t>(i));
     // First round: every moving particle against its near pairs.
-    parallelFor(0, check.size(), [&](std::size_t m0, std::size_t m1) {
-      for (std::size_t m = m0; m < m1; ++m) {
-        const std::uint32_t i = check[m];
-        const std::size_t k0 = pairs.first[i], k1 = k0 + pairs.near[i];
-        const double di = (proposed[i] - x[i]).squaredNorm();
-        char yields = 0;
-        for (std::size_t k = k0; k < k1 && !yields; ++k) {
-          const std::uint32_t j = pairs.other[k];
-          if ((proposed[i] - proposed[j]).squaredNorm() < std::min(minimum2, (x[i] - x[j]).squaredNorm())) {
-            const double dj = (proposed[j] - x[j]).squaredNorm();
-            yields = di > dj || (di == dj && i > j);
+    parallelFor(
+        0, check.size(),
+        [&](std::size_t m0, std::size_t m1) {
+          for (std::size_t m = m0; m < m1; ++m) {
+            const std::uint32_t i = check[m];
+            const std::size_t k0 = pairs.first[i], k1 = k0 + pairs.near[i];
+            const double di = (proposed[i] - x[i]).squaredNorm();
+            char yields = 0;
+            for (std::size_t k = k0; k < k1 && !yields; ++k) {
+              const std::uint32_t j = pairs.other[k];
+              if ((proposed[i] - proposed[j]).squaredNorm() < std::min(minimum2, (x[i] - x[j]).squaredNorm())) {
+                const double dj = (proposed[j] - x[j]).squaredNorm();
+                yields = di > dj || (di == dj && i > j);
+              }
+            }
+            yield[i] = yields;
           }
-        }
-        yield[i] = yields;
-      }
-    }, 256);
+        },
+        256);
     changedList.clear();
     for (std::uint32_t i : check)
       if (yield[i]) {
@@ -475,20 +509,23 @@ SphRelaxationStats relaxSphDensity(std::vector<Vec3>& positions, const VolumeDom
       stats.undoneMoves += changedList.size();
       const std::size_t blocks = (changedList.size() + kBlock - 1) / kBlock;
       blockYields.resize(blocks);
-      parallelFor(0, blocks, [&](std::size_t b0, std::size_t b1) {
-        for (std::size_t b = b0; b < b1; ++b) {
-          blockYields[b].clear();
-          for (std::size_t m = b * kBlock; m < std::min(changedList.size(), (b + 1) * kBlock); ++m) {
-            const std::uint32_t i = changedList[m];
-            for (std::size_t k = pairs.first[i]; k < pairs.first[i] + pairs.near[i]; ++k) {
-              const std::uint32_t j = pairs.other[k];
-              if (proposed[j] != x[j] &&
-                  (proposed[j] - x[i]).squaredNorm() < std::min(minimum2, (x[j] - x[i]).squaredNorm()))
-                blockYields[b].push_back(j);
+      parallelFor(
+          0, blocks,
+          [&](std::size_t b0, std::size_t b1) {
+            for (std::size_t b = b0; b < b1; ++b) {
+              blockYields[b].clear();
+              for (std::size_t m = b * kBlock; m < std::min(changedList.size(), (b + 1) * kBlock); ++m) {
+                const std::uint32_t i = changedList[m];
+                for (std::size_t k = pairs.first[i]; k < pairs.first[i] + pairs.near[i]; ++k) {
+                  const std::uint32_t j = pairs.other[k];
+                  if (proposed[j] != x[j] &&
+                      (proposed[j] - x[i]).squaredNorm() < std::min(minimum2, (x[j] - x[i]).squaredNorm()))
+                    blockYields[b].push_back(j);
+                }
+              }
             }
-          }
-        }
-      }, 1);
+          },
+          1);
       changedList.clear();
       for (std::size_t b = 0; b < blocks; ++b)
         for (std::uint32_t j : blockYields[b])

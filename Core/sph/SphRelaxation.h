@@ -56,9 +56,9 @@
 /// order: the result does not depend on the thread count. Called in rounds by
 /// the blue-noise sampler, with the fill in between (VolumeBlueNoiseSampler.h).
 
-#include "support/Progress.h"
-#include "sph/SphDensity.h"
 #include "domain/VolumeDomain.h"
+#include "sph/SphDensity.h"
+#include "support/Progress.h"
 
 #include <vector>
 
@@ -73,12 +73,12 @@ struct SphRelaxationOptions {
 };
 
 struct SphRelaxationStats {
-  std::size_t interior = 0;      ///< particles with a density constraint
-  DensityStatistics before;      ///< over them, at the start
-  int iterations = 0;            ///< run (fewer when nothing moves)
-  std::size_t undoneMoves = 0;   ///< moves undone for the spacing, over all iterations
-  std::size_t moved = 0;         ///< particles that end elsewhere than they started
-  double mean = 0.0;             ///< rho_bar, the constrained particles' mean density at the last iteration
+  std::size_t interior = 0;    ///< particles with a density constraint
+  DensityStatistics before;    ///< over them, at the start
+  int iterations = 0;          ///< run (fewer when nothing moves)
+  std::size_t undoneMoves = 0; ///< moves undone for the spacing, over all iterations
+  std::size_t moved = 0;       ///< particles that end elsewhere than they started
+  double mean = 0.0;           ///< rho_bar, the constrained particles' mean density at the last iteration
 };
 
 /// Particles deeper than \p depth inside the sampled region: at least that

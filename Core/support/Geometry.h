@@ -26,7 +26,9 @@ inline std::int64_t cellIndex(double x, double origin, double cellSize) {
 
 /// Boxes. Eigen's own contains()/intersects() take an empty box (min > max)
 /// at its word; these treat it as containing nothing.
-inline Box3 grown(const Box3& box, double by) { return Box3(box.min().array() - by, box.max().array() + by); }
+inline Box3 grown(const Box3& box, double by) {
+  return Box3(box.min().array() - by, box.max().array() + by);
+}
 inline bool containsPoint(const Box3& box, const Vec3& p) {
   return (box.min().array() <= p.array()).all() && (p.array() <= box.max().array()).all();
 }

@@ -80,8 +80,7 @@ template <class F> decltype(auto) withThreads(int threads, F&& f) {
 
 /// Calls body(first, last) on disjoint sub-ranges covering [begin, end).
 /// The partition is not fixed, so body must not depend on it.
-template <class Body>
-void parallelFor(std::size_t begin, std::size_t end, const Body& body, std::size_t grain = 1) {
+template <class Body> void parallelFor(std::size_t begin, std::size_t end, const Body& body, std::size_t grain = 1) {
   if (begin >= end)
     return;
 #ifdef LEAVEN_HAVE_TBB
@@ -94,7 +93,8 @@ void parallelFor(std::size_t begin, std::size_t end, const Body& body, std::size
   // exception stops the loop and is rethrown here.
   int& mode = detail::stdThreadsOfThisThread();
   const std::size_t g = std::max<std::size_t>(grain, 1), n = end - begin;
-  const int threads = mode < 0 ? 1 : static_cast<int>(std::min<std::size_t>(effectiveThreadCount(mode), (n + g - 1) / g));
+  const int threads =
+      mode < 0 ? 1 : static_cast<int>(std::min<std::size_t>(effectiveThreadCount(mode), (n + g - 1) / g));
   if (threads <= 1) {
     const int saved = mode;
     mode = -1;
@@ -115,7 +115,8 @@ void parallelFor(std::size_t begin, std::size_t end, const Body& body, std::size
     detail::stdThreadsOfThisThread() = -1;
     try {
       const std::size_t stride = chunk * static_cast<std::size_t>(threads);
-      for (std::size_t b = begin + chunk * static_cast<std::size_t>(t); b < end && !stop.load(); b += std::min(stride, end - b))
+      for (std::size_t b = begin + chunk * static_cast<std::size_t>(t); b < end && !stop.load();
+           b += std::min(stride, end - b))
         body(b, std::min(end, b + chunk));
     } catch (...) {
       std::lock_guard<std::mutex> lock(errorMutex);
@@ -186,9 +187,8 @@ void parallelForChunked(std::size_t n, const Body& body, const Between& between,
 /// calling thread.
 template <class Body>
 void parallelForWithProgress(std::size_t n, const Body& body, const Progress& progress, std::size_t grain = 1) {
-  parallelForChunked(n, body, [&](std::size_t done) {
-    progress.report(static_cast<double>(done) / static_cast<double>(n));
-  }, grain);
+  parallelForChunked(
+      n, body, [&](std::size_t done) { progress.report(static_cast<double>(done) / static_cast<double>(n)); }, grain);
 }
 
 } // namespace leaven

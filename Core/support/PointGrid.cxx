@@ -74,24 +74,27 @@ double PointGrid::minimumPairDistance(double maxDistance) const {
   const std::size_t n = points_.size();
   std::vector<double> best(n, std::numeric_limits<double>::infinity());
   const auto reach = static_cast<std::int64_t>(std::ceil(maxDistance / cellSize_));
-  parallelFor(0, n, [&](std::size_t p0, std::size_t p1) {
-    for (std::size_t p = p0; p < p1; ++p) {
-      const auto c = cellOf(points_[p]);
-      double b = maxDistance * maxDistance;
-      for (std::int64_t k = c[2] - reach; k <= c[2] + reach; ++k)
-        for (std::int64_t j = c[1] - reach; j <= c[1] + reach; ++j)
-          for (std::int64_t i = c[0] - reach; i <= c[0] + reach; ++i) {
-            const auto it = cells_.find(keyOf(i, j, k));
-            if (it == cells_.end())
-              continue;
-            for (std::uint32_t m = it->second.first; m < it->second.second; ++m)
-              if (order_[m] != p)
-                b = std::min(b, (points_[order_[m]] - points_[p]).squaredNorm());
-          }
-      if (b < maxDistance * maxDistance)
-        best[p] = std::sqrt(b);
-    }
-  }, 1024);
+  parallelFor(
+      0, n,
+      [&](std::size_t p0, std::size_t p1) {
+        for (std::size_t p = p0; p < p1; ++p) {
+          const auto c = cellOf(points_[p]);
+          double b = maxDistance * maxDistance;
+          for (std::int64_t k = c[2] - reach; k <= c[2] + reach; ++k)
+            for (std::int64_t j = c[1] - reach; j <= c[1] + reach; ++j)
+              for (std::int64_t i = c[0] - reach; i <= c[0] + reach; ++i) {
+                const auto it = cells_.find(keyOf(i, j, k));
+                if (it == cells_.end())
+                  continue;
+                for (std::uint32_t m = it->second.first; m < it->second.second; ++m)
+                  if (order_[m] != p)
+                    b = std::min(b, (points_[order_[m]] - points_[p]).squaredNorm());
+              }
+          if (b < maxDistance * maxDistance)
+            best[p] = std::sqrt(b);
+        }
+      },
+      1024);
   return n ? *std::min_element(best.begin(), best.end()) : std::numeric_limits<double>::infinity();
 }
 

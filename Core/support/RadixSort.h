@@ -62,10 +62,13 @@ template <class Vector, class Digit> void radixPasses(Vector& items, int keyBits
     std::swap(from, to);
   }
   if (from != items.data()) // an odd number of passes
-    parallelFor(0, n, [&](std::size_t i0, std::size_t i1) { std::copy(from + i0, from + i1, items.data() + i0); }, 65536);
+    parallelFor(
+        0, n, [&](std::size_t i0, std::size_t i1) { std::copy(from + i0, from + i1, items.data() + i0); }, 65536);
 }
 
-inline int bitWidth(std::uint64_t x) { return x ? 64 - __builtin_clzll(x) : 0; }
+inline int bitWidth(std::uint64_t x) {
+  return x ? 64 - __builtin_clzll(x) : 0;
+}
 
 } // namespace detail
 
@@ -74,7 +77,7 @@ inline int bitWidth(std::uint64_t x) { return x ? 64 - __builtin_clzll(x) : 0; }
 /// reused for the sort (pass them with std::move when done with them).
 /// \pre keys.size() < 2^32.
 inline BufferVector<std::uint32_t> radixSortedOrder(std::vector<std::uint64_t> keys,
-                                                   std::vector<std::uint64_t>* sortedKeys = nullptr) {
+                                                    std::vector<std::uint64_t>* sortedKeys = nullptr) {
   const std::size_t n = keys.size();
   const std::uint64_t largest = n ? *std::max_element(keys.begin(), keys.end()) : 0;
   const int keyBits = detail::bitWidth(largest);
@@ -83,18 +86,24 @@ inline BufferVector<std::uint32_t> radixSortedOrder(std::vector<std::uint64_t> k
     // Key and index packed in one word: the passes stream through memory
     // instead of gathering keys[order[i]], and only the key bits are sorted
     // (the indices start in order and the passes are stable).
-    parallelFor(0, n, [&](std::size_t i0, std::size_t i1) {
-      for (std::size_t i = i0; i < i1; ++i)
-        keys[i] = keys[i] << 32 | i;
-    }, 65536);
+    parallelFor(
+        0, n,
+        [&](std::size_t i0, std::size_t i1) {
+          for (std::size_t i = i0; i < i1; ++i)
+            keys[i] = keys[i] << 32 | i;
+        },
+        65536);
     detail::radixPasses(keys, keyBits,
                         [](std::uint64_t v, int shift, std::uint64_t mask) { return (v >> (32 + shift)) & mask; });
-    parallelFor(0, n, [&](std::size_t i0, std::size_t i1) {
-      for (std::size_t i = i0; i < i1; ++i) {
-        order[i] = static_cast<std::uint32_t>(keys[i]);
-        keys[i] >>= 32;
-      }
-    }, 65536);
+    parallelFor(
+        0, n,
+        [&](std::size_t i0, std::size_t i1) {
+          for (std::size_t i = i0; i < i1; ++i) {
+            order[i] = static_cast<std::uint32_t>(keys[i]);
+            keys[i] >>= 32;
+          }
+        },
+        65536);
     if (sortedKeys)
       *sortedKeys = std::move(keys);
     return order;

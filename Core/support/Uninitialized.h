@@ -15,9 +15,7 @@ namespace leaven {
 /// std::allocator, except that value-initialisation is default-initialisation.
 template <class T> class DefaultInitAllocator : public std::allocator<T> {
 public:
-  template <class U> struct rebind {
-    using other = DefaultInitAllocator<U>;
-  };
+  template <class U> struct rebind { using other = DefaultInitAllocator<U>; };
   DefaultInitAllocator() = default;
   template <class U> DefaultInitAllocator(const DefaultInitAllocator<U>&) noexcept {}
 

@@ -47,15 +47,16 @@ void requireAtLeast(const std::string& name, long long value, long long lo) {
     fail(name, ">= " + std::to_string(lo), std::to_string(value));
 }
 
-int hardwareThreads() { return effectiveThreadCount(0); }
+int hardwareThreads() {
+  return effectiveThreadCount(0);
+}
 
 void checkThreads(const std::string& name, int threads, std::vector<std::string>& warnings) {
   if (threads < 0)
     fail(name, ">= 0 (0 = all " + std::to_string(hardwareThreads()) + " available)", std::to_string(threads));
   if (threads > hardwareThreads())
-    warnings.push_back(name + " " + std::to_string(threads) + " is more than the " +
-                       std::to_string(hardwareThreads()) + " threads available; using " +
-                       std::to_string(hardwareThreads()));
+    warnings.push_back(name + " " + std::to_string(threads) + " is more than the " + std::to_string(hardwareThreads()) +
+                       " threads available; using " + std::to_string(hardwareThreads()));
 }
 
 } // namespace leaven

@@ -21,6 +21,7 @@ int main(int argc, char* argv[])
   sampler->Update();
 
   const vtkIdType count = sampler->GetOutput()->GetNumberOfPoints();
-  std::cout << count << " samples at minimum distance " << sampler->GetMinimumDistance() << std::endl;
+  std::cout << count << " samples at minimum distance " << sampler->GetMinimumDistance()
+            << std::endl;
   return count > 0 ? EXIT_SUCCESS : EXIT_FAILURE;
 }

@@ -238,7 +238,8 @@ void pqLeavenDisplayDefaults::watchView(pqView* view)
   if (renderView)
   {
     QObject::connect(renderView, &pqView::representationAdded, this,
-      [this, renderView](pqRepresentation* added) { this->onRepresentationAdded(renderView, added); });
+      [this, renderView](pqRepresentation* added)
+      { this->onRepresentationAdded(renderView, added); });
   }
 }
 
@@ -249,8 +250,8 @@ void pqLeavenDisplayDefaults::onRepresentationAdded(pqRenderView* view, pqRepres
   pqPipelineSource* input = representation ? representation->getInput() : nullptr;
   Style style;
   if (!input || pqApplicationCore::instance()->isLoadingState() ||
-    std::strcmp(input->getProxy()->GetXMLGroup(), "filters") != 0 ||
-    !styleFor(input->getProxy()->GetXMLName(), style))
+      std::strcmp(input->getProxy()->GetXMLGroup(), "filters") != 0 ||
+      !styleFor(input->getProxy()->GetXMLName(), style))
   {
     return;
   }
@@ -265,16 +266,19 @@ void pqLeavenDisplayDefaults::onRepresentationAdded(pqRenderView* view, pqRepres
   QPointer<pqRenderView> viewPointer(view);
   auto connection = std::make_shared<QMetaObject::Connection>();
   *connection = QObject::connect(representation, &pqDataRepresentation::dataUpdated, this,
-    [pointer, viewPointer, connection, style]() {
+    [pointer, viewPointer, connection, style]()
+    {
       QObject::disconnect(*connection);
       // Out of the render that updated the data.
-      QTimer::singleShot(0, [pointer, viewPointer, style]() {
-        if (pointer && viewPointer)
+      QTimer::singleShot(0,
+        [pointer, viewPointer, style]()
         {
-          apply(viewPointer, pointer, style);
-          viewPointer->render();
-        }
-      });
+          if (pointer && viewPointer)
+          {
+            apply(viewPointer, pointer, style);
+            viewPointer->render();
+          }
+        });
     });
 }
 

@@ -41,11 +41,11 @@ public:
   /// How a Leaven output is displayed.
   struct Style
   {
-    bool Spheres = false;               ///< Point Gaussian spheres scaled by Spacing
-    const char* ColorArray = nullptr;   ///< point array to colour by; nullptr: solid colour
-    int Component = -1;                 ///< component of ColorArray; -1: magnitude
-    bool SymmetricRange = false;        ///< diverging map on [-m, m]
-    bool ResetCamera = false;           ///< reset the camera onto the output
+    bool Spheres = false;             ///< Point Gaussian spheres scaled by Spacing
+    const char* ColorArray = nullptr; ///< point array to colour by; nullptr: solid colour
+    int Component = -1;               ///< component of ColorArray; -1: magnitude
+    bool SymmetricRange = false;      ///< diverging map on [-m, m]
+    bool ResetCamera = false;         ///< reset the camera onto the output
   };
 
   /// The style of the output of the filter proxy named \p xmlName (group

@@ -31,7 +31,8 @@ int vtkSMLeavenLengthDomain::ReadXMLAttributes(vtkSMProperty* property, vtkPVXML
   const char* mode = element->GetAttribute("mode");
   if (mode && std::string(mode) != "scaled_extent")
   {
-    vtkErrorMacro("LeavenLengthDomain supports only mode=\"scaled_extent\", not \"" << mode << "\"");
+    vtkErrorMacro(
+      "LeavenLengthDomain supports only mode=\"scaled_extent\", not \"" << mode << "\"");
     return 0;
   }
   if (!this->Superclass::ReadXMLAttributes(property, element))

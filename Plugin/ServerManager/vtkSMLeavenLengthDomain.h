@@ -1,6 +1,7 @@
 /**
  * @class   vtkSMLeavenLengthDomain
- * @brief   default for a Leaven length: a fraction of the prepared mesh's longest side, or 0 (automatic)
+ * @brief   default for a Leaven length: a fraction of the prepared mesh's longest side, or 0
+ * (automatic)
  *
  * The Leaven filters' lengths (the surface sampler's MinimumDistance, the
  * volume samplers' Radius) take 0 to mean automatic: ScaleFactor (0.02 in the

@@ -27,11 +27,11 @@
 #include "vtkOBJWriter.h"
 #include "vtkPLYWriter.h"
 #include "vtkPointData.h"
+#include "vtkPointSet.h"
 #include "vtkPolyData.h"
 #include "vtkPolyDataWriter.h"
 #include "vtkSTLWriter.h"
 #include "vtkSphereSource.h"
-#include "vtkPointSet.h"
 #include "vtkStringArray.h"
 #include "vtkStructuredPoints.h"
 #include "vtkStructuredPointsReader.h"
@@ -197,13 +197,13 @@ void TestReaderFormats()
   grid->SetFileName(PathOf("sphere-grid.vtk").c_str());
   grid->Write();
 
-  for (const char* name :
-    { "sphere.obj", "sphere.stl", "sphere.ply", "sphere.vtp", "sphere.vtk", "sphere.off",
-      "sphere-grid.vtk", "SPHERE-UPPER.OBJ" })
+  for (const char* name : { "sphere.obj", "sphere.stl", "sphere.ply", "sphere.vtp", "sphere.vtk",
+         "sphere.off", "sphere-grid.vtk", "SPHERE-UPPER.OBJ" })
   {
     if (std::string(name) == "SPHERE-UPPER.OBJ")
     {
-      WriteText(PathOf(name), ReadText(PathOf("sphere.obj"))); // the extension's case does not matter
+      WriteText(
+        PathOf(name), ReadText(PathOf("sphere.obj"))); // the extension's case does not matter
     }
     int errors = 0;
     vtkSmartPointer<vtkPolyData> mesh = Read(PathOf(name), &errors);
@@ -212,13 +212,15 @@ void TestReaderFormats()
       name << ": " << mesh->GetNumberOfPolys() << " triangles, expected " << triangles);
     double bounds[6];
     mesh->GetBounds(bounds);
-    CHECK(std::abs(bounds[1] - bounds[0] - 1.0) < 1e-6 && std::abs(bounds[5] - bounds[4] - 1.0) < 1e-6,
+    CHECK(
+      std::abs(bounds[1] - bounds[0] - 1.0) < 1e-6 && std::abs(bounds[5] - bounds[4] - 1.0) < 1e-6,
       name << ": bounds " << bounds[0] << " " << bounds[1] << " " << bounds[4] << " " << bounds[5]);
   }
 }
 
 /// \p path must give exactly one error naming \p expected, and an empty output.
-void ExpectReadError(const std::string& path, const std::string& expected, bool requireSurface = true)
+void ExpectReadError(
+  const std::string& path, const std::string& expected, bool requireSurface = true)
 {
   int errors = 0;
   std::string message;
@@ -336,8 +338,8 @@ std::pair<int, int> Write(vtkPolyData* particles, const std::string& name)
   writer->SetFileName(PathOf(name).c_str());
   MessageCounter messages(writer);
   const int ok = writer->Write();
-  CHECK((ok != 0) == (messages.Errors == 0), name << ": Write() returned " << ok << " with "
-                                                  << messages.Errors << " errors");
+  CHECK((ok != 0) == (messages.Errors == 0),
+    name << ": Write() returned " << ok << " with " << messages.Errors << " errors");
   return { messages.Errors, messages.Warnings };
 }
 
@@ -357,7 +359,8 @@ void CompareArrays(vtkPolyData* expected, vtkPointSet* actual, const std::string
     actual->GetPoint(i, b);
     CHECK(a[0] == b[0] && a[1] == b[1] && a[2] == b[2], what << ": point " << i);
   }
-  for (const char* name : { "Radius", "Normals", "TriangleId", "Volume", "BigId", "Flag", "Tensor" })
+  for (const char* name :
+    { "Radius", "Normals", "TriangleId", "Volume", "BigId", "Flag", "Tensor" })
   {
     vtkDataArray* a = expected->GetPointData()->GetArray(name);
     vtkDataArray* b = actual->GetPointData()->GetArray(name);
@@ -367,7 +370,8 @@ void CompareArrays(vtkPolyData* expected, vtkPointSet* actual, const std::string
       continue;
     }
     // vtkIdType arrays come back from the legacy format as 64-bit integers of another class.
-    auto type = [](vtkDataArray* x) { return x->GetDataType() == VTK_ID_TYPE ? VTK_LONG_LONG : x->GetDataType(); };
+    auto type = [](vtkDataArray* x)
+    { return x->GetDataType() == VTK_ID_TYPE ? VTK_LONG_LONG : x->GetDataType(); };
     CHECK(type(a) == type(b) && a->GetNumberOfComponents() == b->GetNumberOfComponents(),
       what << ": " << name << " type or components differ");
     bool same = true;
@@ -393,7 +397,8 @@ void TestVtp(vtkPolyData* particles)
   reader->SetFileName(PathOf("p.vtp").c_str());
   reader->Update();
   CompareArrays(particles, reader->GetOutput(), "p.vtp");
-  CHECK(reader->GetOutput()->GetNumberOfVerts() == particles->GetNumberOfPoints(), "p.vtp vertices");
+  CHECK(
+    reader->GetOutput()->GetNumberOfVerts() == particles->GetNumberOfPoints(), "p.vtp vertices");
   CHECK(FieldString(reader->GetOutput(), "Filter") == "vtkSurfaceSampler", "p.vtp field data");
 }
 
@@ -401,9 +406,11 @@ void TestLegacy(vtkPolyData* particles)
 {
   CHECK(Write(particles, "p.vtk").first == 0, "p.vtk");
   const std::string text = ReadText(PathOf("p.vtk"));
-  CHECK(text.compare(0, 26, "# vtk DataFile Version 4.2") == 0, "p.vtk version: " << text.substr(0, 30));
+  CHECK(text.compare(0, 26, "# vtk DataFile Version 4.2") == 0,
+    "p.vtk version: " << text.substr(0, 30));
   CHECK(text.find("\nBINARY\n") != std::string::npos, "p.vtk not binary");
-  CHECK(text.find("DATASET UNSTRUCTURED_GRID") != std::string::npos, "p.vtk not an unstructured grid");
+  CHECK(
+    text.find("DATASET UNSTRUCTURED_GRID") != std::string::npos, "p.vtk not an unstructured grid");
   vtkNew<vtkUnstructuredGridReader> reader;
   reader->SetFileName(PathOf("p.vtk").c_str());
   reader->Update();
@@ -421,18 +428,17 @@ void TestPly(vtkPolyData* particles)
   CHECK(messages.second == 1, "p.ply: " << messages.second << " warnings, expected one (Label)");
   const std::string text = ReadText(PathOf("p.ply"));
   const std::string header = text.substr(0, text.find("end_header\n"));
-  for (const char* line :
-    { "format binary_little_endian 1.0\n", "property double x\n", "property double y\n",
-      "property double z\n", "property float Radius\n", "property float nx\n",
-      "property int TriangleId\n", "property double Volume\n", "property double BigId\n",
-      "property uchar Flag\n", "property double Tensor_3\n",
-      "comment field MinimumDistance 0.03333333333333333\n",
-      "comment field Filter vtkSurfaceSampler\n" })
+  for (const char* line : { "format binary_little_endian 1.0\n", "property double x\n",
+         "property double y\n", "property double z\n", "property float Radius\n",
+         "property float nx\n", "property int TriangleId\n", "property double Volume\n",
+         "property double BigId\n", "property uchar Flag\n", "property double Tensor_3\n",
+         "comment field MinimumDistance 0.03333333333333333\n",
+         "comment field Filter vtkSurfaceSampler\n" })
   {
     CHECK(header.find(line) != std::string::npos, "p.ply header lacks: " << line);
   }
   CHECK(header.find("element vertex " + std::to_string(particles->GetNumberOfPoints()) + "\n") !=
-      std::string::npos,
+          std::string::npos,
     "p.ply vertex count");
 
   // Read back by CGAL, an independent PLY reader.
@@ -440,7 +446,8 @@ void TestPly(vtkPolyData* particles)
   CGAL::Point_set_3<Kernel::Point_3, Kernel::Vector_3> cloud;
   std::ifstream in(PathOf("p.ply"), std::ios::binary);
   CHECK(CGAL::IO::read_PLY(in, cloud), "CGAL cannot read p.ply");
-  CHECK(static_cast<vtkIdType>(cloud.size()) == particles->GetNumberOfPoints(), "p.ply count " << cloud.size());
+  CHECK(static_cast<vtkIdType>(cloud.size()) == particles->GetNumberOfPoints(),
+    "p.ply count " << cloud.size());
   if (static_cast<vtkIdType>(cloud.size()) != particles->GetNumberOfPoints())
   {
     return;
@@ -451,10 +458,12 @@ void TestPly(vtkPolyData* particles)
   auto big = cloud.property_map<double>("BigId");
   auto flag = cloud.property_map<std::uint8_t>("Flag");
   auto tensor = cloud.property_map<double>("Tensor_1");
-  CHECK(radius.second && triangle.second && volume.second && big.second && flag.second && tensor.second,
+  CHECK(
+    radius.second && triangle.second && volume.second && big.second && flag.second && tensor.second,
     "p.ply: CGAL does not find every property");
   CHECK(cloud.has_normal_map(), "p.ply: CGAL finds no normals");
-  if (!(radius.second && triangle.second && volume.second && big.second && flag.second && tensor.second))
+  if (!(radius.second && triangle.second && volume.second && big.second && flag.second &&
+        tensor.second))
   {
     return;
   }
@@ -468,7 +477,8 @@ void TestPly(vtkPolyData* particles)
     const double* q = particles->GetPoint(id);
     wrong += !(p.x() == q[0] && p.y() == q[1] && p.z() == q[2]);
     wrong += radius.first[*it] != static_cast<float>(pd->GetArray("Radius")->GetComponent(id, 0));
-    wrong += cloud.normal(*it).z() != static_cast<float>(pd->GetArray("Normals")->GetComponent(id, 2));
+    wrong +=
+      cloud.normal(*it).z() != static_cast<float>(pd->GetArray("Normals")->GetComponent(id, 2));
     wrong += triangle.first[*it] != pd->GetArray("TriangleId")->GetComponent(id, 0);
     wrong += volume.first[*it] != pd->GetArray("Volume")->GetComponent(id, 0);
     wrong += big.first[*it] != pd->GetArray("BigId")->GetComponent(id, 0);
@@ -478,7 +488,8 @@ void TestPly(vtkPolyData* particles)
   CHECK(wrong == 0, "p.ply: " << wrong << " values differ from what was written");
 }
 
-std::vector<std::vector<double>> ParseRows(const std::string& text, char separator, std::string* header)
+std::vector<std::vector<double>> ParseRows(
+  const std::string& text, char separator, std::string* header)
 {
   std::istringstream in(text);
   std::string line;
@@ -581,9 +592,8 @@ void TestWriteFailures(vtkPolyData* particles)
     writer->SetFileName(PathOf(name).c_str());
     MessageCounter messages(writer);
     vtkNew<vtkCallbackCommand> abort;
-    abort->SetCallback([](vtkObject* caller, unsigned long, void*, void*) {
-      static_cast<vtkAlgorithm*>(caller)->SetAbortExecute(1);
-    });
+    abort->SetCallback([](vtkObject* caller, unsigned long, void*, void*)
+      { static_cast<vtkAlgorithm*>(caller)->SetAbortExecute(1); });
     writer->AddObserver(vtkCommand::ProgressEvent, abort);
     CHECK(writer->Write() == 0, name << ": aborted write succeeded");
     CHECK(messages.Errors == 1 && messages.Last.find("aborted") != std::string::npos,
@@ -622,7 +632,8 @@ void TestImageWriter()
   vtkNew<vtkStructuredPointsReader> legacy;
   legacy->SetFileName(PathOf("f.vtk").c_str());
   legacy->Update();
-  CHECK(ReadText(PathOf("f.vtk")).compare(0, 26, "# vtk DataFile Version 4.2") == 0, "f.vtk version");
+  CHECK(
+    ReadText(PathOf("f.vtk")).compare(0, 26, "# vtk DataFile Version 4.2") == 0, "f.vtk version");
   for (vtkImageData* read : { static_cast<vtkImageData*>(vti->GetOutput()),
          static_cast<vtkImageData*>(legacy->GetOutput()) })
   {

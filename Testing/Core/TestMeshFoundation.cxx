@@ -1,16 +1,16 @@
 // Core foundation: mesh type and validation, preparation, exact distance,
 // random streams, parallel loops.
-#include "sampling/BallCover.h"
-#include "support/Errors.h"
+#include "TestUtilities.h"
 #include "distance/MeshDistance.h"
 #include "mesh/MeshPreparation.h"
-#include "support/Parallel.h"
+#include "mesh/Shapes.h"
+#include "mesh/TriangleMesh.h"
+#include "sampling/BallCover.h"
 #include "sampling/PoissonGrid.h"
+#include "support/Errors.h"
+#include "support/Parallel.h"
 #include "support/RadixSort.h"
 #include "support/RandomStream.h"
-#include "mesh/Shapes.h"
-#include "TestUtilities.h"
-#include "mesh/TriangleMesh.h"
 #include "support/Uninitialized.h"
 
 #include <gtest/gtest.h>
@@ -120,7 +120,8 @@ TEST(MeshReport, FindsSelfIntersections) {
   const TriangleMesh low = shapes::box({-1, -1, -1}, {0, 0, 0}), high = shapes::box({0, 0, 0}, {1, 1, 1});
   TriangleMesh pinched = leaven::testing::joined(low, high);
   auto origin = [](const TriangleMesh& m) {
-    return static_cast<std::int32_t>(std::find(m.vertices.begin(), m.vertices.end(), Vec3::Zero()) - m.vertices.begin());
+    return static_cast<std::int32_t>(std::find(m.vertices.begin(), m.vertices.end(), Vec3::Zero()) -
+                                     m.vertices.begin());
   };
   const std::int32_t shared = origin(low), replaced = static_cast<std::int32_t>(low.vertices.size()) + origin(high);
   for (auto& t : pinched.triangles)
@@ -278,7 +279,9 @@ TEST(Parallel, ThreadCountsAndCoverage) {
   }
   int reports = 0;
   const Progress stop([&](double) { return ++reports < 3; });
-  EXPECT_THROW(parallelForWithProgress(100, [](std::size_t, std::size_t) {}, stop), Aborted);
+  EXPECT_THROW(parallelForWithProgress(
+                   100, [](std::size_t, std::size_t) {}, stop),
+               Aborted);
   EXPECT_EQ(reports, 3);
 }
 
@@ -307,7 +310,7 @@ TEST(PoissonGrid, BricksAddedLaterKeepSamplesAndSeeTheirNeighbours) {
   const auto [ka, la] = cellOf(a);
   const auto [kb, lb] = cellOf(b);
   const auto [kf, lf] = cellOf(far);
-  ASSERT_NE(ka, kb); // a and b lie in neighbouring bricks
+  ASSERT_NE(ka, kb);            // a and b lie in neighbouring bricks
   grid.setBricks({kf, ka, kf}); // any order, duplicates
   EXPECT_EQ(grid.brickCount(), 2u);
   EXPECT_EQ(grid.brickKey(0), std::min(ka, kf)); // the first call numbers in key order
@@ -350,7 +353,8 @@ TEST(RadixSort, StableLikeStdStableSortForNarrowAndWideKeys) {
   RandomStream rng(3, 4);
   // 300000 keys make several chunks per pass (the parallel path), on 1 and 2 threads.
   for (const std::size_t n : {std::size_t{20000}, std::size_t{300000}})
-    for (const std::uint64_t range : {std::uint64_t{1}, std::uint64_t{1000}, std::uint64_t{1} << 20, std::uint64_t{1} << 32, ~std::uint64_t{0}}) {
+    for (const std::uint64_t range :
+         {std::uint64_t{1}, std::uint64_t{1000}, std::uint64_t{1} << 20, std::uint64_t{1} << 32, ~std::uint64_t{0}}) {
       std::vector<std::uint64_t> keys(n);
       for (std::uint64_t& k : keys)
         k = range == ~std::uint64_t{0} ? rng.bits() : rng.below(range);
@@ -396,8 +400,8 @@ TEST(BallCover, PairCoversBoxesExactlyAsDenseSamplingSees) {
     return uncovered;
   };
   const Box3 box(Vec3(-0.3, -0.3, -0.3), Vec3(0.3, 0.3, 0.3));
-  EXPECT_TRUE(covers(box, Vec3(-0.4, 0, 0), Vec3(0.4, 0, 0)));   // neither ball holds the box alone
-  EXPECT_FALSE(covers(box, Vec3(-1.1, 0, 0), Vec3(1.1, 0, 0)));  // a slab around x = 0 is uncovered
+  EXPECT_TRUE(covers(box, Vec3(-0.4, 0, 0), Vec3(0.4, 0, 0)));  // neither ball holds the box alone
+  EXPECT_FALSE(covers(box, Vec3(-1.1, 0, 0), Vec3(1.1, 0, 0))); // a slab around x = 0 is uncovered
   EXPECT_GT(uncoveredPoints(box, Vec3(-1.1, 0, 0), Vec3(1.1, 0, 0)), 0);
   RandomStream rng(11, 12);
   int covered = 0, open = 0;

@@ -3,15 +3,15 @@
 // and sampled planes (Akinci's volume against the lattice sum and the
 // continuum value), a cube filled with blue noise (the volumes sum to the cube,
 // with and without an obstacle), frames, masses and errors.
-#include "support/Errors.h"
-#include "sph/ParticleVolume.h"
-#include "mesh/Shapes.h"
-#include "sdf/SignedDistanceField.h"
-#include "sph/SphDensity.h"
-#include "sampling/SurfaceSampler.h"
 #include "TestUtilities.h"
+#include "mesh/Shapes.h"
+#include "sampling/SurfaceSampler.h"
 #include "sampling/VolumeBlueNoiseSampler.h"
 #include "sampling/VolumeGridSampler.h"
+#include "sdf/SignedDistanceField.h"
+#include "sph/ParticleVolume.h"
+#include "sph/SphDensity.h"
+#include "support/Errors.h"
 
 #include <gtest/gtest.h>
 
@@ -81,7 +81,8 @@ TEST(ParticleVolume, LatticeVolumesPerLattice) {
   const Lattice lattices[] = {Lattice::SimpleCubic, Lattice::BodyCenteredCubic, Lattice::FaceCenteredCubic,
                               Lattice::HexagonalClosePacked};
   for (int l = 0; l < 4; ++l) {
-    const ParticleVolumes v = latticeVolumes(5, latticeGeometry(lattices[l], r).volumePerPoint(), {}, OutputFrame::Prepared);
+    const ParticleVolumes v =
+        latticeVolumes(5, latticeGeometry(lattices[l], r).volumePerPoint(), {}, OutputFrame::Prepared);
     EXPECT_NEAR(v.volume[3], expected[l], 1e-15) << latticeName(lattices[l]);
   }
 }
@@ -261,8 +262,8 @@ TEST(ParticleVolume, BlueNoiseVolumesLeaveOutTheObstacles) {
   inv.invert = true;
   inv.boxPadding = 6;
   const VolumeBlueNoiseSamples si = sampleVolumeBlueNoise(*field, inv);
-  const ParticleVolumes vi = blueNoiseVolumes(si.positions, *field, makeDomainOptions(inv), inv.toPrepared,
-                                              inv.outputFrame);
+  const ParticleVolumes vi =
+      blueNoiseVolumes(si.positions, *field, makeDomainOptions(inv), inv.toPrepared, inv.outputFrame);
   EXPECT_NEAR(vi.target, std::pow(1.0 + 2 * 6 * 0.05, 3) - 1.0, 1e-9);
   EXPECT_NEAR(vi.sum, vi.target, 1e-12 * vi.target);
   EXPECT_GT(vi.scale, 1.05);

@@ -2,13 +2,13 @@
 // (spacing ratio 1, the lattice's density, largest gap = the cell centre's
 // distance), a hole cut into a packing, surface samples of a sphere, exact
 // signed distances of a cube, inverted sets, determinism and errors.
-#include "support/Errors.h"
-#include "quality/SamplingQuality.h"
 #include "mesh/Shapes.h"
-#include "sdf/SignedDistanceField.h"
+#include "quality/SamplingQuality.h"
 #include "sampling/SurfaceSampler.h"
 #include "sampling/VolumeBlueNoiseSampler.h"
 #include "sampling/VolumeGridSampler.h"
+#include "sdf/SignedDistanceField.h"
+#include "support/Errors.h"
 
 #include <gtest/gtest.h>
 
@@ -90,8 +90,8 @@ TEST(SamplingQuality, LatticeBlockInItsCube) {
   EXPECT_DOUBLE_EQ(q.interiorDepth, 0.2);
   EXPECT_NEAR(q.densityStats.relativeSpread, 0.0, 1e-6);
   EXPECT_NEAR(q.densityStats.mean,
-              1000.0 * (1.0 + 1.5 + 3.0 * std::pow(2.0 - std::sqrt(2.0), 3) +
-                        2.0 * std::pow(2.0 - std::sqrt(3.0), 3)) / kPi,
+              1000.0 * (1.0 + 1.5 + 3.0 * std::pow(2.0 - std::sqrt(2.0), 3) + 2.0 * std::pow(2.0 - std::sqrt(3.0), 3)) /
+                  kPi,
               1e-9);
 }
 

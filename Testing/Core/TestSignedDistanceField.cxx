@@ -1,12 +1,12 @@
 // Tests of the hp-adaptive signed distance field and the winding number.
-#include "support/Errors.h"
-#include "mesh/MeshIO.h"
-#include "mesh/MeshPreparation.h"
-#include "support/RandomStream.h"
-#include "mesh/Shapes.h"
-#include "sdf/SignedDistanceField.h"
 #include "TestUtilities.h"
 #include "distance/WindingNumber.h"
+#include "mesh/MeshIO.h"
+#include "mesh/MeshPreparation.h"
+#include "mesh/Shapes.h"
+#include "sdf/SignedDistanceField.h"
+#include "support/Errors.h"
+#include "support/RandomStream.h"
 
 #include <gtest/gtest.h>
 
@@ -144,7 +144,7 @@ TEST(WindingNumber, GradientBoundHoldsOffTheSurface) {
     tight += radius * bound < 0.5;
   }
   EXPECT_GT(checked, 2000u);
-  EXPECT_GT(tight, checked / 4); // often tight enough to fix a side
+  EXPECT_GT(tight, checked / 4);                    // often tight enough to fix a side
   Vec3 onRim = open.vertices[open.triangles[0][0]]; // the highest vertex left lies on the hole's rim
   for (const auto& t : open.triangles)
     for (std::int32_t v : t)
@@ -167,7 +167,8 @@ TEST(SignedDistanceField, SphereWithinToleranceOfExactAndAnalytic) {
   // Against the analytic sphere: the mesh's own error is its largest sagitta.
   double meshError = 0.0;
   for (std::size_t t = 0; t < sphere.triangles.size(); ++t)
-    meshError = std::max(meshError, 1.0 - ((sphere.corner(t, 0) + sphere.corner(t, 1) + sphere.corner(t, 2)) / 3.0).norm());
+    meshError =
+        std::max(meshError, 1.0 - ((sphere.corner(t, 0) + sphere.corner(t, 1) + sphere.corner(t, 2)) / 3.0).norm());
   double worst = 0.0;
   for (const Vec3& p : near)
     worst = std::max(worst, std::abs(f.value(p) - (p.norm() - 1.0)));
@@ -422,9 +423,9 @@ TEST(SignedDistanceField, OpenMeshGetsTheWindingNumberSign) {
     const double e = f.exactSignedDistance(p);
     EXPECT_LE(std::abs(v - e), bound) << p.transpose();
   }
-  EXPECT_LE(wrong, count / 500); // the fast winding number agrees with the brute-force one
-  EXPECT_TRUE(f.exactInside(Vec3(0, 0, 0.9)));   // under the hole
-  EXPECT_FALSE(f.exactInside(Vec3(0, 0, 1.1)));  // above it
+  EXPECT_LE(wrong, count / 500);                // the fast winding number agrees with the brute-force one
+  EXPECT_TRUE(f.exactInside(Vec3(0, 0, 0.9)));  // under the hole
+  EXPECT_FALSE(f.exactInside(Vec3(0, 0, 1.1))); // above it
 }
 
 TEST(SignedDistanceField, SelfIntersectingMeshGetsTheWindingNumberSign) {
@@ -436,8 +437,9 @@ TEST(SignedDistanceField, SelfIntersectingMeshGetsTheWindingNumberSign) {
   EXPECT_EQ(f.stats().suspectTriangles, validateMesh(both).selfIntersecting.size());
   EXPECT_GT(f.stats().suspectTriangles, 0u);
   // (-0.15, 0, 0.54) is inside only b, nearest to a's top face (its pseudonormal says outside).
-  for (const Vec3& p : {Vec3(0, 0, 0), Vec3(0.2, 0.4, 0.45), Vec3(-0.7, 0, 0), Vec3(-0.15, 0, 0.54), Vec3(0.7, 0, 0),
-                        Vec3(0.5, 0.1, 0.55), Vec3(0, 0.8, 0), Vec3(0.6, 0.48, 0), Vec3(-0.5, 0, 0.56), Vec3(1.1, 0, 0)}) {
+  for (const Vec3& p :
+       {Vec3(0, 0, 0), Vec3(0.2, 0.4, 0.45), Vec3(-0.7, 0, 0), Vec3(-0.15, 0, 0.54), Vec3(0.7, 0, 0),
+        Vec3(0.5, 0.1, 0.55), Vec3(0, 0.8, 0), Vec3(0.6, 0.48, 0), Vec3(-0.5, 0, 0.56), Vec3(1.1, 0, 0)}) {
     const bool inside = boxDistance(p, aLo, aHi) < 0.0 || boxDistance(p, bLo, bHi) < 0.0;
     EXPECT_EQ(f.exactInside(p), inside) << p.transpose();
     EXPECT_EQ(f.value(p) < 0.0, inside) << p.transpose();

@@ -1,9 +1,9 @@
 // The SPH measure (SphDensity.h): the kernel's normalisation and shape, the
 // neighbour bins against brute force (outliers included), and the densities
 // of a simple cubic lattice against the analytic lattice sum.
+#include "sph/SphDensity.h"
 #include "support/Errors.h"
 #include "support/RandomStream.h"
-#include "sph/SphDensity.h"
 
 #include <gtest/gtest.h>
 

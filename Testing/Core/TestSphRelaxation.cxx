@@ -2,16 +2,16 @@
 // statistics against an independent brute-force sum, the same interior as the
 // Sampling Quality measure, and the guarantees after relaxation (spacing 2r,
 // inside with the clearance, maximal, deterministic over thread counts).
-#include "support/Errors.h"
+#include "TestUtilities.h"
 #include "mesh/MeshIO.h"
 #include "mesh/MeshPreparation.h"
-#include "support/Parallel.h"
-#include "quality/SamplingQuality.h"
 #include "mesh/Shapes.h"
+#include "quality/SamplingQuality.h"
+#include "sampling/VolumeBlueNoiseSampler.h"
 #include "sdf/SignedDistanceField.h"
 #include "sph/SphRelaxation.h"
-#include "TestUtilities.h"
-#include "sampling/VolumeBlueNoiseSampler.h"
+#include "support/Errors.h"
+#include "support/Parallel.h"
 
 #include <gtest/gtest.h>
 
@@ -214,8 +214,9 @@ TEST(SphRelaxation, MaskedRelaxationMovesOnlyTheMaskedParticles) {
   SphRelaxationOptions ro;
   ro.iterations = 6;
   std::vector<Vec3> one = start;
-  const SphRelaxationStats stats =
-      withThreads(1, [&] { return relaxSphDensity(one, domain, SphMeasure{2 * o.radius, 0.0}, ro, {}, movable); });
+  const SphRelaxationStats stats = withThreads(1, [&] {
+    return relaxSphDensity(one, domain, SphMeasure{2 * o.radius, 0.0}, ro, {}, movable);
+  });
   EXPECT_GT(stats.moved, 20u);
   for (std::size_t i = 0; i < start.size(); ++i) {
     if (!movable[i]) {

@@ -1,10 +1,10 @@
 // Surface Poisson-disk sampling: spacing, on-surface, determinism, coverage, errors.
-#include "support/Errors.h"
+#include "TestUtilities.h"
 #include "distance/MeshDistance.h"
 #include "mesh/MeshIO.h"
 #include "mesh/Shapes.h"
 #include "sampling/SurfaceSampler.h"
-#include "TestUtilities.h"
+#include "support/Errors.h"
 
 #include <gtest/gtest.h>
 

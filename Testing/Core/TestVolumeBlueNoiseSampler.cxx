@@ -1,11 +1,11 @@
 // Blue-noise volume sampling: spacing, inside with clearance, maximal coverage,
 // determinism, obstacles, invert, relaxation, reuse of the field, errors.
-#include "support/Errors.h"
+#include "TestUtilities.h"
 #include "distance/MeshDistance.h"
 #include "mesh/Shapes.h"
-#include "sdf/SignedDistanceField.h"
-#include "TestUtilities.h"
 #include "sampling/VolumeBlueNoiseSampler.h"
+#include "sdf/SignedDistanceField.h"
+#include "support/Errors.h"
 
 #include <gtest/gtest.h>
 

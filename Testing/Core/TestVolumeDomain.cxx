@@ -1,11 +1,11 @@
 // Tests of leaven::VolumeDomain: exact point decisions, conservative box
 // classification, the sampling box, the volume and input errors.
 
-#include "support/Errors.h"
-#include "support/RandomStream.h"
+#include "domain/VolumeDomain.h"
 #include "mesh/Shapes.h"
 #include "sdf/SignedDistanceField.h"
-#include "domain/VolumeDomain.h"
+#include "support/Errors.h"
+#include "support/RandomStream.h"
 
 #include <gtest/gtest.h>
 
@@ -87,8 +87,8 @@ TEST(VolumeDomain, ContainsIsTheExactRule) {
         p = Vec3((0.6 + rho * std::cos(v)) * std::cos(u), rho * std::sin(v), (0.6 + rho * std::cos(v)) * std::sin(u));
       }
       const bool expected = exactRule(*field, o, p);
-      ASSERT_EQ(domain.contains(p), expected) << p.transpose() << " clearance " << o.surfaceClearance
-                                              << (o.invert ? " inverted" : "");
+      ASSERT_EQ(domain.contains(p), expected)
+          << p.transpose() << " clearance " << o.surfaceClearance << (o.invert ? " inverted" : "");
       kept += expected;
     }
     EXPECT_GT(kept, 100u);
@@ -193,8 +193,8 @@ TEST(VolumeDomain, OpenMeshBoxesAreDecidedWhereTheSideIsShownToHold) {
         const Vec3 p = randomIn(rng, box);
         const bool expected = exactRule(*field, o, p);
         if (region == VolumeDomain::Region::Inside) {
-          ASSERT_TRUE(expected) << "Inside box holds a failing point " << p.transpose() << ", tolerance "
-                                << tolerance << ", box centre " << c.transpose();
+          ASSERT_TRUE(expected) << "Inside box holds a failing point " << p.transpose() << ", tolerance " << tolerance
+                                << ", box centre " << c.transpose();
         } else if (region == VolumeDomain::Region::Outside) {
           ASSERT_FALSE(expected) << "Outside box holds a passing point " << p.transpose();
         }

@@ -2,16 +2,16 @@
 // enumeration of lattice points, spacing, clearance, invert, world anchoring,
 // obstacles, SDF reuse, determinism across thread counts and input errors.
 
-#include "support/Errors.h"
-#include "sampling/LatticeSlabs.h"
+#include "TestUtilities.h"
 #include "distance/MeshDistance.h"
 #include "mesh/MeshIO.h"
 #include "mesh/MeshPreparation.h"
-#include "support/PointGrid.h"
 #include "mesh/Shapes.h"
-#include "sdf/SignedDistanceField.h"
-#include "TestUtilities.h"
+#include "sampling/LatticeSlabs.h"
 #include "sampling/VolumeGridSampler.h"
+#include "sdf/SignedDistanceField.h"
+#include "support/Errors.h"
+#include "support/PointGrid.h"
 
 #include <gtest/gtest.h>
 
@@ -38,7 +38,9 @@ const Lattice kLattices[] = {Lattice::SimpleCubic, Lattice::BodyCenteredCubic, L
                              Lattice::HexagonalClosePacked};
 
 /// The enforced clearance, as documented: touching counts as clear up to a relative 1e-9.
-double enforced(double clearance, double r) { return clearance * r * (1.0 - 1e-9); }
+double enforced(double clearance, double r) {
+  return clearance * r * (1.0 - 1e-9);
+}
 
 /// Coarse by default: the samplers' output does not depend on the tolerance (tested below), and it builds fast.
 std::shared_ptr<SignedDistanceField> makeField(const TriangleMesh& mesh, double tolerance = 1e-2) {
@@ -47,7 +49,9 @@ std::shared_ptr<SignedDistanceField> makeField(const TriangleMesh& mesh, double 
   return std::make_shared<SignedDistanceField>(mesh, o);
 }
 
-Box3 grown(const Box3& b, double by) { return Box3(b.min().array() - by, b.max().array() + by); }
+Box3 grown(const Box3& b, double by) {
+  return Box3(b.min().array() - by, b.max().array() + by);
+}
 
 /// Every lattice point (origin + (index + site) * cell) within \p region,
 /// enumerated independently of the sampler.
@@ -154,9 +158,12 @@ TEST(VolumeGridLattice, NearestNeighbourIsExactlyTwoRadii) {
       EXPECT_TRUE((s.array() > 0.0).all() && (s.array() < 1.0).all()) << "no site on a cell face";
   }
   EXPECT_NEAR(leaven::latticeGeometry(Lattice::SimpleCubic, r).volumePerPoint(), 8 * r * r * r, 1e-12);
-  EXPECT_NEAR(leaven::latticeGeometry(Lattice::FaceCenteredCubic, r).volumePerPoint(), 4 * std::sqrt(2.0) * r * r * r, 1e-12);
-  EXPECT_NEAR(leaven::latticeGeometry(Lattice::HexagonalClosePacked, r).volumePerPoint(), 4 * std::sqrt(2.0) * r * r * r, 1e-12);
-  EXPECT_NEAR(leaven::latticeGeometry(Lattice::BodyCenteredCubic, r).volumePerPoint(), 32 / (3 * std::sqrt(3.0)) * r * r * r, 1e-12);
+  EXPECT_NEAR(leaven::latticeGeometry(Lattice::FaceCenteredCubic, r).volumePerPoint(), 4 * std::sqrt(2.0) * r * r * r,
+              1e-12);
+  EXPECT_NEAR(leaven::latticeGeometry(Lattice::HexagonalClosePacked, r).volumePerPoint(),
+              4 * std::sqrt(2.0) * r * r * r, 1e-12);
+  EXPECT_NEAR(leaven::latticeGeometry(Lattice::BodyCenteredCubic, r).volumePerPoint(),
+              32 / (3 * std::sqrt(3.0)) * r * r * r, 1e-12);
 }
 
 // ------------------------------------------------------------ exact counts
@@ -660,7 +667,10 @@ TEST(VolumeGridSampler, InputUnitsMapBackThroughThePreparation) {
 TEST(VolumeGridSampler, ProgressIsMonotoneAndAbortStops) {
   const auto field = makeField(leaven::shapes::sphere(0.5, 3));
   std::vector<double> seen;
-  leaven::Progress progress([&](double f) { seen.push_back(f); return true; });
+  leaven::Progress progress([&](double f) {
+    seen.push_back(f);
+    return true;
+  });
   leaven::sampleVolumeGrid(*field, options(0.01, Lattice::SimpleCubic), progress);
   ASSERT_GT(seen.size(), 4u);
   EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));

@@ -42,7 +42,7 @@ int failures = 0;
 /// The paper's workflow on a Leaven filter: lengths relative to the normalised
 /// box (so an automatic length is 0.02), output in that prepared frame. The
 /// defaults (input units) have tests of their own.
-template <class Filter>
+template<class Filter>
 void UsePaperWorkflow(Filter* filter)
 {
   filter->NormalizeMeshOn();
@@ -85,20 +85,21 @@ double FieldValue(vtkDataObject* data, const char* name, vtkIdType tuple = 0)
   return array && array->GetNumberOfTuples() > tuple ? array->GetComponent(tuple, 0) : std::nan("");
 }
 
-
 std::string FieldString(vtkDataObject* data, const char* name)
 {
   auto* array = vtkStringArray::SafeDownCast(data->GetFieldData()->GetAbstractArray(name));
   return array && array->GetNumberOfValues() > 0 ? array->GetValue(0) : std::string("<missing>");
 }
 
-
-/// Smallest distance between two points, with a hash grid of cell \p cell (pairs farther than \p cell may be missed).
+/// Smallest distance between two points, with a hash grid of cell \p cell (pairs farther than \p
+/// cell may be missed).
 inline double MinimumSpacing(vtkPoints* points, double cell)
 {
   std::unordered_map<long long, std::vector<vtkIdType>> grid;
-  auto key = [](long long i, long long j, long long k) { return (i * 73856093) ^ (j * 19349663) ^ (k * 83492791); };
-  auto cellOf = [cell](const double* p) {
+  auto key = [](long long i, long long j, long long k)
+  { return (i * 73856093) ^ (j * 19349663) ^ (k * 83492791); };
+  auto cellOf = [cell](const double* p)
+  {
     return std::array<long long, 3>{ std::llround(std::floor(p[0] / cell)),
       std::llround(std::floor(p[1] / cell)), std::llround(std::floor(p[2] / cell)) };
   };

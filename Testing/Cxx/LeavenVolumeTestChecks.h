@@ -1,8 +1,8 @@
 #pragma once
 // Helpers shared by the volume samplers' C++ tests (vtkLeavenVolumeAlgorithm
 // subclasses): running the pipeline, copying the output, the field cache
-// rebuilds, and the checks on objects too thin for any particle and on bad parameters that both samplers
-// must pass the same way.
+// rebuilds, and the checks on objects too thin for any particle and on bad parameters that both
+// samplers must pass the same way.
 
 #include "LeavenTestUtilities.h"
 #include "vtkCubeSource.h"
@@ -33,7 +33,8 @@ vtkSmartPointer<vtkPolyData> Copy(vtkLeavenVolumeAlgorithm* sampler)
 /// After one field build from \p sphere (\p processBuilds builds in the process
 /// before it): the preparation, a field option or the input itself each
 /// rebuild the field.
-void CheckFieldRebuilds(vtkLeavenVolumeAlgorithm* sampler, vtkSphereSource* sphere, vtkIdType processBuilds)
+void CheckFieldRebuilds(
+  vtkLeavenVolumeAlgorithm* sampler, vtkSphereSource* sphere, vtkIdType processBuilds)
 {
   sampler->SetScale(1.0, 2.0, 1.0);
   CHECK(Update(sampler) == 1, "new scale");
@@ -44,7 +45,8 @@ void CheckFieldRebuilds(vtkLeavenVolumeAlgorithm* sampler, vtkSphereSource* sphe
   sphere->SetRadius(2.5);
   CHECK(Update(sampler) == 1, "new input");
   CHECK(sampler->GetSdfBuilds() == 4, "a modified input rebuilds the field");
-  CHECK(vtkLeavenVolumeAlgorithm::GetProcessSdfBuildCount() == processBuilds + 3, "three builds in the process");
+  CHECK(vtkLeavenVolumeAlgorithm::GetProcessSdfBuildCount() == processBuilds + 3,
+    "three builds in the process");
 }
 
 /// A sheet thinner than 2r, and an input without triangles: a warning and no
@@ -59,8 +61,10 @@ void CheckThinAndBad(vtkLeavenVolumeAlgorithm* sampler)
   MessageCounter messages(sampler);
   sampler->SetInputConnection(sheet->GetOutputPort());
   CHECK(Update(sampler) == 1, "a sheet thinner than 2r is not an error");
-  CHECK(sampler->GetOutput()->GetNumberOfPoints() == 0, "a sheet thinner than 2r holds no particle");
-  CHECK(messages.Warnings == 1 && messages.Errors == 0, "one warning expected, got " << messages.Warnings);
+  CHECK(
+    sampler->GetOutput()->GetNumberOfPoints() == 0, "a sheet thinner than 2r holds no particle");
+  CHECK(messages.Warnings == 1 && messages.Errors == 0,
+    "one warning expected, got " << messages.Warnings);
   CHECK(messages.Last.find("thinner") != std::string::npos, "warning text: " << messages.Last);
 
   messages.Reset();
@@ -83,7 +87,8 @@ void CheckThinAndBad(vtkLeavenVolumeAlgorithm* sampler)
   vtkNew<vtkPolyData> empty;
   other->SetInputData(empty);
   CHECK(Update(other) == 1, "an input without triangles is not an error");
-  CHECK(other->GetOutput()->GetNumberOfPoints() == 0 && otherMessages.Warnings == 1 && otherMessages.Errors == 0,
+  CHECK(other->GetOutput()->GetNumberOfPoints() == 0 && otherMessages.Warnings == 1 &&
+          otherMessages.Errors == 0,
     "an input without triangles gives a warning and no particle");
 }
 

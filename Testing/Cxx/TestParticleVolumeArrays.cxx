@@ -39,7 +39,8 @@ double Sum(vtkDataArray* array)
   return sum;
 }
 
-/// Volume exists (double); Mass exists exactly when \p restDensity > 0, and is restDensity * Volume.
+/// Volume exists (double); Mass exists exactly when \p restDensity > 0, and is restDensity *
+/// Volume.
 void CheckMass(vtkPolyData* out, double restDensity, const char* label)
 {
   vtkDataArray* volume = out->GetPointData()->GetArray("Volume");
@@ -51,7 +52,8 @@ void CheckMass(vtkPolyData* out, double restDensity, const char* label)
   {
     for (vtkIdType i = 0; i < volume->GetNumberOfTuples(); ++i)
     {
-      CHECK(mass->GetComponent(i, 0) == restDensity * volume->GetComponent(i, 0), label << ": Mass at " << i);
+      CHECK(mass->GetComponent(i, 0) == restDensity * volume->GetComponent(i, 0),
+        label << ": Mass at " << i);
     }
   }
 }
@@ -94,8 +96,10 @@ void TestLatticeBlock()
   out = grid->GetOutput();
   volume = out->GetPointData()->GetArray("Volume");
   CHECK(out->GetNumberOfPoints() == 2000, "2000 particles, got " << out->GetNumberOfPoints());
-  CHECK(std::abs(volume->GetComponent(0, 0) - 5e-4) < 1e-15, "input-unit volume " << volume->GetComponent(0, 0));
-  CHECK(std::abs(Sum(volume) - 1.0) < 1e-12, "still the block's volume in its units: " << Sum(volume));
+  CHECK(std::abs(volume->GetComponent(0, 0) - 5e-4) < 1e-15,
+    "input-unit volume " << volume->GetComponent(0, 0));
+  CHECK(
+    std::abs(Sum(volume) - 1.0) < 1e-12, "still the block's volume in its units: " << Sum(volume));
 }
 
 void TestSampledPlane()
@@ -147,13 +151,15 @@ void TestBlueNoiseCube()
   vtkPolyData* out = sampler->GetOutput();
   CheckMass(out, 0.0, "blue noise");
   vtkDataArray* volume = out->GetPointData()->GetArray("Volume");
-  CHECK(volume && std::abs(Sum(volume) - 1.0) < 1e-12, "the volumes sum to the cube's: " << Sum(volume));
+  CHECK(volume && std::abs(Sum(volume) - 1.0) < 1e-12,
+    "the volumes sum to the cube's: " << Sum(volume));
   CHECK(std::abs(FieldValue(out, "VolumeTarget") - 1.0) < 1e-12, "the target is the cube's volume");
   CHECK(std::abs(FieldValue(out, "VolumeSum") - 1.0) < 1e-12, "VolumeSum");
   const double raw = FieldValue(out, "VolumeRawSum");
   CHECK(raw > 0.9 && raw < 1.0, "the SPH volumes fall a little short of the cube: " << raw);
   CHECK(FieldValue(out, "VolumeFirstLayerFactor") > 1.0, "the first layer takes the rest");
-  CHECK(FieldValue(out, "VolumeFirstLayer") > 0 && FieldValue(out, "VolumeFirstLayer") < out->GetNumberOfPoints(),
+  CHECK(FieldValue(out, "VolumeFirstLayer") > 0 &&
+          FieldValue(out, "VolumeFirstLayer") < out->GetNumberOfPoints(),
     "a first layer");
   CHECK(FieldValue(out, "SuggestedMass") == 0.0 && FieldValue(out, "DensityMeanBefore") < 2.0,
     "without a rest density the statistics are relative: " << FieldValue(out, "DensityMeanBefore"));
@@ -161,7 +167,8 @@ void TestBlueNoiseCube()
   CHECK(Update(sampler) == 1, "with a rest density");
   out = sampler->GetOutput();
   CheckMass(out, 998.0, "blue noise");
-  CHECK(std::abs(Sum(out->GetPointData()->GetArray("Mass")) - 998.0) < 1e-9, "the masses sum to rho_0 V");
+  CHECK(std::abs(Sum(out->GetPointData()->GetArray("Mass")) - 998.0) < 1e-9,
+    "the masses sum to rho_0 V");
 }
 
 } // namespace

@@ -90,34 +90,43 @@ void TestLatticeBlock()
     return;
   }
   const double lattice =
-    1000.0 * (2.5 + 3.0 * std::pow(2.0 - std::sqrt(2.0), 3) + 2.0 * std::pow(2.0 - std::sqrt(3.0), 3)) / kPi;
+    1000.0 *
+    (2.5 + 3.0 * std::pow(2.0 - std::sqrt(2.0), 3) + 2.0 * std::pow(2.0 - std::sqrt(3.0), 3)) / kPi;
   int interior = 0;
   for (vtkIdType i = 0; i < 1000; ++i)
   {
     double p[3];
     out->GetPoint(i, p);
     CHECK(std::abs(ratio->GetComponent(i, 0) - 1.0) < 1e-9, "spacing ratio 1 at " << i);
-    CHECK(std::abs(sd->GetComponent(i, 0) - BoxSignedDistance(p)) < 1e-9, "the box's signed distance at " << i);
+    CHECK(std::abs(sd->GetComponent(i, 0) - BoxSignedDistance(p)) < 1e-9,
+      "the box's signed distance at " << i);
     // Over the input's Radius array: a float.
-    CHECK(std::abs(clearance->GetComponent(i, 0) * 0.05 + BoxSignedDistance(p)) < 1e-7, "clearance at " << i);
+    CHECK(std::abs(clearance->GetComponent(i, 0) * 0.05 + BoxSignedDistance(p)) < 1e-7,
+      "clearance at " << i);
     if (-BoxSignedDistance(p) >= 0.2 - 1e-9)
     {
       ++interior;
-      CHECK(std::abs(density->GetComponent(i, 0) - lattice) < 1e-6, "the lattice's density at " << i);
+      CHECK(
+        std::abs(density->GetComponent(i, 0) - lattice) < 1e-6, "the lattice's density at " << i);
     }
   }
   CHECK(interior == 216, "6^3 particles lie 2s deep, got " << interior);
   CHECK(FieldValue(out, "DensityParticles") == 216, "the density statistics cover the interior");
-  CHECK(std::abs(FieldValue(out, "DensityMean") - lattice) < 1e-6, "density mean " << FieldValue(out, "DensityMean"));
+  CHECK(std::abs(FieldValue(out, "DensityMean") - lattice) < 1e-6,
+    "density mean " << FieldValue(out, "DensityMean"));
   CHECK(FieldValue(out, "DensitySpread") < 1e-6, "a lattice has no density spread");
   CHECK(std::abs(FieldValue(out, "MinimumSpacingRatio") - 1.0) < 1e-9, "minimum spacing ratio");
-  CHECK(FieldString(out, "ParticleSet") == "Volume", "a volume set, got " << FieldString(out, "ParticleSet"));
+  CHECK(FieldString(out, "ParticleSet") == "Volume",
+    "a volume set, got " << FieldString(out, "ParticleSet"));
   CHECK(FieldValue(out, "FractionInside") == 1.0 && FieldValue(out, "FractionInDomain") == 1.0,
-    "all inside: " << FieldValue(out, "FractionInside") << " " << FieldValue(out, "FractionInDomain"));
+    "all inside: " << FieldValue(out, "FractionInside") << " "
+                   << FieldValue(out, "FractionInDomain"));
   CHECK(FieldValue(out, "Probes") == 100000, "the default probe count");
   const double gap = FieldValue(out, "LargestGapRatio");
-  CHECK(gap <= std::sqrt(3.0) / 2 + 1e-9 && gap >= 0.8, "the largest gap is a cell's centre: " << gap);
-  CHECK(FieldString(out, "Filter") == "vtkVolumeGridSampler", "the sampler's field data passes through");
+  CHECK(
+    gap <= std::sqrt(3.0) / 2 + 1e-9 && gap >= 0.8, "the largest gap is a cell's centre: " << gap);
+  CHECK(FieldString(out, "Filter") == "vtkVolumeGridSampler",
+    "the sampler's field data passes through");
   CHECK(FieldValue(out, "QualitySpacing") == 0.1, "the spacing is recorded");
   CHECK(FieldString(out, "QualityKernel") == "CubicSplineM4", "the kernel is recorded");
   CHECK(FieldValue(out, "QualitySupport") == 0.2, "the support is recorded");
@@ -131,7 +140,8 @@ void TestLatticeBlock()
   out = vtkPolyData::SafeDownCast(quality->GetOutputDataObject(0));
   CHECK(quality->GetSdfBuilds() == 1, "the field is reused");
   CHECK(FieldValue(out, "Probes") == 1000, "1000 probes");
-  CHECK(std::abs(FieldValue(out, "DensityMean") - lattice / 1000.0) < 1e-9, "relative densities without rho_0");
+  CHECK(std::abs(FieldValue(out, "DensityMean") - lattice / 1000.0) < 1e-9,
+    "relative densities without rho_0");
 }
 
 // --- surface samples of a sphere --------------------------------------------
@@ -151,9 +161,11 @@ void TestSurfaceSamples()
   quality->SetSpacing(0.05);
   CHECK(Update(quality) == 1, "measuring surface samples must succeed");
   vtkDataObject* out = quality->GetOutputDataObject(0);
-  CHECK(FieldString(out, "ParticleSet") == "Surface", "surface samples, got " << FieldString(out, "ParticleSet"));
+  CHECK(FieldString(out, "ParticleSet") == "Surface",
+    "surface samples, got " << FieldString(out, "ParticleSet"));
   CHECK(FieldValue(out, "MinimumSpacingRatio") >= 1.0 - 1e-9, "the spacing holds");
-  CHECK(FieldValue(out, "LargestGapRatio") <= 1.0 + 1.0 / 64, "maximal: " << FieldValue(out, "LargestGapRatio"));
+  CHECK(FieldValue(out, "LargestGapRatio") <= 1.0 + 1.0 / 64,
+    "maximal: " << FieldValue(out, "LargestGapRatio"));
   CHECK(FieldValue(out, "FractionInDomain") == 1.0, "every sample on the mesh");
   CHECK(FieldValue(out, "MaximumSurfaceDistance") < 1e-9, "on the surface");
 }
@@ -182,21 +194,24 @@ void TestPointSetsAndErrors()
   CHECK(out != nullptr, "an unstructured grid in, one out");
   if (out)
   {
-    CHECK(std::abs(FieldValue(out, "MinimumSpacingRatio") - 2.0) < 1e-6, "0.3 apart (float points) over 0.15: " << FieldValue(out, "MinimumSpacingRatio"));
+    CHECK(std::abs(FieldValue(out, "MinimumSpacingRatio") - 2.0) < 1e-6,
+      "0.3 apart (float points) over 0.15: " << FieldValue(out, "MinimumSpacingRatio"));
     CHECK(PointArray(out, "SignedDistance") == nullptr, "no mesh, no signed distance");
     CHECK(out->GetFieldData()->GetAbstractArray("LargestGap") == nullptr, "no mesh, no probes");
     CHECK(FieldValue(out, "DensityParticles") == 125, "no mesh: every particle in the statistics");
   }
   quality->SetSpacing(0.3); // the property wins
   CHECK(Update(quality) == 1, "Spacing set");
-  CHECK(std::abs(FieldValue(quality->GetOutputDataObject(0), "MinimumSpacingRatio") - 1.0) < 1e-6, "0.3 over 0.3");
+  CHECK(std::abs(FieldValue(quality->GetOutputDataObject(0), "MinimumSpacingRatio") - 1.0) < 1e-6,
+    "0.3 over 0.3");
 
   spacing->SetValue(7, 0.2);
   spacing->Modified();
   quality->SetSpacing(0.0);
   messages.Reset();
   CHECK(Update(quality) == 0, "a varying Spacing array is an error");
-  CHECK(messages.Errors > 0 && messages.Last.find("not constant") != std::string::npos, messages.Last);
+  CHECK(
+    messages.Errors > 0 && messages.Last.find("not constant") != std::string::npos, messages.Last);
   cloud->GetPointData()->RemoveArray("Spacing");
   messages.Reset();
   CHECK(Update(quality) == 0, "no spacing at all is an error");

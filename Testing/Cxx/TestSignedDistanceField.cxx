@@ -71,15 +71,16 @@ std::vector<double> Values(vtkImageData* image, const char* name)
     values.resize(static_cast<std::size_t>(n));
     for (vtkIdType i = 0; i < n; ++i)
     {
-      values[static_cast<std::size_t>(i)] =
-        array->GetComponent(i / array->GetNumberOfComponents(), static_cast<int>(i % array->GetNumberOfComponents()));
+      values[static_cast<std::size_t>(i)] = array->GetComponent(
+        i / array->GetNumberOfComponents(), static_cast<int>(i % array->GetNumberOfComponents()));
     }
   }
   return values;
 }
 
 /// Largest |a - b| over two equally long lists (infinity when they differ in length).
-double MaxDifference(const std::vector<double>& a, const std::vector<double>& b, double scaleB = 1.0)
+double MaxDifference(
+  const std::vector<double>& a, const std::vector<double>& b, double scaleB = 1.0)
 {
   if (a.size() != b.size() || a.empty())
   {
@@ -147,8 +148,8 @@ SphereComparison CompareWithSphere(vtkImageData* image, const double c[3], doubl
       const int where = std::abs(analytic) < band ? 0 : 1;
       r.minGradientNorm[where] = std::min(r.minGradientNorm[where], norm);
       r.maxGradientNorm[where] = std::max(r.maxGradientNorm[where], norm);
-      r.minGradientCosine[where] =
-        std::min(r.minGradientCosine[where], (g[0] * d[0] + g[1] * d[1] + g[2] * d[2]) / (norm * rho));
+      r.minGradientCosine[where] = std::min(
+        r.minGradientCosine[where], (g[0] * d[0] + g[1] * d[1] + g[2] * d[2]) / (norm * rho));
     }
   }
   return r;
@@ -157,7 +158,8 @@ SphereComparison CompareWithSphere(vtkImageData* image, const double c[3], doubl
 // --- a sphere: geometry, values, sign, gradient, field data --------------------
 void TestSphere()
 {
-  auto sphere = MakeSphere(0.5, 0.0, 0.0, 0.0); // bounding box [-0.5, 0.5]^3: the prepared frame is the input's
+  auto sphere =
+    MakeSphere(0.5, 0.0, 0.0, 0.0); // bounding box [-0.5, 0.5]^3: the prepared frame is the input's
   vtkNew<vtkSignedDistanceField> filter;
   UsePaperWorkflow(filter.GetPointer());
   MessageCounter messages(filter);
@@ -167,7 +169,8 @@ void TestSphere()
   int status = 0;
   vtkSmartPointer<vtkImageData> out = Run(filter, &status);
   CHECK(status == 1, "the field of a sphere must build");
-  CHECK(messages.Errors == 0 && messages.Warnings == 0, "no message expected, got " << messages.Last);
+  CHECK(
+    messages.Errors == 0 && messages.Warnings == 0, "no message expected, got " << messages.Last);
   CHECK(filter->GetFieldBuildCount() == 1, "one build, got " << filter->GetFieldBuildCount());
   CHECK(vtkSignedDistanceField::GetProcessFieldBuildCount() == processBefore + 1,
     "one field built in the process");
@@ -179,19 +182,21 @@ void TestSphere()
     "dimensions " << dims[0] << " " << dims[1] << " " << dims[2]);
   const double* spacing = out->GetSpacing();
   const double* origin = out->GetOrigin();
-  CHECK(std::abs(spacing[0] - 0.0375) < 1e-12 && spacing[0] == spacing[1] && spacing[1] == spacing[2],
+  CHECK(
+    std::abs(spacing[0] - 0.0375) < 1e-12 && spacing[0] == spacing[1] && spacing[1] == spacing[2],
     "isotropic spacing 0.0375, got " << spacing[0] << " " << spacing[1] << " " << spacing[2]);
-  CHECK(std::abs(origin[0] + 0.6) < 1e-9 && std::abs(origin[1] + 0.6) < 1e-9 && std::abs(origin[2] + 0.6) < 1e-9,
+  CHECK(std::abs(origin[0] + 0.6) < 1e-9 && std::abs(origin[1] + 0.6) < 1e-9 &&
+          std::abs(origin[2] + 0.6) < 1e-9,
     "origin at the padded box's corner, got " << origin[0] << " " << origin[1] << " " << origin[2]);
   CHECK(PipelineExtentMatches(filter), "WHOLE_EXTENT must equal the image's extent");
 
   auto* distance = vtkDoubleArray::SafeDownCast(out->GetPointData()->GetArray("SignedDistance"));
   auto* gradient = vtkDoubleArray::SafeDownCast(out->GetPointData()->GetArray("Gradient"));
   CHECK(distance && distance->GetNumberOfTuples() == out->GetNumberOfPoints() &&
-      distance->GetNumberOfComponents() == 1,
+          distance->GetNumberOfComponents() == 1,
     "double SignedDistance array, one value per point");
   CHECK(gradient && gradient->GetNumberOfTuples() == out->GetNumberOfPoints() &&
-      gradient->GetNumberOfComponents() == 3,
+          gradient->GetNumberOfComponents() == 3,
     "double 3-component Gradient array");
   CHECK(out->GetPointData()->GetScalars() == distance, "SignedDistance is the active scalars");
   CHECK(out->GetPointData()->GetVectors() == gradient, "Gradient is the active vectors");
@@ -202,7 +207,8 @@ void TestSphere()
 
   // The grid holds the centre (index 16) and the corners.
   const vtkIdType centre = out->ComputePointId(std::vector<int>{ 16, 16, 16 }.data());
-  CHECK(distance->GetValue(centre) < -0.4, "the centre is inside at depth 0.5, got " << distance->GetValue(centre));
+  CHECK(distance->GetValue(centre) < -0.4,
+    "the centre is inside at depth 0.5, got " << distance->GetValue(centre));
   for (int corner = 0; corner < 8; ++corner)
   {
     int ijk[3] = { (corner & 1) ? 32 : 0, (corner & 2) ? 32 : 0, (corner & 4) ? 32 : 0 };
@@ -215,15 +221,17 @@ void TestSphere()
   // 64 x 32 facets of a sphere of radius 0.5 stay within 1.3e-3 of it.
   const SphereComparison cmp = CompareWithSphere(out, c, 0.5, 2e-3, 1e-3 * diagonal, 1.0, 0.1);
   CHECK(cmp.compared == 33 * 33 * 33, "compared " << cmp.compared << " points");
-  CHECK(cmp.worstExcess <= 0.0, "a value is off the analytic distance by " << cmp.worstError
-                                  << " (beyond the allowance by " << cmp.worstExcess << ")");
+  CHECK(cmp.worstExcess <= 0.0, "a value is off the analytic distance by "
+                                  << cmp.worstError << " (beyond the allowance by "
+                                  << cmp.worstExcess << ")");
   // Unit length near the surface, where the field is accurate; looser further
   // out, where the core allows an error growing with the distance.
   CHECK(cmp.minGradientNorm[0] > 0.9 && cmp.maxGradientNorm[0] < 1.1,
     "gradient length within 0.1 of the surface in [" << cmp.minGradientNorm[0] << ", "
-                                                      << cmp.maxGradientNorm[0] << "], not about 1");
+                                                     << cmp.maxGradientNorm[0] << "], not about 1");
   CHECK(cmp.minGradientNorm[1] > 0.75 && cmp.maxGradientNorm[1] < 1.25,
-    "gradient length further out in [" << cmp.minGradientNorm[1] << ", " << cmp.maxGradientNorm[1] << "]");
+    "gradient length further out in [" << cmp.minGradientNorm[1] << ", " << cmp.maxGradientNorm[1]
+                                       << "]");
   CHECK(cmp.minGradientCosine[0] > 0.95 && cmp.minGradientCosine[1] > 0.9,
     "gradient direction off the radial one: cosines " << cmp.minGradientCosine[0] << ", "
                                                       << cmp.minGradientCosine[1]);
@@ -242,7 +250,8 @@ void TestSphere()
     {
       sum += histogram->GetComponent(i, 0);
     }
-    CHECK(sum == leaves, "the degree histogram sums to " << sum << ", not to the leaf count " << leaves);
+    CHECK(sum == leaves,
+      "the degree histogram sums to " << sum << ", not to the leaf count " << leaves);
   }
   CHECK(FieldValue(out, "SdfCoefficients") >= leaves, "SdfCoefficients recorded");
   CHECK(FieldValue(out, "SdfBytes") > 0, "SdfBytes recorded");
@@ -251,20 +260,23 @@ void TestSphere()
   CHECK(FieldString(out, "SdfSignMethod") == "PseudoNormal",
     "a closed sphere is signed by pseudonormals, got " << FieldString(out, "SdfSignMethod"));
   CHECK(FieldValue(out, "SdfSuspectTriangles") == 0, "a clean sphere has no suspect triangle");
-  CHECK(FieldValue(out, "SdfRebuilt") == 1 && FieldValue(out, "SdfBuilds") == 1, "SdfRebuilt / SdfBuilds");
+  CHECK(FieldValue(out, "SdfRebuilt") == 1 && FieldValue(out, "SdfBuilds") == 1,
+    "SdfRebuilt / SdfBuilds");
   CHECK(FieldValue(out, "Resolution") == 32 && FieldValue(out, "Tolerance") == 1e-3 &&
-      FieldValue(out, "MaximumDepth") == filter->GetMaximumDepth() &&
-      FieldValue(out, "MaximumDegree") == maximumDegree && FieldValue(out, "Padding") == 0.1 &&
-      FieldValue(out, "Invert") == 0,
+          FieldValue(out, "MaximumDepth") == filter->GetMaximumDepth() &&
+          FieldValue(out, "MaximumDegree") == maximumDegree && FieldValue(out, "Padding") == 0.1 &&
+          FieldValue(out, "Invert") == 0,
     "parameters recorded");
   CHECK(FieldString(out, "Filter") == "vtkSignedDistanceField", "Filter recorded");
-  CHECK(FieldString(out, "OutputFrame") == "Prepared" && FieldString(out, "DistanceUnit") == "Prepared",
+  CHECK(
+    FieldString(out, "OutputFrame") == "Prepared" && FieldString(out, "DistanceUnit") == "Prepared",
     "frame recorded");
   CHECK(FieldValue(out, "InputTriangles") > 3000, "InputTriangles recorded");
   std::cout << "sphere: " << leaves << " leaves, " << FieldValue(out, "SdfCoefficients")
-            << " coefficients, worst error " << cmp.worstError << ", gradient length near the surface in ["
-            << cmp.minGradientNorm[0] << ", " << cmp.maxGradientNorm[0] << "], further out in ["
-            << cmp.minGradientNorm[1] << ", " << cmp.maxGradientNorm[1] << "]" << std::endl;
+            << " coefficients, worst error " << cmp.worstError
+            << ", gradient length near the surface in [" << cmp.minGradientNorm[0] << ", "
+            << cmp.maxGradientNorm[0] << "], further out in [" << cmp.minGradientNorm[1] << ", "
+            << cmp.maxGradientNorm[1] << "]" << std::endl;
 
   // A contour at 0 downstream lies on the sphere.
   vtkNew<vtkContourFilter> contour;
@@ -272,7 +284,8 @@ void TestSphere()
   contour->SetValue(0, 0.0);
   contour->Update();
   vtkPolyData* surface = contour->GetOutput();
-  CHECK(surface->GetNumberOfPoints() > 500, "contour of the field: " << surface->GetNumberOfPoints() << " points");
+  CHECK(surface->GetNumberOfPoints() > 500,
+    "contour of the field: " << surface->GetNumberOfPoints() << " points");
   double worst = 0.0;
   for (vtkIdType i = 0; i < surface->GetNumberOfPoints(); ++i)
   {
@@ -302,18 +315,21 @@ void TestCache()
   // Resolution: resampled, not rebuilt.
   filter->SetResolution(20);
   vtkSmartPointer<vtkImageData> coarse = Run(filter, &status);
-  CHECK(status == 1 && coarse->GetNumberOfPoints() == 21 * 21 * 21, "Resolution 20 gives 21^3 points, got "
-                                                                      << coarse->GetNumberOfPoints());
-  CHECK(filter->GetFieldBuildCount() == 1 && vtkSignedDistanceField::GetProcessFieldBuildCount() == process,
+  CHECK(status == 1 && coarse->GetNumberOfPoints() == 21 * 21 * 21,
+    "Resolution 20 gives 21^3 points, got " << coarse->GetNumberOfPoints());
+  CHECK(filter->GetFieldBuildCount() == 1 &&
+          vtkSignedDistanceField::GetProcessFieldBuildCount() == process,
     "a resolution change must not rebuild the field");
-  CHECK(FieldValue(coarse, "SdfRebuilt") == 0 && FieldValue(coarse, "SdfBuilds") == 1, "SdfRebuilt 0");
+  CHECK(
+    FieldValue(coarse, "SdfRebuilt") == 0 && FieldValue(coarse, "SdfBuilds") == 1, "SdfRebuilt 0");
   CHECK(PipelineExtentMatches(filter), "WHOLE_EXTENT follows the resolution");
 
   // Invert: exactly the negated values and gradients, not rebuilt.
   filter->InvertOn();
   vtkSmartPointer<vtkImageData> inverted = Run(filter, &status);
   CHECK(status == 1, "inverted run");
-  CHECK(MaxDifference(Values(inverted, "SignedDistance"), Values(coarse, "SignedDistance"), -1.0) == 0.0,
+  CHECK(MaxDifference(Values(inverted, "SignedDistance"), Values(coarse, "SignedDistance"), -1.0) ==
+          0.0,
     "Invert must negate every value");
   CHECK(MaxDifference(Values(inverted, "Gradient"), Values(coarse, "Gradient"), -1.0) == 0.0,
     "Invert must negate every gradient");
@@ -329,19 +345,22 @@ void TestCache()
   filter->SetOutputFrameToInputUnits();
   Run(filter, &status);
   filter->SetOutputFrameToPrepared();
-  CHECK(filter->GetFieldBuildCount() == 1 && vtkSignedDistanceField::GetProcessFieldBuildCount() == process,
+  CHECK(filter->GetFieldBuildCount() == 1 &&
+          vtkSignedDistanceField::GetProcessFieldBuildCount() == process,
     "threads and output frame must not rebuild the field");
 
   // The input runs again without changing: a new MTime, the same geometry.
   sphere->Modified();
   vtkSmartPointer<vtkImageData> again = Run(filter, &status);
-  CHECK(status == 1 && filter->GetFieldBuildCount() == 1, "an unchanged re-executed input must not rebuild");
+  CHECK(status == 1 && filter->GetFieldBuildCount() == 1,
+    "an unchanged re-executed input must not rebuild");
   CHECK(FieldValue(again, "SdfRebuilt") == 0, "SdfRebuilt 0 for an unchanged input");
 
   // What the field depends on: rebuilt.
   filter->SetTolerance(5e-3);
   Run(filter, &status);
-  CHECK(filter->GetFieldBuildCount() == 2, "Tolerance rebuilds, count " << filter->GetFieldBuildCount());
+  CHECK(filter->GetFieldBuildCount() == 2,
+    "Tolerance rebuilds, count " << filter->GetFieldBuildCount());
   filter->SetMaximumDegree(4);
   Run(filter, &status);
   CHECK(filter->GetFieldBuildCount() == 3, "MaximumDegree rebuilds");
@@ -351,22 +370,26 @@ void TestCache()
   filter->SetPadding(0.25);
   vtkSmartPointer<vtkImageData> padded = Run(filter, &status);
   CHECK(filter->GetFieldBuildCount() == 5, "Padding rebuilds");
-  CHECK(std::abs(padded->GetOrigin()[0] + 0.75) < 1e-9, "Padding 0.25 grows the box to [-0.75, 0.75], origin "
-                                                         << padded->GetOrigin()[0]);
+  CHECK(std::abs(padded->GetOrigin()[0] + 0.75) < 1e-9,
+    "Padding 0.25 grows the box to [-0.75, 0.75], origin " << padded->GetOrigin()[0]);
   filter->SetScale(1.0, 1.0, 0.5);
   vtkSmartPointer<vtkImageData> squashed = Run(filter, &status);
   CHECK(filter->GetFieldBuildCount() == 6, "Scale rebuilds");
   int dims[3];
   squashed->GetDimensions(dims);
-  // Prepared box: [-0.5, 0.5]^2 x [-0.25, 0.25], padded by 0.25: 1.5 x 1.5 x 1.0, 20 cells of 0.075.
-  CHECK(dims[0] == 21 && dims[1] == 21 && dims[2] == 15, "flattened image " << dims[0] << " " << dims[1] << " " << dims[2]);
+  // Prepared box: [-0.5, 0.5]^2 x [-0.25, 0.25], padded by 0.25: 1.5 x 1.5 x 1.0, 20 cells of
+  // 0.075.
+  CHECK(dims[0] == 21 && dims[1] == 21 && dims[2] == 15,
+    "flattened image " << dims[0] << " " << dims[1] << " " << dims[2]);
   CHECK(PipelineExtentMatches(filter), "WHOLE_EXTENT follows the scale");
   sphere->SetRadius(0.4);
   Run(filter, &status);
   CHECK(filter->GetFieldBuildCount() == 7, "a new geometry rebuilds");
-  CHECK(messages.Errors == 0 && messages.Warnings == 0, "no message expected, got " << messages.Last);
+  CHECK(
+    messages.Errors == 0 && messages.Warnings == 0, "no message expected, got " << messages.Last);
   CHECK(vtkSignedDistanceField::GetProcessFieldBuildCount() == process + 6,
-    "the process built " << vtkSignedDistanceField::GetProcessFieldBuildCount() - process << " fields, not 6");
+    "the process built " << vtkSignedDistanceField::GetProcessFieldBuildCount() - process
+                         << " fields, not 6");
 }
 
 // --- input units ---------------------------------------------------------------
@@ -387,31 +410,40 @@ void TestInputUnits()
   const double* spacing = input->GetSpacing();
   const double* origin = input->GetOrigin();
   // Prepared spacing 1.2 / 24 = 0.05, times 4.
-  CHECK(std::abs(spacing[0] - 0.2) < 1e-9 && std::abs(spacing[1] - 0.2) < 1e-9 && std::abs(spacing[2] - 0.2) < 1e-9,
+  CHECK(std::abs(spacing[0] - 0.2) < 1e-9 && std::abs(spacing[1] - 0.2) < 1e-9 &&
+          std::abs(spacing[2] - 0.2) < 1e-9,
     "input-unit spacing 0.2, got " << spacing[0] << " " << spacing[1] << " " << spacing[2]);
   for (int a = 0; a < 3; ++a)
   {
-    CHECK(std::abs(origin[a] - (c[a] - 2.4)) < 1e-6, "origin[" << a << "] = " << origin[a] << ", not " << c[a] - 2.4);
+    CHECK(std::abs(origin[a] - (c[a] - 2.4)) < 1e-6,
+      "origin[" << a << "] = " << origin[a] << ", not " << c[a] - 2.4);
   }
-  CHECK(FieldString(input, "DistanceUnit") == "InputUnits", "uniform map: distances in input units");
-  CHECK(MaxDifference(Values(input, "SignedDistance"), Values(prepared, "SignedDistance"), 4.0) < 1e-12,
+  CHECK(
+    FieldString(input, "DistanceUnit") == "InputUnits", "uniform map: distances in input units");
+  CHECK(
+    MaxDifference(Values(input, "SignedDistance"), Values(prepared, "SignedDistance"), 4.0) < 1e-12,
     "input-unit values are the prepared ones times 4");
   CHECK(MaxDifference(Values(input, "Gradient"), Values(prepared, "Gradient")) < 1e-12,
     "a uniform map leaves the gradient unchanged");
-  const SphereComparison cmp = CompareWithSphere(input, c, 2.0, 8e-3, 1e-3 * std::sqrt(3.0), 4.0, 0.4);
-  CHECK(cmp.worstExcess <= 0.0, "input units: a value is off the analytic distance by " << cmp.worstError);
+  const SphereComparison cmp =
+    CompareWithSphere(input, c, 2.0, 8e-3, 1e-3 * std::sqrt(3.0), 4.0, 0.4);
+  CHECK(cmp.worstExcess <= 0.0,
+    "input units: a value is off the analytic distance by " << cmp.worstError);
 
   // A non-uniform scale: anisotropic input-unit spacing, values in the prepared unit.
   filter->SetScale(1.0, 1.0, 2.0);
   vtkSmartPointer<vtkImageData> stretched = Run(filter, &status);
   CHECK(status == 1, "stretched run");
   spacing = stretched->GetSpacing();
-  CHECK(std::abs(spacing[0] - spacing[1]) < 1e-12 && std::abs(spacing[0] - 2.0 * spacing[2]) < 1e-12,
+  CHECK(
+    std::abs(spacing[0] - spacing[1]) < 1e-12 && std::abs(spacing[0] - 2.0 * spacing[2]) < 1e-12,
     "input-unit spacing (s, s, s/2), got " << spacing[0] << " " << spacing[1] << " " << spacing[2]);
-  CHECK(FieldString(stretched, "DistanceUnit") == "Prepared", "non-uniform map: distances in the prepared unit");
+  CHECK(FieldString(stretched, "DistanceUnit") == "Prepared",
+    "non-uniform map: distances in the prepared unit");
   double bounds[6];
   stretched->GetBounds(bounds);
-  CHECK(bounds[4] < c[2] - 2.0 && bounds[5] > c[2] + 2.0 && bounds[0] < c[0] - 2.0 && bounds[1] > c[0] + 2.0,
+  CHECK(bounds[4] < c[2] - 2.0 && bounds[5] > c[2] + 2.0 && bounds[0] < c[0] - 2.0 &&
+          bounds[1] > c[0] + 2.0,
     "the image covers the input sphere");
   CHECK(PipelineExtentMatches(filter), "WHOLE_EXTENT in input units");
 }
@@ -431,12 +463,14 @@ void TestExtentCorrection()
   filter->SetInputConnection(sphere->GetOutputPort());
   int status = 0;
   Run(filter, &status);
-  filter->SetInputConnection(box->GetOutputPort()); // announced from the sphere's cached field first
+  filter->SetInputConnection(
+    box->GetOutputPort()); // announced from the sphere's cached field first
   vtkSmartPointer<vtkImageData> out = Run(filter, &status);
   int dims[3];
   out->GetDimensions(dims);
   // Prepared box 1 x 0.5 x 0.25 padded by 0.1: 1.2 x 0.7 x 0.45, cells of 0.075.
-  CHECK(dims[0] == 17 && dims[1] == 11 && dims[2] == 7, "box image " << dims[0] << " " << dims[1] << " " << dims[2]);
+  CHECK(dims[0] == 17 && dims[1] == 11 && dims[2] == 7,
+    "box image " << dims[0] << " " << dims[1] << " " << dims[2]);
   CHECK(PipelineExtentMatches(filter), "WHOLE_EXTENT corrected after a new input");
   const vtkMTimeType stamp = filter->GetOutput()->GetMTime();
   filter->Update();
@@ -482,13 +516,14 @@ void TestOpenMesh()
   int status = 0;
   vtkSmartPointer<vtkImageData> out = Run(filter, &status);
   CHECK(status == 1 && messages.Errors == 0, "an open mesh builds: " << messages.Last);
-  CHECK(FieldString(out, "SdfSignMethod") == "WindingNumber", "an open mesh is signed by winding number, got "
-                                                               << FieldString(out, "SdfSignMethod"));
+  CHECK(FieldString(out, "SdfSignMethod") == "WindingNumber",
+    "an open mesh is signed by winding number, got " << FieldString(out, "SdfSignMethod"));
   CHECK(FieldValue(out, "SdfSuspectTriangles") > 0, "the hole's rim triangles are suspect");
   double c[3] = { 0.0, 0.0, 0.0 };
   const vtkIdType centre = out->FindPoint(c);
   vtkDataArray* distance = out->GetPointData()->GetArray("SignedDistance");
-  CHECK(distance && distance->GetTuple1(centre) < 0.0, "the centre of a nearly closed sphere is inside");
+  CHECK(distance && distance->GetTuple1(centre) < 0.0,
+    "the centre of a nearly closed sphere is inside");
 }
 
 // --- progress and abort ---------------------------------------------------------
@@ -529,7 +564,8 @@ void TestProgressAndAbort()
   log.abortAbove = 0.0;
   int status = 0;
   vtkSmartPointer<vtkImageData> aborted = Run(filter, &status);
-  CHECK(aborted->GetNumberOfPoints() == 0, "an aborted run leaves an empty output, got " << aborted->GetNumberOfPoints());
+  CHECK(aborted->GetNumberOfPoints() == 0,
+    "an aborted run leaves an empty output, got " << aborted->GetNumberOfPoints());
   CHECK(messages.Errors == 0, "an abort is not an error: " << messages.Last);
   CHECK(filter->GetFieldBuildCount() == 0, "an aborted build is not cached");
 
@@ -539,7 +575,8 @@ void TestProgressAndAbort()
   log.values.clear();
   filter->Modified();
   vtkSmartPointer<vtkImageData> full = Run(filter, &status);
-  CHECK(status == 1 && full->GetNumberOfPoints() == 41 * 41 * 41, "the run after an abort succeeds");
+  CHECK(
+    status == 1 && full->GetNumberOfPoints() == 41 * 41 * 41, "the run after an abort succeeds");
   CHECK(filter->GetFieldBuildCount() == 1, "built once");
   CHECK(log.values.size() >= 5, "progress reported " << log.values.size() << " times");
   CHECK(std::is_sorted(log.values.begin(), log.values.end()), "progress never goes back");
@@ -604,8 +641,9 @@ void TestCacheKeyCoversOptions()
   // changed option rebuilds the field. A member added to or removed from
   // SdfOptions changes its size: update SameField() and this size together.
   CHECK(sizeof(leaven::SdfOptions) == 112,
-    "leaven::SdfOptions changed (" << sizeof(leaven::SdfOptions)
-                                   << " bytes): update leaven::filters::SameField() and this check");
+    "leaven::SdfOptions changed ("
+      << sizeof(leaven::SdfOptions)
+      << " bytes): update leaven::filters::SameField() and this check");
 }
 
 /// Runs one part of the test and prints its wall time.
@@ -614,8 +652,8 @@ void Timed(const char* name, void (*test)())
   const auto start = std::chrono::steady_clock::now();
   test();
   std::cout << name << ": "
-            << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() << " s"
-            << std::endl;
+            << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()
+            << " s" << std::endl;
 }
 
 } // namespace

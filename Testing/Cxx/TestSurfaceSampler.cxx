@@ -63,7 +63,8 @@ double DistanceToCell(vtkDataSet* data, vtkIdType cellId, const double x[3])
   vtkCell* cell = data->GetCell(cellId);
   double closest[3], pcoords[3], dist2;
   int subId;
-  std::vector<double> weights(static_cast<std::size_t>(std::max<vtkIdType>(cell->GetNumberOfPoints(), 8)));
+  std::vector<double> weights(
+    static_cast<std::size_t>(std::max<vtkIdType>(cell->GetNumberOfPoints(), 8)));
   cell->EvaluatePosition(x, closest, subId, pcoords, dist2, weights.data());
   return std::sqrt(dist2);
 }
@@ -125,7 +126,8 @@ void TestSphere()
   int status = 0;
   vtkSmartPointer<vtkPolyData> out = Run(sampler, sphere, &status);
   CHECK(status == 1, "sampling a sphere must succeed");
-  CHECK(messages.Errors == 0 && messages.Warnings == 0, "no message expected, got " << messages.Last);
+  CHECK(
+    messages.Errors == 0 && messages.Warnings == 0, "no message expected, got " << messages.Last);
 
   const vtkIdType n = out->GetNumberOfPoints();
   // A maximal Poisson-disk sampling of a sphere of area A = pi (diameter 1)
@@ -179,7 +181,8 @@ void TestSphere()
   CHECK(FieldValue(out, "Candidates") >= FieldValue(out, "Cells"), "cells hold candidates");
   CHECK(FieldValue(out, "Cells") > 0, "cells counted");
   CHECK(FieldValue(out, "FillRounds") >= 0, "fill rounds recorded");
-  CHECK(FieldValue(out, "NumberOfThreads") == 0 && FieldValue(out, "ThreadsUsed") >= 1, "threads recorded");
+  CHECK(FieldValue(out, "NumberOfThreads") == 0 && FieldValue(out, "ThreadsUsed") >= 1,
+    "threads recorded");
   CHECK(FieldValue(out, "SecondsTrials") >= 0 && FieldValue(out, "SecondsFill") >= 0, "times");
   CHECK(FieldValue(out, "InputTriangles") == sphere->GetNumberOfPolys(), "input triangles counted");
   auto* scaleField = vtkDoubleArray::SafeDownCast(out->GetFieldData()->GetArray("ToPreparedScale"));
@@ -193,7 +196,8 @@ void TestSphere()
   }
   double bounds[6];
   sphere->GetBounds(bounds);
-  const double longest = std::max({ bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4] });
+  const double longest =
+    std::max({ bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4] });
   for (int k = 0; k < 3; ++k)
   {
     CHECK(std::abs(scaleField->GetComponent(0, k) - 1.0 / longest) < 1e-12, "normalising scale");
@@ -274,7 +278,8 @@ void TestSphere()
     }
     farthest = std::max(farthest, std::sqrt(nearest));
   }
-  CHECK(farthest < d * (1.0 + 1e-9), "gap: a surface point lies " << farthest << " from every sample");
+  CHECK(
+    farthest < d * (1.0 + 1e-9), "gap: a surface point lies " << farthest << " from every sample");
 
   // Input units: the same samples, mapped back onto the input sphere.
   sampler->SetOutputFrameToInputUnits();
@@ -289,7 +294,8 @@ void TestSphere()
   {
     double p[3];
     inputUnits->GetPoint(i, p);
-    const int t = vtkIntArray::SafeDownCast(inputUnits->GetPointData()->GetArray("TriangleId"))->GetValue(i);
+    const int t =
+      vtkIntArray::SafeDownCast(inputUnits->GetPointData()->GetArray("TriangleId"))->GetValue(i);
     worstInput = std::max(worstInput, DistanceToCell(sphere, t, p) / longest);
   }
   CHECK(worstInput <= 1e-9, "input units: a sample lies " << worstInput << " off its triangle");
@@ -359,7 +365,8 @@ void TestMixedPolyData()
   vtkSmartPointer<vtkPolyData> out = Run(sampler, cube, &status);
   CHECK(status == 1, "mixed polydata must succeed");
   CHECK(messages.Warnings == 1 && messages.Last.find("ignoring") != std::string::npos,
-    "one warning about the ignored vertex and line, got " << messages.Warnings << ": " << messages.Last);
+    "one warning about the ignored vertex and line, got " << messages.Warnings << ": "
+                                                          << messages.Last);
   CHECK(messages.Errors == 0, "no error");
   CHECK(FieldValue(out, "InputTriangles") == 12, "5 quads and a strip make 12 triangles");
 
@@ -381,11 +388,13 @@ void TestMixedPolyData()
     ++perCell[static_cast<std::size_t>(cell)];
     double p[3];
     out->GetPoint(i, p);
-    CHECK(DistanceToCell(cube, cell, p) < 1e-12, "sample " << i << " is not on input cell " << cell);
+    CHECK(
+      DistanceToCell(cube, cell, p) < 1e-12, "sample " << i << " is not on input cell " << cell);
   }
   for (int cell = 2; cell <= 7; ++cell)
   {
-    CHECK(perCell[static_cast<std::size_t>(cell)] > 10, "face cell " << cell << " got too few samples");
+    CHECK(
+      perCell[static_cast<std::size_t>(cell)] > 10, "face cell " << cell << " got too few samples");
   }
 }
 
@@ -413,7 +422,8 @@ void TestImageData()
   for (vtkIdType i = 0; i < out->GetNumberOfPoints(); ++i)
   {
     const int voxel = ids->GetValue(i);
-    CHECK(voxel >= 0 && voxel < image->GetNumberOfCells(), "TriangleId is a voxel id, got " << voxel);
+    CHECK(
+      voxel >= 0 && voxel < image->GetNumberOfCells(), "TriangleId is a voxel id, got " << voxel);
     if (voxel < 0 || voxel >= image->GetNumberOfCells())
     {
       continue;
@@ -423,12 +433,12 @@ void TestImageData()
     image->GetCellBounds(voxel, bounds);
     const double eps = 1e-9;
     const bool insideVoxel = p[0] >= bounds[0] - eps && p[0] <= bounds[1] + eps &&
-      p[1] >= bounds[2] - eps && p[1] <= bounds[3] + eps && p[2] >= bounds[4] - eps &&
-      p[2] <= bounds[5] + eps;
+                             p[1] >= bounds[2] - eps && p[1] <= bounds[3] + eps &&
+                             p[2] >= bounds[4] - eps && p[2] <= bounds[5] + eps;
     CHECK(insideVoxel, "sample " << i << " is not on voxel " << voxel);
     const bool onBoundary = std::abs(p[0] + 1.0) < eps || std::abs(p[0] - 2.0) < eps ||
-      std::abs(p[1]) < eps || std::abs(p[1] - 2.0) < eps || std::abs(p[2] - 2.0) < eps ||
-      std::abs(p[2] - 3.0) < eps;
+                            std::abs(p[1]) < eps || std::abs(p[1] - 2.0) < eps ||
+                            std::abs(p[2] - 2.0) < eps || std::abs(p[2] - 3.0) < eps;
     CHECK(onBoundary, "sample " << i << " is not on the image's outer surface");
   }
 }
@@ -460,9 +470,10 @@ void TestEmptyInput()
   cloud->SetVerts(verts);
   out = Run(sampler, cloud, &status);
   CHECK(status == 1, "no triangles is legal");
-  CHECK(out->GetNumberOfPoints() == 0 && out->GetNumberOfCells() == 0, "no triangles: empty output");
+  CHECK(
+    out->GetNumberOfPoints() == 0 && out->GetNumberOfCells() == 0, "no triangles: empty output");
   CHECK(messages.Errors == 0 && messages.Warnings >= 1 &&
-      messages.Last.find("no triangle") != std::string::npos,
+          messages.Last.find("no triangle") != std::string::npos,
     "no triangles: a warning, got " << messages.Warnings << ": " << messages.Last);
 }
 
@@ -504,8 +515,8 @@ void TestBadParameters()
   CHECK(messages.Errors == 1, "one error for a tiny MinimumDistance");
   CHECK(out->GetNumberOfPoints() == 0, "no output after an error");
   CHECK(messages.Last.find("MinimumDistance 1e-09") != std::string::npos &&
-      messages.Last.find("0.000000") == std::string::npos &&
-      messages.Last.find("e+") != std::string::npos,
+          messages.Last.find("0.000000") == std::string::npos &&
+          messages.Last.find("e+") != std::string::npos,
     "numbers in %g form: " << messages.Last);
 
   // A scale factor of zero is an error too.
@@ -514,7 +525,8 @@ void TestBadParameters()
   sampler->SetScale(1.0, 0.0, 1.0);
   out = Run(sampler, sphere, &status);
   CHECK(status == 0 && messages.Errors == 1, "a zero Scale factor must be an error");
-  CHECK(messages.Last.find("Scale must be finite and > 0 on every axis, got (1, 0, 1)") != std::string::npos,
+  CHECK(messages.Last.find("Scale must be finite and > 0 on every axis, got (1, 0, 1)") !=
+          std::string::npos,
     "error names the scale: " << messages.Last);
 
   // And the filter recovers once the parameters are fixed.
@@ -522,7 +534,8 @@ void TestBadParameters()
   sampler->SetScale(1.0, 2.0, 1.0);
   sampler->SetOutputFrameToPrepared();
   out = Run(sampler, sphere, &status);
-  CHECK(status == 1 && messages.Errors == 0 && out->GetNumberOfPoints() > 0, "recovers after errors");
+  CHECK(
+    status == 1 && messages.Errors == 0 && out->GetNumberOfPoints() > 0, "recovers after errors");
   CHECK(MinimumPairwiseDistance(out->GetPoints()) >= 0.05 * (1.0 - 1e-12),
     "anisotropic scale: spacing holds in the prepared frame");
 }
@@ -540,10 +553,10 @@ void TestPrintSelf()
   }
   // Defaults as documented (and as the core sets them).
   CHECK(sampler->GetMinimumDistance() == 0.0 && sampler->GetDensity() == 40.0 &&
-      sampler->GetTrials() == 10 && sampler->GetSeed() == 0 && sampler->GetFillGaps() == 1 &&
-      sampler->GetNormalizeMesh() == 0 && sampler->GetNumberOfThreads() == 0 &&
-      sampler->GetDistanceNorm() == vtkSurfaceSampler::EUCLIDEAN &&
-      sampler->GetOutputFrame() == vtkSurfaceSampler::INPUT_UNITS,
+          sampler->GetTrials() == 10 && sampler->GetSeed() == 0 && sampler->GetFillGaps() == 1 &&
+          sampler->GetNormalizeMesh() == 0 && sampler->GetNumberOfThreads() == 0 &&
+          sampler->GetDistanceNorm() == vtkSurfaceSampler::EUCLIDEAN &&
+          sampler->GetOutputFrame() == vtkSurfaceSampler::INPUT_UNITS,
     "documented defaults");
 }
 
@@ -558,18 +571,22 @@ void TestDefaultsOverlayTheInput()
   MessageCounter messages(sampler);
   int status = 0;
   vtkSmartPointer<vtkPolyData> out = Run(sampler, sphere, &status);
-  CHECK(status == 1 && messages.Errors == 0 && messages.Warnings == 0, "defaults must sample cleanly");
+  CHECK(
+    status == 1 && messages.Errors == 0 && messages.Warnings == 0, "defaults must sample cleanly");
   double bounds[6];
   sphere->GetBounds(bounds);
-  const double longest = std::max({ bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4] });
+  const double longest =
+    std::max({ bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4] });
   const double d = 0.02 * longest;
-  CHECK(std::abs(FieldValue(out, "MinimumDistance") - d) < 1e-12 * d, "automatic d = 0.02 longest side");
+  CHECK(std::abs(FieldValue(out, "MinimumDistance") - d) < 1e-12 * d,
+    "automatic d = 0.02 longest side");
   CHECK(FieldValue(out, "MinimumDistanceAutomatic") == 1, "automatic recorded");
   CHECK(FieldString(out, "LengthUnit") == "InputUnits", "lengths in input units");
   CHECK(FieldString(out, "OutputFrame") == "InputUnits", "output in input units");
   auto* spacing = vtkFloatArray::SafeDownCast(out->GetPointData()->GetArray("Spacing"));
   CHECK(spacing && std::abs(spacing->GetValue(0) - d) < 1e-6 * d, "Spacing is d in input units");
-  CHECK(MinimumPairwiseDistance(out->GetPoints()) >= d * (1.0 - 1e-9), "spacing holds in input units");
+  CHECK(
+    MinimumPairwiseDistance(out->GetPoints()) >= d * (1.0 - 1e-9), "spacing holds in input units");
   double worst = 0.0;
   for (vtkIdType i = 0; i < out->GetNumberOfPoints(); ++i)
   {

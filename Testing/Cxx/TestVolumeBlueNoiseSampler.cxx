@@ -57,7 +57,8 @@ std::array<double, 3> FieldVector(vtkPolyData* data, const char* name)
 class ConvexMesh
 {
 public:
-  ConvexMesh(vtkPolyData* mesh, const std::array<double, 3>& scale, const std::array<double, 3>& translation)
+  ConvexMesh(
+    vtkPolyData* mesh, const std::array<double, 3>& scale, const std::array<double, 3>& translation)
   {
     vtkNew<vtkPoints> points;
     points->SetDataTypeToDouble();
@@ -172,8 +173,10 @@ void TestSphere()
   CHECK(sampler->GetComputeDensityStatistics() == 0, "density statistics on request only");
   CHECK(Update(sampler) == 1, "sampling a sphere must succeed");
   vtkSmartPointer<vtkPolyData> plain = Copy(sampler);
-  CHECK(std::isnan(FieldValue(plain, "DensitySpreadBefore")) && std::isnan(FieldValue(plain, "RestVolume")) &&
-      FieldValue(plain, "InteriorParticles") == 0 && FieldValue(plain, "ComputeDensityStatistics") == 0,
+  CHECK(std::isnan(FieldValue(plain, "DensitySpreadBefore")) &&
+          std::isnan(FieldValue(plain, "RestVolume")) &&
+          FieldValue(plain, "InteriorParticles") == 0 &&
+          FieldValue(plain, "ComputeDensityStatistics") == 0,
     "without ComputeDensityStatistics (nor Relax) no density statistics");
   sampler->SetComputeDensityStatistics(1);
   CHECK(Update(sampler) == 1, "sampling a sphere with density statistics must succeed");
@@ -183,7 +186,8 @@ void TestSphere()
   // Normalised: a ball of radius 0.5, shrunk by r: 0.405 / (0.06)^3 = 1875 simple cubic
   // cells; a maximal random packing at 2r holds roughly 0.7 to 1.1 times that.
   CHECK(n > 1200 && n < 2200, "unexpected count " << n);
-  CHECK(out->GetNumberOfVerts() == n && out->GetNumberOfCells() == n, "one vertex cell per particle");
+  CHECK(
+    out->GetNumberOfVerts() == n && out->GetNumberOfCells() == n, "one vertex cell per particle");
   CHECK(out->GetPoints()->GetDataType() == VTK_DOUBLE, "double precision points");
   auto* radius = vtkFloatArray::SafeDownCast(out->GetPointData()->GetArray("Radius"));
   CHECK(radius && radius->GetNumberOfTuples() == n, "float Radius array");
@@ -196,9 +200,11 @@ void TestSphere()
   CHECK(spacing < 2.2 * r, "a packing this dense has near-touching pairs, closest " << spacing);
 
   // Inside the sphere mesh, at least r from it (exactly, in the prepared frame).
-  ConvexMesh mesh(sphere->GetOutput(), FieldVector(out, "ToPreparedScale"), FieldVector(out, "ToPreparedTranslation"));
+  ConvexMesh mesh(sphere->GetOutput(), FieldVector(out, "ToPreparedScale"),
+    FieldVector(out, "ToPreparedTranslation"));
   const double worst = WorstSignedDistance(out, mesh);
-  CHECK(worst <= -r * (1 - 1e-6), "every particle inside with clearance r, worst signed distance " << worst);
+  CHECK(worst <= -r * (1 - 1e-6),
+    "every particle inside with clearance r, worst signed distance " << worst);
   // The same from the analytic sphere: normalised, a ball of radius 0.5 at the origin.
   double p[3], farthest = 0.0;
   for (vtkIdType i = 0; i < n; ++i)
@@ -210,41 +216,50 @@ void TestSphere()
   CHECK(farthest > 0.5 - 2.5 * r, "the packing reaches the boundary: |p| up to " << farthest);
 
   // Field data: every parameter and the statistics.
-  for (const char* name : { "Radius", "OutputRadius", "Density", "Trials", "Seed", "SurfaceClearance", "Invert",
-         "BoxPadding", "Maximal", "Relax", "RelaxIterations", "ComputeDensityStatistics", "RestDensity",
-         "SdfTolerance",
-         "SdfMaximumDepth", "SdfMaximumDegree", "MaximumParticles", "NumberOfThreads", "ThreadsUsed",
-         "Obstacles", "Particles", "Cells", "InsideCells", "AfterTrials", "AfterFill", "FillRounds",
-         "Volume", "LatticeRatio", "InteriorParticles", "DensityMeanBefore", "DensitySpreadBefore",
-         "DensityMeanAfter", "DensitySpreadAfter", "RestVolume", "MinimumDistanceAfterRelax", "SuggestedMass",
-         "RelaxRefilled", "SecondsRefill", "SecondsDensityStatistics",
+  for (const char* name : { "Radius", "OutputRadius", "Density", "Trials", "Seed",
+         "SurfaceClearance", "Invert", "BoxPadding", "Maximal", "Relax", "RelaxIterations",
+         "ComputeDensityStatistics", "RestDensity", "SdfTolerance", "SdfMaximumDepth",
+         "SdfMaximumDegree", "MaximumParticles", "NumberOfThreads", "ThreadsUsed", "Obstacles",
+         "Particles", "Cells", "InsideCells", "AfterTrials", "AfterFill", "FillRounds", "Volume",
+         "LatticeRatio", "InteriorParticles", "DensityMeanBefore", "DensitySpreadBefore",
+         "DensityMeanAfter", "DensitySpreadAfter", "RestVolume", "MinimumDistanceAfterRelax",
+         "SuggestedMass", "RelaxRefilled", "SecondsRefill", "SecondsDensityStatistics",
          "SdfRebuilt", "SdfBuilds", "SdfLeaves", "SdfCoefficients", "SecondsSdf", "SecondsSetup",
          "SecondsTrials", "SecondsFill", "SecondsRelax", "NormalizeMesh", "InputTriangles" })
   {
     CHECK(!std::isnan(FieldValue(out, name)), "field " << name << " missing");
   }
-  CHECK(FieldString(out, "Filter") == "vtkVolumeBlueNoiseSampler", "Filter field " << FieldString(out, "Filter"));
+  CHECK(FieldString(out, "Filter") == "vtkVolumeBlueNoiseSampler",
+    "Filter field " << FieldString(out, "Filter"));
   CHECK(FieldString(out, "OutputFrame") == "Prepared", "OutputFrame field");
   CHECK(FieldValue(out, "Radius") == r, "Radius field");
-  CHECK(FieldValue(out, "Density") == 10.0 && FieldValue(out, "Trials") == 10, "Density and Trials fields");
-  CHECK(FieldValue(out, "Seed") == 0 && FieldValue(out, "Maximal") == 1 && FieldValue(out, "Relax") == 0,
+  CHECK(FieldValue(out, "Density") == 10.0 && FieldValue(out, "Trials") == 10,
+    "Density and Trials fields");
+  CHECK(FieldValue(out, "Seed") == 0 && FieldValue(out, "Maximal") == 1 &&
+          FieldValue(out, "Relax") == 0,
     "Seed, Maximal and Relax fields");
   CHECK(FieldValue(out, "NumberOfThreads") == 2, "NumberOfThreads field");
-  CHECK(FieldValue(out, "Particles") == n && FieldValue(out, "AfterFill") == n, "Particles and AfterFill");
+  CHECK(FieldValue(out, "Particles") == n && FieldValue(out, "AfterFill") == n,
+    "Particles and AfterFill");
   CHECK(FieldValue(out, "AfterTrials") > 0.7 * n && FieldValue(out, "AfterTrials") < n,
-    "the trials place most particles and the fill adds some: " << FieldValue(out, "AfterTrials") << " of " << n);
+    "the trials place most particles and the fill adds some: " << FieldValue(out, "AfterTrials")
+                                                               << " of " << n);
   CHECK(FieldValue(out, "FillRounds") >= 1, "fill rounds");
   CHECK(FieldValue(out, "Cells") > n, "more cells than particles");
   const double volume = FieldValue(out, "Volume");
   // The inscribed polyhedron's volume: a little less than the ball's 0.5236.
   CHECK(volume > 0.51 && volume < 0.5236, "volume " << volume);
-  CHECK(std::abs(FieldValue(out, "LatticeRatio") - n * 8 * r * r * r / volume) < 1e-9, "lattice ratio definition");
+  CHECK(std::abs(FieldValue(out, "LatticeRatio") - n * 8 * r * r * r / volume) < 1e-9,
+    "lattice ratio definition");
   CHECK(FieldValue(out, "SuggestedMass") == 0.0, "no rest density given, no suggested mass");
-  CHECK(FieldValue(out, "InteriorParticles") > 0 && FieldValue(out, "InteriorParticles") < n, "interior count");
-  CHECK(FieldValue(out, "DensityMeanBefore") > 0 && FieldValue(out, "DensityMeanAfter") == FieldValue(out, "DensityMeanBefore"),
+  CHECK(FieldValue(out, "InteriorParticles") > 0 && FieldValue(out, "InteriorParticles") < n,
+    "interior count");
+  CHECK(FieldValue(out, "DensityMeanBefore") > 0 &&
+          FieldValue(out, "DensityMeanAfter") == FieldValue(out, "DensityMeanBefore"),
     "density statistics without relaxation");
   CHECK(FieldValue(out, "MinimumDistanceAfterRelax") == 0, "no relaxation, no relaxed distance");
-  CHECK(FieldValue(plain, "SdfRebuilt") == 1 && FieldValue(out, "SdfRebuilt") == 0 && FieldValue(out, "SdfBuilds") == 1,
+  CHECK(FieldValue(plain, "SdfRebuilt") == 1 && FieldValue(out, "SdfRebuilt") == 0 &&
+          FieldValue(out, "SdfBuilds") == 1,
     "the first run builds the field, the statistics' run reuses it");
   CHECK(sampler->GetSdfBuilds() == 1, "one field built, got " << sampler->GetSdfBuilds());
 
@@ -259,12 +274,15 @@ void TestSphere()
   CHECK(Update(sampler) == 1, "new seed");
   vtkSmartPointer<vtkPolyData> seeded = Copy(sampler);
   CHECK(!SamePoints(out, seeded), "another seed gives other particles");
-  CHECK(std::abs(seeded->GetNumberOfPoints() - n) < 0.05 * n, "but about as many: " << seeded->GetNumberOfPoints());
-  CHECK(FieldValue(seeded, "Seed") == 7 && FieldValue(seeded, "SdfRebuilt") == 0, "seed recorded, field reused");
+  CHECK(std::abs(seeded->GetNumberOfPoints() - n) < 0.05 * n,
+    "but about as many: " << seeded->GetNumberOfPoints());
+  CHECK(FieldValue(seeded, "Seed") == 7 && FieldValue(seeded, "SdfRebuilt") == 0,
+    "seed recorded, field reused");
   sampler->SetRadius(0.02);
   CHECK(Update(sampler) == 1, "new radius");
   CHECK(sampler->GetOutput()->GetNumberOfPoints() > 2.5 * n,
-    "a smaller radius gives more particles: " << sampler->GetOutput()->GetNumberOfPoints() << " vs " << n);
+    "a smaller radius gives more particles: " << sampler->GetOutput()->GetNumberOfPoints() << " vs "
+                                              << n);
   sampler->SetDensity(5.0);
   sampler->SetTrials(4);
   sampler->SetSurfaceClearance(0.5);
@@ -276,17 +294,20 @@ void TestSphere()
   sampler->SetOutputFrame(vtkVolumeBlueNoiseSampler::INPUT_UNITS);
   sampler->SetNumberOfThreads(2);
   CHECK(Update(sampler) == 1, "other sampling parameters");
-  CHECK(FieldValue(sampler->GetOutput(), "Trials") == 4 && FieldValue(sampler->GetOutput(), "Relax") == 1,
+  CHECK(FieldValue(sampler->GetOutput(), "Trials") == 4 &&
+          FieldValue(sampler->GetOutput(), "Relax") == 1,
     "parameters recorded");
   sampler->SetInvert(1);
   sampler->SetBoxPadding(2.0);
   CHECK(Update(sampler) == 1, "inverted");
   CHECK(FieldValue(sampler->GetOutput(), "SdfRebuilt") == 0, "the field is reused");
   CHECK(sampler->GetSdfBuilds() == 1, "still one field built, got " << sampler->GetSdfBuilds());
-  CHECK(vtkVolumeBlueNoiseSampler::GetProcessSdfBuildCount() == processBuilds, "no field built in the process");
+  CHECK(vtkVolumeBlueNoiseSampler::GetProcessSdfBuildCount() == processBuilds,
+    "no field built in the process");
 
   CheckFieldRebuilds(sampler, sphere, processBuilds);
-  CHECK(messages.Errors == 0 && messages.Warnings == 0, "no message expected, got " << messages.Last);
+  CHECK(
+    messages.Errors == 0 && messages.Warnings == 0, "no message expected, got " << messages.Last);
 }
 
 // --- output frame, invert, relaxation ----------------------------------------------
@@ -324,13 +345,16 @@ void TestFramesInvertRelax()
       worstMap = std::max(worstMap, std::abs((p[a] - translation[a]) / scale[a] - q[a]));
     }
   }
-  CHECK(worstMap < 1e-12, "input units: the inverse map of the prepared points, off by " << worstMap);
+  CHECK(
+    worstMap < 1e-12, "input units: the inverse map of the prepared points, off by " << worstMap);
   auto* radius = vtkFloatArray::SafeDownCast(mapped->GetPointData()->GetArray("Radius"));
-  CHECK(radius && std::abs(radius->GetValue(0) - 6.0 * r) < 1e-6, "input units: Radius scaled by 6");
+  CHECK(
+    radius && std::abs(radius->GetValue(0) - 6.0 * r) < 1e-6, "input units: Radius scaled by 6");
   CHECK(std::abs(FieldValue(mapped, "OutputRadius") - 6.0 * r) < 1e-12, "OutputRadius field");
   {
     ConvexMesh inputMesh(sphere->GetOutput(), { 1, 1, 1 }, { 0, 0, 0 });
-    CHECK(WorstSignedDistance(mapped, inputMesh) <= -6.0 * r * (1 - 1e-6), "input units: inside with clearance");
+    CHECK(WorstSignedDistance(mapped, inputMesh) <= -6.0 * r * (1 - 1e-6),
+      "input units: inside with clearance");
   }
 
   // Invert: between the ball and the box grown by 3r; clearance r from both.
@@ -349,10 +373,13 @@ void TestFramesInvertRelax()
       nearest = std::min(nearest, mesh.SignedDistance(p));
       corner = std::max({ corner, std::abs(p[0]), std::abs(p[1]), std::abs(p[2]) });
     }
-    CHECK(nearest >= r * (1 - 1e-6), "inverted: every particle outside, r from the mesh; nearest " << nearest);
-    CHECK(corner <= 0.5 + 2.0 * r + 1e-9, "inverted: inside the padded box with clearance, up to " << corner);
+    CHECK(nearest >= r * (1 - 1e-6),
+      "inverted: every particle outside, r from the mesh; nearest " << nearest);
+    CHECK(corner <= 0.5 + 2.0 * r + 1e-9,
+      "inverted: inside the padded box with clearance, up to " << corner);
   }
-  CHECK(MinimumSpacing(outside->GetPoints(), 2.5 * r) >= 2 * r * (1 - 1e-12), "inverted: spacing 2r");
+  CHECK(
+    MinimumSpacing(outside->GetPoints(), 2.5 * r) >= 2 * r * (1 - 1e-12), "inverted: spacing 2r");
 
   // Relaxation keeps the spacing and the clearance and evens out the density.
   sampler->SetInvert(0);
@@ -360,20 +387,24 @@ void TestFramesInvertRelax()
   sampler->SetRelaxIterations(10);
   CHECK(Update(sampler) == 1, "relaxed");
   vtkSmartPointer<vtkPolyData> relaxed = Copy(sampler);
-  CHECK(relaxed->GetNumberOfPoints() == FieldValue(relaxed, "AfterFill") + FieldValue(relaxed, "RelaxRefilled"),
+  CHECK(relaxed->GetNumberOfPoints() ==
+          FieldValue(relaxed, "AfterFill") + FieldValue(relaxed, "RelaxRefilled"),
     "relaxation keeps the particles, and the fill adds the ones that fit again");
   CHECK(!SamePoints(relaxed, prepared), "relaxation moves particles");
-  CHECK(MinimumSpacing(relaxed->GetPoints(), 2.5 * r) >= 2 * r * (1 - 1e-12), "relaxed: spacing 2r");
+  CHECK(
+    MinimumSpacing(relaxed->GetPoints(), 2.5 * r) >= 2 * r * (1 - 1e-12), "relaxed: spacing 2r");
   CHECK(FieldValue(relaxed, "MinimumDistanceAfterRelax") >= 1.0 - 1e-12, "relaxed distance field");
   CHECK(FieldValue(relaxed, "DensitySpreadAfter") <= FieldValue(relaxed, "DensitySpreadBefore"),
-    "relaxation does not widen the density spread: " << FieldValue(relaxed, "DensitySpreadBefore") << " -> "
+    "relaxation does not widen the density spread: " << FieldValue(relaxed, "DensitySpreadBefore")
+                                                     << " -> "
                                                      << FieldValue(relaxed, "DensitySpreadAfter"));
   {
     ConvexMesh mesh(sphere->GetOutput(), scale, translation);
     CHECK(WorstSignedDistance(relaxed, mesh) <= -r * (1 - 1e-6), "relaxed: inside with clearance");
   }
   CHECK(FieldValue(relaxed, "SdfBuilds") == 1, "one field for all of it");
-  CHECK(messages.Errors == 0 && messages.Warnings == 0, "no message expected, got " << messages.Last);
+  CHECK(
+    messages.Errors == 0 && messages.Warnings == 0, "no message expected, got " << messages.Last);
 }
 
 // --- obstacles ---------------------------------------------------------------------
@@ -413,8 +444,10 @@ void TestObstacles()
   CHECK(FieldValue(around, "Obstacles") == 2, "Obstacles field");
   CHECK(sampler->GetSdfBuilds() == 3, "mesh and obstacle fields, got " << sampler->GetSdfBuilds());
   CHECK(FieldValue(around, "SdfRebuilt") == 1, "obstacle fields built");
-  // The big ball and its clearance shell (radius 0.275, volume 0.087) hold ~ 0.087 / 1.25e-4 * 0.8 particles.
-  CHECK(free - around->GetNumberOfPoints() > 400, "the obstacles removed " << free - around->GetNumberOfPoints());
+  // The big ball and its clearance shell (radius 0.275, volume 0.087) hold ~ 0.087 / 1.25e-4 * 0.8
+  // particles.
+  CHECK(free - around->GetNumberOfPoints() > 400,
+    "the obstacles removed " << free - around->GetNumberOfPoints());
   const auto scale = FieldVector(around, "ToPreparedScale");
   const auto translation = FieldVector(around, "ToPreparedTranslation");
   ConvexMesh ballMesh(ball->GetOutput(), scale, translation);
@@ -426,10 +459,13 @@ void TestObstacles()
     nearestBall = std::min(nearestBall, ballMesh.SignedDistance(p));
     nearestSmall = std::min(nearestSmall, smallMesh.SignedDistance(p));
   }
-  CHECK(nearestBall >= r * (1 - 1e-6), "no particle in or within r of the ball, nearest " << nearestBall);
-  CHECK(nearestSmall >= r * (1 - 1e-6), "no particle in or within r of the small ball, nearest " << nearestSmall);
+  CHECK(nearestBall >= r * (1 - 1e-6),
+    "no particle in or within r of the ball, nearest " << nearestBall);
+  CHECK(nearestSmall >= r * (1 - 1e-6),
+    "no particle in or within r of the small ball, nearest " << nearestSmall);
   CHECK(nearestBall < 1.5 * r, "the particles pack up to the ball, nearest " << nearestBall);
-  CHECK(MinimumSpacing(around->GetPoints(), 2.5 * r) >= 2 * r * (1 - 1e-12), "spacing 2r with obstacles");
+  CHECK(MinimumSpacing(around->GetPoints(), 2.5 * r) >= 2 * r * (1 - 1e-12),
+    "spacing 2r with obstacles");
 
   // The obstacle fields are cached too, and kept per obstacle.
   sampler->SetRadius(0.03);
@@ -439,11 +475,13 @@ void TestObstacles()
   CHECK(FieldValue(sampler->GetOutput(), "SdfRebuilt") == 0, "nothing rebuilt");
   ball->SetRadius(0.9);
   CHECK(Update(sampler) == 1, "a modified obstacle");
-  CHECK(sampler->GetSdfBuilds() == 4, "a modified obstacle is built again, got " << sampler->GetSdfBuilds());
+  CHECK(sampler->GetSdfBuilds() == 4,
+    "a modified obstacle is built again, got " << sampler->GetSdfBuilds());
   sampler->RemoveAllObstacles();
   sampler->AddObstacleConnection(small->GetOutputPort());
   CHECK(Update(sampler) == 1, "one obstacle left");
-  CHECK(sampler->GetSdfBuilds() == 4, "the remaining obstacle's field is kept, got " << sampler->GetSdfBuilds());
+  CHECK(sampler->GetSdfBuilds() == 4,
+    "the remaining obstacle's field is kept, got " << sampler->GetSdfBuilds());
   CHECK(FieldValue(sampler->GetOutput(), "Obstacles") == 1, "one obstacle recorded");
   sampler->RemoveAllObstacles();
   sampler->SetRadius(r);
@@ -451,7 +489,8 @@ void TestObstacles()
   CHECK(Update(sampler) == 1, "obstacles removed");
   CHECK(sampler->GetOutput()->GetNumberOfPoints() == free, "same count as before the obstacles");
   CHECK(sampler->GetSdfBuilds() == 4, "the mesh field was kept throughout");
-  CHECK(messages.Errors == 0 && messages.Warnings == 0, "no message expected, got " << messages.Last);
+  CHECK(
+    messages.Errors == 0 && messages.Warnings == 0, "no message expected, got " << messages.Last);
 }
 
 // --- thin objects and bad parameters ------------------------------------------

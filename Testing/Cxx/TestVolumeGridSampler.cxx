@@ -47,7 +47,8 @@ void TestCubeCount()
   MessageCounter messages(sampler);
   sampler->SetInputConnection(cube->GetOutputPort());
   sampler->SetRadius(0.025); // normalised side 1 = 20 cells of 2r
-  for (int lattice : { vtkVolumeGridSampler::SIMPLE_CUBIC, vtkVolumeGridSampler::FACE_CENTERED_CUBIC })
+  for (int lattice :
+    { vtkVolumeGridSampler::SIMPLE_CUBIC, vtkVolumeGridSampler::FACE_CENTERED_CUBIC })
   {
     sampler->SetLattice(lattice);
     CHECK(Update(sampler) == 1, "sampling a cube must succeed");
@@ -56,25 +57,30 @@ void TestCubeCount()
     if (lattice == vtkVolumeGridSampler::SIMPLE_CUBIC)
     {
       CHECK(n == 8000, "a unit cube holds 20^3 simple cubic particles of radius 0.025, got " << n);
-      CHECK(std::abs(FieldValue(out, "DensityRatio") - 1.0) < 1e-9, "density ratio " << FieldValue(out, "DensityRatio"));
+      CHECK(std::abs(FieldValue(out, "DensityRatio") - 1.0) < 1e-9,
+        "density ratio " << FieldValue(out, "DensityRatio"));
     }
     else
     {
       // FCC: about 0.74 / 0.52 as many, minus the boundary layers the cube's size cuts.
       CHECK(n > 9000 && n < 11400, "FCC count " << n);
     }
-    CHECK(std::abs(FieldValue(out, "Volume") - 1.0) < 1e-9, "cube volume " << FieldValue(out, "Volume"));
+    CHECK(std::abs(FieldValue(out, "Volume") - 1.0) < 1e-9,
+      "cube volume " << FieldValue(out, "Volume"));
     const double spacing = MinimumSpacing(out->GetPoints(), 0.06);
-    CHECK(spacing >= 0.05 * (1 - 1e-12) && spacing <= 0.05 * (1 + 1e-12), "nearest neighbours at 2r, got " << spacing);
+    CHECK(spacing >= 0.05 * (1 - 1e-12) && spacing <= 0.05 * (1 + 1e-12),
+      "nearest neighbours at 2r, got " << spacing);
     double bounds[6];
     out->GetBounds(bounds);
     for (int a = 0; a < 3; ++a)
     {
-      CHECK(bounds[2 * a] >= -0.5 + 0.025 * (1 - 1e-6) && bounds[2 * a + 1] <= 0.5 - 0.025 * (1 - 1e-6),
+      CHECK(
+        bounds[2 * a] >= -0.5 + 0.025 * (1 - 1e-6) && bounds[2 * a + 1] <= 0.5 - 0.025 * (1 - 1e-6),
         "spheres inside the cube, axis " << a);
     }
   }
-  CHECK(messages.Errors == 0 && messages.Warnings == 0, "no message expected, got " << messages.Last);
+  CHECK(
+    messages.Errors == 0 && messages.Warnings == 0, "no message expected, got " << messages.Last);
 }
 
 // --- the sphere: arrays, field data, clearance; the field cache ---------------
@@ -97,7 +103,8 @@ void TestSphereAndCache()
   const vtkIdType n = out->GetNumberOfPoints();
   // Normalised: a ball of radius 0.5; clearance r leaves radius 0.47: 0.435 / (0.06^3) ~ 2000.
   CHECK(n > 1700 && n < 2300, "unexpected count " << n);
-  CHECK(out->GetNumberOfVerts() == n && out->GetNumberOfCells() == n, "one vertex cell per particle");
+  CHECK(
+    out->GetNumberOfVerts() == n && out->GetNumberOfCells() == n, "one vertex cell per particle");
   CHECK(out->GetPoints()->GetDataType() == VTK_DOUBLE, "double precision points");
   auto* radius = vtkFloatArray::SafeDownCast(out->GetPointData()->GetArray("Radius"));
   auto* sd = vtkFloatArray::SafeDownCast(out->GetPointData()->GetArray("SignedDistance"));
@@ -117,9 +124,11 @@ void TestSphereAndCache()
     {
       out->GetPoint(i, p);
       const double analytic = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) - 0.5;
-      if (!(std::abs(sd->GetValue(i) - analytic) < 2e-3)) // the 64 x 32 sphere is within 1e-3 of the ball
+      if (!(std::abs(sd->GetValue(i) - analytic) <
+            2e-3)) // the 64 x 32 sphere is within 1e-3 of the ball
       {
-        CHECK(false, "SignedDistance " << sd->GetValue(i) << " at " << i << ", the ball's " << analytic);
+        CHECK(false,
+          "SignedDistance " << sd->GetValue(i) << " at " << i << ", the ball's " << analytic);
         break;
       }
     }
@@ -137,7 +146,8 @@ void TestSphereAndCache()
   }
   CHECK(MinimumSpacing(out->GetPoints(), 0.07) >= 0.06 * (1 - 1e-12), "no pair closer than 2r");
   CHECK(FieldValue(out, "Particles") == n, "Particles field");
-  CHECK(FieldString(out, "Lattice") == "SimpleCubic", "Lattice field " << FieldString(out, "Lattice"));
+  CHECK(
+    FieldString(out, "Lattice") == "SimpleCubic", "Lattice field " << FieldString(out, "Lattice"));
   CHECK(FieldString(out, "LatticeOrigin") == "BoundingBox", "LatticeOrigin field");
   CHECK(FieldValue(out, "Radius") == 0.03, "Radius field");
   CHECK(FieldValue(out, "SurfaceClearance") == 1.0, "SurfaceClearance field");
@@ -145,10 +155,12 @@ void TestSphereAndCache()
   CHECK(FieldValue(out, "SdfTolerance") == 0.0, "SdfTolerance field: no octree by default");
   CHECK(FieldValue(out, "SdfLeaves") == 0, "SdfLeaves field: no octree");
   CHECK(FieldValue(out, "ComputeSignedDistance") == 1, "ComputeSignedDistance field");
-  CHECK(std::abs(FieldValue(out, "VolumePerParticle") - 0.06 * 0.06 * 0.06) < 1e-15, "VolumePerParticle field");
+  CHECK(std::abs(FieldValue(out, "VolumePerParticle") - 0.06 * 0.06 * 0.06) < 1e-15,
+    "VolumePerParticle field");
   const double ratio = FieldValue(out, "DensityRatio");
   CHECK(ratio > 0.75 && ratio < 0.95, "density ratio of a ball with clearance r " << ratio);
-  CHECK(std::abs(ratio - n * 0.06 * 0.06 * 0.06 / FieldValue(out, "Volume")) < 1e-9, "density ratio definition");
+  CHECK(std::abs(ratio - n * 0.06 * 0.06 * 0.06 / FieldValue(out, "Volume")) < 1e-9,
+    "density ratio definition");
   CHECK(FieldValue(out, "SdfRebuilt") == 1, "the first run builds the field");
   CHECK(sampler->GetSdfBuilds() == 1, "one field built, got " << sampler->GetSdfBuilds());
 
@@ -167,14 +179,17 @@ void TestSphereAndCache()
   sampler->SetNumberOfThreads(1);
   sampler->ComputeSignedDistanceOff();
   CHECK(Update(sampler) == 1, "other sampling parameters");
-  CHECK(!sampler->GetOutput()->GetPointData()->GetArray("SignedDistance"), "no SignedDistance unless asked");
+  CHECK(!sampler->GetOutput()->GetPointData()->GetArray("SignedDistance"),
+    "no SignedDistance unless asked");
   CHECK(FieldString(sampler->GetOutput(), "Lattice") == "HexagonalClosePacked", "lattice changed");
   CHECK(FieldValue(sampler->GetOutput(), "SdfRebuilt") == 0, "the field is reused");
   CHECK(sampler->GetSdfBuilds() == 1, "still one field built, got " << sampler->GetSdfBuilds());
-  CHECK(vtkVolumeGridSampler::GetProcessSdfBuildCount() == processBuilds, "no field built in the process");
+  CHECK(vtkVolumeGridSampler::GetProcessSdfBuildCount() == processBuilds,
+    "no field built in the process");
 
   CheckFieldRebuilds(sampler, sphere, processBuilds);
-  CHECK(messages.Errors == 0 && messages.Warnings == 0, "no message expected, got " << messages.Last);
+  CHECK(
+    messages.Errors == 0 && messages.Warnings == 0, "no message expected, got " << messages.Last);
 }
 
 // --- invert, obstacles, input units, threads -----------------------------------
@@ -199,7 +214,8 @@ void TestInvertObstaclesFrames()
   for (vtkIdType i = 0; i < out->GetNumberOfPoints() && outside; ++i)
   {
     out->GetPoint(i, p);
-    outside = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) >= 0.49 + 0.025 &&
+    outside =
+      std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) >= 0.49 + 0.025 &&
       std::max({ std::abs(p[0]), std::abs(p[1]), std::abs(p[2]) }) <= 0.5 + 3 * 0.025 + 1e-9;
   }
   CHECK(outside, "inverted: particles between the ball and the padded box");
@@ -230,7 +246,8 @@ void TestInvertObstaclesFrames()
   CHECK(FieldValue(around, "Obstacles") == 1, "Obstacles field");
   CHECK(filler->GetSdfBuilds() == 2, "mesh and obstacle fields");
   // Ball volume 0.065 plus the clearance shell: some 600 particles of 1.25e-4 fewer.
-  CHECK(free - around->GetNumberOfPoints() > 500, "the obstacle removed " << free - around->GetNumberOfPoints());
+  CHECK(free - around->GetNumberOfPoints() > 500,
+    "the obstacle removed " << free - around->GetNumberOfPoints());
   bool clear = true;
   for (vtkIdType i = 0; i < around->GetNumberOfPoints() && clear; ++i)
   {
@@ -253,7 +270,8 @@ void TestInvertObstaclesFrames()
   CHECK(mapped->GetNumberOfPoints() == free, "input units: same count");
   double b[6];
   mapped->GetBounds(b);
-  CHECK(b[0] >= 8.0 + 0.1 - 1e-6 && b[1] <= 12.0 - 0.1 + 1e-6, "input units: inside the input cube");
+  CHECK(
+    b[0] >= 8.0 + 0.1 - 1e-6 && b[1] <= 12.0 - 0.1 + 1e-6, "input units: inside the input cube");
   auto* radius = vtkFloatArray::SafeDownCast(mapped->GetPointData()->GetArray("Radius"));
   CHECK(radius && std::abs(radius->GetValue(0) - 0.1f) < 1e-6, "input units: Radius scaled by 4");
 
@@ -275,7 +293,8 @@ void TestInvertObstaclesFrames()
     same = p[0] == q[0] && p[1] == q[1] && p[2] == q[2];
   }
   CHECK(same, "1 and 2 threads give identical output");
-  CHECK(messages.Errors == 0 && messages.Warnings == 0, "no message expected, got " << messages.Last);
+  CHECK(
+    messages.Errors == 0 && messages.Warnings == 0, "no message expected, got " << messages.Last);
 }
 
 // --- thin objects and bad parameters ------------------------------------------
@@ -302,12 +321,15 @@ void TestDefaultsOverlayTheInput()
   MessageCounter messages(sampler);
   sampler->SetInputConnection(cube->GetOutputPort());
   CHECK(sampler->GetRadius() == 0.0 && sampler->GetNormalizeMesh() == 0 &&
-      sampler->GetOutputFrame() == vtkVolumeGridSampler::INPUT_UNITS,
+          sampler->GetOutputFrame() == vtkVolumeGridSampler::INPUT_UNITS,
     "defaults: automatic radius, input units");
-  CHECK(Update(sampler) == 1 && messages.Errors == 0, "defaults must sample cleanly: " << messages.Last);
+  CHECK(Update(sampler) == 1 && messages.Errors == 0,
+    "defaults must sample cleanly: " << messages.Last);
   vtkPolyData* out = sampler->GetOutput();
-  CHECK(out->GetNumberOfPoints() == 25 * 25 * 25, "25^3 particles, got " << out->GetNumberOfPoints());
-  CHECK(std::abs(FieldValue(out, "Radius") - 0.8) < 1e-12, "automatic r recorded: " << FieldValue(out, "Radius"));
+  CHECK(
+    out->GetNumberOfPoints() == 25 * 25 * 25, "25^3 particles, got " << out->GetNumberOfPoints());
+  CHECK(std::abs(FieldValue(out, "Radius") - 0.8) < 1e-12,
+    "automatic r recorded: " << FieldValue(out, "Radius"));
   CHECK(FieldValue(out, "RadiusAutomatic") == 1, "automatic recorded");
   CHECK(FieldString(out, "LengthUnit") == "InputUnits", "lengths in input units");
   auto* radius = vtkFloatArray::SafeDownCast(out->GetPointData()->GetArray("Radius"));
@@ -325,7 +347,8 @@ void TestDefaultsOverlayTheInput()
   sampler->SetRadius(-1.0);
   messages.Reset();
   CHECK(Update(sampler) == 0 && messages.Errors == 1, "a negative Radius is an error");
-  CHECK(messages.Last.find("Radius must be positive") != std::string::npos, "names Radius: " << messages.Last);
+  CHECK(messages.Last.find("Radius must be positive") != std::string::npos,
+    "names Radius: " << messages.Last);
 }
 
 int main()

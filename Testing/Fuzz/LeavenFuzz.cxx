@@ -15,15 +15,15 @@
 // guarantee) aborts. Built with libFuzzer when the compiler has it; else
 // FuzzDriver.cxx feeds it seeded random inputs.
 
-#include "support/Errors.h"
+#include "domain/VolumeDomain.h"
 #include "mesh/MeshPreparation.h"
 #include "mesh/Shapes.h"
-#include "sdf/SignedDistanceField.h"
-#include "sampling/SurfaceSampler.h"
 #include "mesh/TriangleMesh.h"
+#include "sampling/SurfaceSampler.h"
 #include "sampling/VolumeBlueNoiseSampler.h"
-#include "domain/VolumeDomain.h"
 #include "sampling/VolumeGridSampler.h"
+#include "sdf/SignedDistanceField.h"
+#include "support/Errors.h"
 
 #include <algorithm>
 #include <cmath>
@@ -103,7 +103,8 @@ Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& 
 double distanceToMesh(const TriangleMesh& mesh, const Vec3& p) {
   double best = INFINITY;
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
-    best = std::min(best, (p - closestOnTriangle(p, mesh.corner(t, 0), mesh.corner(t, 1), mesh.corner(t, 2))).squaredNorm());
+    best = std::min(best,
+                    (p - closestOnTriangle(p, mesh.corner(t, 0), mesh.corner(t, 1), mesh.corner(t, 2))).squaredNorm());
   return std::sqrt(best);
 }
 
@@ -402,10 +403,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const TriangleMesh mesh = decodeMesh(in);
     std::size_t checked = 0;
     switch (sampler) {
-    case 0: checked = fuzzSurface(in, mesh); break;
-    case 1: checked = fuzzGrid(in, mesh); break;
-    case 2: checked = fuzzBlueNoise(in, mesh); break;
-    default: checked = fuzzField(in, mesh); break;
+    case 0:
+      checked = fuzzSurface(in, mesh);
+      break;
+    case 1:
+      checked = fuzzGrid(in, mesh);
+      break;
+    case 2:
+      checked = fuzzBlueNoise(in, mesh);
+      break;
+    default:
+      checked = fuzzField(in, mesh);
+      break;
     }
     if (checked != kNotRun) {
       ++counts[sampler].checked;

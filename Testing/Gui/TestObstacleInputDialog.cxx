@@ -61,8 +61,8 @@ void Check(bool condition, const char* message)
 
 pqPipelineSource* MakeSphere(pqServer* server, double radius, double x)
 {
-  pqPipelineSource* sphere =
-    pqApplicationCore::instance()->getObjectBuilder()->createSource("sources", "SphereSource", server);
+  pqPipelineSource* sphere = pqApplicationCore::instance()->getObjectBuilder()->createSource(
+    "sources", "SphereSource", server);
   vtkSMProxy* proxy = sphere->getProxy();
   vtkSMPropertyHelper(proxy, "Radius").Set(radius);
   const double centre[3] = { x, 0.0, 0.0 };
@@ -104,21 +104,24 @@ void SelectForPort(pqChangeInputDialog* dialog, const char* port, QList<pqPipeli
 
 /// Filters > \p filter with \p mesh selected, \p play answering the modal
 /// input dialog from inside its event loop.
-pqPipelineSource* CreateWithDialog(pqPipelineSource* mesh, std::function<void(pqChangeInputDialog*)> play,
+pqPipelineSource* CreateWithDialog(pqPipelineSource* mesh,
+  std::function<void(pqChangeInputDialog*)> play,
   const char* filter = "LeavenVolumeBlueNoiseSampler")
 {
   pqActiveObjects::instance().setActiveSource(mesh);
   bool played = false;
   QTimer poll;
   poll.setInterval(50);
-  QObject::connect(&poll, &QTimer::timeout, [&]() {
-    if (auto* dialog = qobject_cast<pqChangeInputDialog*>(QApplication::activeModalWidget()))
+  QObject::connect(&poll, &QTimer::timeout,
+    [&]()
     {
-      poll.stop();
-      played = true;
-      play(dialog);
-    }
-  });
+      if (auto* dialog = qobject_cast<pqChangeInputDialog*>(QApplication::activeModalWidget()))
+      {
+        poll.stop();
+        played = true;
+        play(dialog);
+      }
+    });
   poll.start();
   pqPipelineSource* created = pqFiltersMenuReaction::createFilter("filters", filter);
   poll.stop();
@@ -138,27 +141,32 @@ double RunAndCountObstacles(pqPipelineSource* filter)
   source->UpdatePipeline();
   vtkPVDataInformation* info = source->GetDataInformation();
   Check(info->GetNumberOfPoints() > 100, "the sampler runs");
-  vtkPVArrayInformation* obstacles = info->GetFieldDataInformation()->GetArrayInformation("Obstacles");
+  vtkPVArrayInformation* obstacles =
+    info->GetFieldDataInformation()->GetArrayInformation("Obstacles");
   return obstacles ? obstacles->GetComponentRange(0)[0] : -1.0;
 }
 
 void TestWithObstacle(pqPipelineSource* mesh, pqPipelineSource* obstacle)
 {
-  pqPipelineSource* filter = CreateWithDialog(mesh, [&](pqChangeInputDialog* dialog) {
-    Check(dialog->objectName() == "SelectInputDialog", "the dialog is ParaView's SelectInputDialog");
-    auto* input = dialog->findChild<QRadioButton*>("Input");
-    Check(input && input->isChecked(), "the dialog opens on the Input port");
-    Check(dialog->selectedInputs().value("Input") == QList<pqOutputPort*>{ mesh->getOutputPort(0) },
-      "the selected mesh is the Input");
-    SelectForPort(dialog, "Obstacles", { obstacle });
-    auto* view = dialog->findChild<pqFlatTreeView*>("pipelineView");
-    Check(view && view->getSelectionMode() == pqFlatTreeView::ExtendedSelection,
-      "several obstacles can be selected");
-    Check(dialog->selectedInputs().value("Obstacles") ==
-        QList<pqOutputPort*>{ obstacle->getOutputPort(0) },
-      "the obstacle is selected for Obstacles");
-    dialog->accept();
-  });
+  pqPipelineSource* filter = CreateWithDialog(mesh,
+    [&](pqChangeInputDialog* dialog)
+    {
+      Check(
+        dialog->objectName() == "SelectInputDialog", "the dialog is ParaView's SelectInputDialog");
+      auto* input = dialog->findChild<QRadioButton*>("Input");
+      Check(input && input->isChecked(), "the dialog opens on the Input port");
+      Check(
+        dialog->selectedInputs().value("Input") == QList<pqOutputPort*>{ mesh->getOutputPort(0) },
+        "the selected mesh is the Input");
+      SelectForPort(dialog, "Obstacles", { obstacle });
+      auto* view = dialog->findChild<pqFlatTreeView*>("pipelineView");
+      Check(view && view->getSelectionMode() == pqFlatTreeView::ExtendedSelection,
+        "several obstacles can be selected");
+      Check(dialog->selectedInputs().value("Obstacles") ==
+              QList<pqOutputPort*>{ obstacle->getOutputPort(0) },
+        "the obstacle is selected for Obstacles");
+      dialog->accept();
+    });
   Check(filter != nullptr, "OK creates the filter");
   if (!filter)
   {
@@ -175,7 +183,8 @@ void TestWithObstacle(pqPipelineSource* mesh, pqPipelineSource* obstacle)
 
 void TestWithoutObstacle(pqPipelineSource* mesh)
 {
-  pqPipelineSource* filter = CreateWithDialog(mesh, [](pqChangeInputDialog* dialog) { dialog->accept(); });
+  pqPipelineSource* filter =
+    CreateWithDialog(mesh, [](pqChangeInputDialog* dialog) { dialog->accept(); });
   Check(filter != nullptr, "OK without obstacles creates the filter");
   if (filter)
   {
@@ -188,7 +197,8 @@ void TestWithoutObstacle(pqPipelineSource* mesh)
 
 void TestCancel(pqPipelineSource* mesh)
 {
-  pqPipelineSource* filter = CreateWithDialog(mesh, [](pqChangeInputDialog* dialog) { dialog->reject(); });
+  pqPipelineSource* filter =
+    CreateWithDialog(mesh, [](pqChangeInputDialog* dialog) { dialog->reject(); });
   Check(filter == nullptr, "Cancel creates no filter");
 }
 
@@ -197,7 +207,8 @@ void TestQualityMesh(pqPipelineSource* particles, pqPipelineSource* mesh)
 {
   pqPipelineSource* filter = CreateWithDialog(
     particles,
-    [&](pqChangeInputDialog* dialog) {
+    [&](pqChangeInputDialog* dialog)
+    {
       SelectForPort(dialog, "Mesh", { mesh });
       dialog->accept();
     },
@@ -206,7 +217,7 @@ void TestQualityMesh(pqPipelineSource* particles, pqPipelineSource* mesh)
   if (filter)
   {
     Check(vtkSMPropertyHelper(filter->getProxy(), "Input").GetAsProxy(0) == particles->getProxy() &&
-        vtkSMPropertyHelper(filter->getProxy(), "Mesh").GetAsProxy(0) == mesh->getProxy(),
+            vtkSMPropertyHelper(filter->getProxy(), "Mesh").GetAsProxy(0) == mesh->getProxy(),
       "Sampling Quality's Input and Mesh");
     pqApplicationCore::instance()->getObjectBuilder()->destroy(filter);
   }
@@ -214,7 +225,8 @@ void TestQualityMesh(pqPipelineSource* particles, pqPipelineSource* mesh)
 
 /// The Filters menu's state for \p xmlName with the current selection, as
 /// the menu shows it (it updates its actions when it is about to show).
-bool MenuEnables(pqProxyGroupMenuManager* menu, pqFiltersMenuReaction* reaction, const char* xmlName)
+bool MenuEnables(
+  pqProxyGroupMenuManager* menu, pqFiltersMenuReaction* reaction, const char* xmlName)
 {
   QTimer wait; // let the selection change reach the reaction
   wait.setSingleShot(true);
@@ -244,7 +256,8 @@ void TestMenu(pqPipelineSource* mesh, pqPipelineSource* obstacle)
   auto* reaction = new pqFiltersMenuReaction(manager);
   pqActiveObjects& active = pqActiveObjects::instance();
   active.setActiveSource(mesh);
-  Check(MenuEnables(manager, reaction, "LeavenVolumeBlueNoiseSampler"), "with the mesh selected the menu offers the sampler");
+  Check(MenuEnables(manager, reaction, "LeavenVolumeBlueNoiseSampler"),
+    "with the mesh selected the menu offers the sampler");
   pqProxySelection both;
   both.push_back(mesh);
   both.push_back(obstacle);
@@ -269,8 +282,8 @@ int main(int argc, char* argv[])
   pqPVApplicationCore core(qtArgc, qtArgv);
   pqServer* server = core.getObjectBuilder()->createServer(pqServerResource("builtin:"));
   QString error;
-  if (!server ||
-    core.getPluginManager()->loadExtension(server, argv[1], &error, false) != pqPluginManager::LOADED)
+  if (!server || core.getPluginManager()->loadExtension(server, argv[1], &error, false) !=
+                   pqPluginManager::LOADED)
   {
     std::cerr << "cannot load the plugin: " << error.toStdString() << "\n";
     return EXIT_FAILURE;

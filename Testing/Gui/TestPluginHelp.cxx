@@ -71,7 +71,8 @@ void CheckPage(QHelpEngine* engine, pqServer* server, const std::string& name)
     const QString description =
       documentation ? QString(documentation->GetDescription()).simplified() : QString();
     Check(!description.isEmpty(), name + (": no documentation for " + key));
-    Check(text.contains(QString("<th>%1</th> <td> %2").arg(key.c_str(), description.toHtmlEscaped())),
+    Check(
+      text.contains(QString("<th>%1</th> <td> %2").arg(key.c_str(), description.toHtmlEscaped())),
       name + (": the help page has no row for " + key + " with its documentation"));
   }
 }
@@ -92,15 +93,15 @@ int main(int argc, char* argv[])
   new pqPluginDocumentationBehavior(core.helpEngine());
   pqServer* server = core.getObjectBuilder()->createServer(pqServerResource("builtin:"));
   QString error;
-  if (!server ||
-    core.getPluginManager()->loadExtension(server, argv[1], &error, false) != pqPluginManager::LOADED)
+  if (!server || core.getPluginManager()->loadExtension(server, argv[1], &error, false) !=
+                   pqPluginManager::LOADED)
   {
     std::cerr << "cannot load the plugin: " << error.toStdString() << "\n";
     return EXIT_FAILURE;
   }
   QApplication::processEvents();
-  for (const char* name : { "LeavenSurfaceSampler", "LeavenSignedDistanceField", "LeavenVolumeGridSampler",
-         "LeavenVolumeBlueNoiseSampler" })
+  for (const char* name : { "LeavenSurfaceSampler", "LeavenSignedDistanceField",
+         "LeavenVolumeGridSampler", "LeavenVolumeBlueNoiseSampler" })
   {
     CheckPage(core.helpEngine(), server, name);
   }
