@@ -14,6 +14,13 @@
 /// point within 2r of a particle), and an optional SPH relaxation toward
 /// uniform density (SphRelaxation.h) that keeps every particle inside with its
 /// clearance and the 2r spacing, followed by the fill again (maximal again).
+/// Relaxation runs in three rounds, each followed by the fill: the first moves
+/// every particle and the fill searches every cell; the particles that fill
+/// adds sit in the gaps the moves opened and are about 20 % denser than the
+/// mean (measured: a relaxed packing's neighbours are farther than 2r apart),
+/// so the next rounds relax only the particles within 4r of one the fill just
+/// added, and their fill searches only the cells within 2r of where a
+/// particle moved from (a gap can only open there: the packing was maximal).
 
 #include "domain/VolumeDomain.h"
 #include "mesh/MeshPreparation.h"
@@ -44,9 +51,9 @@ struct VolumeBlueNoiseOptions {
   double boxPadding = 1.0;       ///< invert: the bounding box grown by boxPadding * r on each side
   /// Closed meshes' fields (same prepared frame) no particle may enter or come closer to than surfaceClearance * r.
   std::vector<std::shared_ptr<const SignedDistanceField>> obstacles;
-  bool maximal = true; ///< after the trials, fill every gap (maximal Poisson-disk packing)
-  bool relax = false;  ///< move particles toward uniform SPH density (SphRelaxation.h), then refill
-  int relaxIterations = 30;
+  bool maximal = true;      ///< after the trials, fill every gap (maximal Poisson-disk packing)
+  bool relax = false;       ///< move particles toward uniform SPH density (SphRelaxation.h), then refill
+  int relaxIterations = 20; ///< over the three rounds of relaxation and refill: 10, 6 and 4
   /// Measure the SPH density statistics (stats.before, after, restVolume, suggestedMass; O(n k) plus a
   /// depth query per particle). Relax measures them whatever this says; without either they stay 0.
   bool computeDensityStatistics = false;
