@@ -128,14 +128,6 @@ int vtkLeavenAlgorithm::RequestUpdateExtent(vtkInformation* vtkNotUsed(request),
 }
 
 //------------------------------------------------------------------------------
-bool vtkLeavenAlgorithm::IsWorkingPiece(vtkInformationVector* outputVector)
-{
-  vtkInformation* outInfo = outputVector->GetInformationObject(0);
-  return !outInfo || !outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER()) ||
-         outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER()) == 0;
-}
-
-//------------------------------------------------------------------------------
 void vtkLeavenAlgorithm::RequestedPiece(vtkInformationVector* outputVector, int& piece, int& pieces)
 {
   vtkInformation* outInfo = outputVector->GetInformationObject(0);

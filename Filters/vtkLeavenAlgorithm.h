@@ -29,9 +29,8 @@
  *
  * Leaven filters need the whole mesh at once (a sampler's distance conditions
  * and a distance field span any split of it), so in a parallel pipeline every
- * process asks its input for the whole dataset, and the process that computes
- * piece 0 does the work while the others produce empty output (see
- * IsWorkingPiece()).
+ * process asks its input for the whole dataset; each sampler then produces the
+ * particles of its own piece of space (RequestedPiece()).
  *
  * The defaults come from the core (leaven::PreparationOptions); they are
  * assigned in the constructor because the core is a private dependency of
@@ -149,8 +148,6 @@ protected:
   virtual int RequestData(vtkInformation* request, vtkInformationVector** inputVector,
     vtkInformationVector* outputVector) = 0;
 
-  /// True when this process computes the output (piece 0); the other pieces are empty.
-  static bool IsWorkingPiece(vtkInformationVector* outputVector);
   /// The piece requested downstream (UPDATE_PIECE_NUMBER of
   /// UPDATE_NUMBER_OF_PIECES; 0 of 1 when the request has none).
   static void RequestedPiece(vtkInformationVector* outputVector, int& piece, int& pieces);

@@ -70,7 +70,7 @@ job_asan() {
 job_tsan() {
   TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp/tsan.supp" \
   run_build "$root/build-tsan" "-DCMAKE_BUILD_TYPE=RelWithDebInfo -DLEAVEN_BUILD_PARAVIEW=OFF -DLEAVEN_BUILD_TESTING=ON
-    -DLEAVEN_SANITIZE=thread" "LeavenCoreTests" -L core -R 'Thread|Deterministic|Parallel'
+    -DLEAVEN_SANITIZE=thread" "LeavenCoreTests" -L core -R 'Thread|Deterministic|Parallel|Pieces'
 }
 
 job_fuzz() {
