@@ -8,7 +8,7 @@
 #          filters and their tests (build-asan): ctest -L 'core|filters'
 #   tsan   ThreadSanitizer build of the core and its tests (build-tsan), the
 #          core's loops on plain threads (Core/support/Parallel.h): the core tests that
-#          compare thread counts
+#          compare thread counts or run pieces as threads
 #   fuzz   LeavenFuzz, libFuzzer with Clang and ASan + UBSan (else a seeded
 #          random driver), for LEAVEN_FUZZ_SECONDS (60) (build-fuzz): ctest -L fuzz
 #
