@@ -731,6 +731,176 @@ private:
   std::size_t examined_ = 0;
 };
 
+/// The cells of each phase (the keys are phase-major), each phase in brick
+/// order: where each phase's keys begin, and per cell its brick key and its
+/// first candidate.
+struct PhaseTables {
+  std::array<std::size_t, PoissonGrid::kPhases + 1> begin{};
+  std::array<std::vector<std::uint64_t>, PoissonGrid::kPhases> bricks;
+  std::array<std::vector<std::size_t>, PoissonGrid::kPhases> runs;
+};
+
+/// From the candidates' sorted phase keys; the phases are independent, so
+/// they are built in parallel. O(candidates).
+PhaseTables phaseTables(const std::vector<std::uint64_t>& keys, const PoissonGrid& grid) {
+  constexpr int kPhases = PoissonGrid::kPhases;
+  PhaseTables t;
+  for (int p = 0; p <= kPhases; ++p)
+    t.begin[p] =
+        static_cast<std::size_t>(std::lower_bound(keys.begin(), keys.end(), grid.firstPhaseKey(p)) - keys.begin());
+  parallelFor(0, kPhases, [&](std::size_t p0, std::size_t p1) {
+    for (std::size_t p = p0; p < p1; ++p)
+      for (std::size_t i = t.begin[p]; i < t.begin[p + 1]; ++i)
+        if (i == t.begin[p] || keys[i] != keys[i - 1]) {
+          t.runs[p].push_back(i);
+          t.bricks[p].push_back(grid.brickKeyOfSortKey(grid.cellSortKeyOfPhaseKey(keys[i])));
+        }
+  });
+  return t;
+}
+
+/// The union of sorted lists, merged pairwise in parallel. O(n log lists).
+std::vector<std::uint64_t> unionOfSorted(std::vector<std::vector<std::uint64_t>> lists) {
+  while (lists.size() > 1) {
+    std::vector<std::vector<std::uint64_t>> merged((lists.size() + 1) / 2);
+    parallelFor(
+        0, merged.size(),
+        [&](std::size_t m0, std::size_t m1) {
+          for (std::size_t m = m0; m < m1; ++m) {
+            if (2 * m + 1 == lists.size()) {
+              merged[m].swap(lists[2 * m]);
+              continue;
+            }
+            const auto &x = lists[2 * m], &y = lists[2 * m + 1];
+            merged[m].reserve(std::max(x.size(), y.size()));
+            std::set_union(x.begin(), x.end(), y.begin(), y.end(), std::back_inserter(merged[m]));
+          }
+        },
+        1);
+    lists.swap(merged);
+  }
+  return lists.empty() ? std::vector<std::uint64_t>{} : std::move(lists.front());
+}
+
+/// Per phase, the indices of its cells in the cell list.
+using PhaseCells = std::array<std::vector<std::uint32_t>, PoissonGrid::kPhases>;
+
+/// The candidate cells, phase after phase, each with its brick in \p grid
+/// (whose bricks are set) and its run of candidates; \p byPhase lists them.
+BufferVector<CandidateCell> candidateCells(const PhaseTables& phases, const PoissonGrid& grid, PhaseCells& byPhase) {
+  constexpr int kPhases = PoissonGrid::kPhases;
+  std::array<std::size_t, kPhases + 1> cellBegin{};
+  for (int p = 0; p < kPhases; ++p)
+    cellBegin[p + 1] = cellBegin[p] + phases.runs[p].size();
+  BufferVector<CandidateCell> cells(cellBegin[kPhases]);
+  parallelFor(0, kPhases, [&](std::size_t p0, std::size_t p1) {
+    for (std::size_t p = p0; p < p1; ++p) {
+      const std::vector<std::size_t>& runs = phases.runs[p];
+      // The bricks of one phase come in key order: a merge walk finds them.
+      std::size_t b = 0;
+      for (std::size_t r = 0; r < runs.size(); ++r) {
+        while (grid.brickKey(b) != phases.bricks[p][r])
+          ++b;
+        const std::size_t end = r + 1 < runs.size() ? runs[r + 1] : phases.begin[p + 1];
+        cells[cellBegin[p] + r] = {{static_cast<std::int32_t>(b), static_cast<int>(p)}, {-1, 0}, runs[r], end};
+        byPhase[p].push_back(static_cast<std::uint32_t>(cellBegin[p] + r));
+      }
+    }
+  });
+  return cells;
+}
+
+/// The trials of paper Algorithm 1: in trial t every empty cell tries its
+/// t-th candidate, phase after phase (cells of one phase never neighbour
+/// each other, so they run in parallel); distributed, the samples placed near
+/// a peer go to it after each phase. O(trials * cells * neighbours).
+void runTrials(int trials, BufferVector<CandidateCell>& cells, PhaseCells& byPhase,
+               const BufferVector<Candidate>& candidates, const BufferVector<std::uint32_t>& order, PoissonGrid& grid,
+               const SurfaceMetric& metric, PieceLink& link, const Progress& trialProgress) {
+  constexpr int kPhases = PoissonGrid::kPhases;
+  constexpr std::size_t kPrefetch = 8;
+  for (int t = 0; t < trials; ++t) {
+    for (int p = 0; p < kPhases; ++p) {
+      const auto& phase = byPhase[p];
+      link.step([&](std::vector<std::vector<char>>& out) {
+        parallelFor(
+            0, phase.size(),
+            [&](std::size_t i0, std::size_t i1) {
+              for (std::size_t i = i0; i < i1; ++i) {
+                if (i + kPrefetch < i1) { // candidates lie in triangle order: fetch ahead
+                  const CandidateCell& ahead = cells[phase[i + kPrefetch]];
+                  if (ahead.begin + static_cast<std::size_t>(t) < ahead.end)
+                    __builtin_prefetch(&candidates[order[ahead.begin + static_cast<std::size_t>(t)]]);
+                }
+                CandidateCell& c = cells[phase[i]];
+                const std::size_t k = c.begin + static_cast<std::size_t>(t);
+                if (k >= c.end || grid.occupied(c.cell))
+                  continue;
+                const Candidate& cand = candidates[order[k]];
+                const PoissonGrid::Cell last = c.rejectedBy;
+                if (last.brick >= 0 && metric.closer(cand.p, cand.triangle, grid.sample(last), grid.tag(last)))
+                  continue;
+                c.rejectedBy = grid.firstNeighbour(c.cell, [&](const Vec3& q, std::int32_t tq) {
+                  return metric.closer(cand.p, cand.triangle, q, tq);
+                });
+                if (c.rejectedBy.brick < 0)
+                  grid.place(c.cell, cand.p, cand.triangle);
+              }
+            },
+            256);
+        // The phase's cells were empty when the trial began: the occupied ones are new.
+        if (link.distributed())
+          for (const std::uint32_t i : phase) {
+            const CandidateCell& c = cells[i];
+            const std::uint64_t key = grid.brickKey(static_cast<std::size_t>(c.cell.brick));
+            if (grid.occupied(c.cell) && link.nearAnyPeer(key))
+              link.send(out, key, c.cell.local, grid.sample(c.cell), grid.tag(c.cell));
+          }
+        if (p + 1 == kPhases)
+          trialProgress.report(static_cast<double>(t + 1) / trials);
+        return 0u;
+      });
+      if (link.distributed())
+        link.placeReceived(grid);
+    }
+    // Cells that got a sample or have no candidate left drop out of the later trials.
+    parallelFor(0, kPhases, [&](std::size_t p0, std::size_t p1) {
+      for (std::size_t p = p0; p < p1; ++p)
+        byPhase[p].erase(std::remove_if(byPhase[p].begin(), byPhase[p].end(),
+                                        [&](std::uint32_t c) {
+                                          return grid.occupied(cells[c].cell) ||
+                                                 cells[c].begin + static_cast<std::size_t>(t) + 1 >= cells[c].end;
+                                        }),
+                         byPhase[p].end());
+    });
+  }
+}
+
+/// The slab's samples (all of them for one piece) into \p result, in brick
+/// order, with the other pieces' samples next to the slab when there are
+/// pieces (the Volume array needs them).
+void collectSamples(const PoissonGrid& grid, const PieceLink& link, int pieces, SurfaceSamples& result) {
+  const std::uint64_t firstKey = PoissonGrid::layerKey(link.firstLayer());
+  const std::uint64_t lastKey = PoissonGrid::layerKey(link.lastLayer());
+  result.positions.reserve(result.stats.afterFill);
+  grid.forEachSample(firstKey, lastKey, [&](const Vec3& p, std::int32_t tri, std::uint64_t, int) {
+    result.positions.push_back(p);
+    result.triangles.push_back(tri);
+  });
+  if (pieces > 1) {
+    // The other pieces' samples next to the slab (all of them when this
+    // process sampled everything).
+    const std::int64_t reach = link.distributed() ? SurfaceSamples::kNeighbourLayers : grid.brickLayers();
+    const auto collect = [&](std::int64_t from, std::int64_t to, std::vector<Vec3>& into) {
+      grid.forEachSample(PoissonGrid::layerKey(std::max<std::int64_t>(from, 0)),
+                         PoissonGrid::layerKey(std::max<std::int64_t>(to, 0)),
+                         [&](const Vec3& p, std::int32_t, std::uint64_t, int) { into.push_back(p); });
+    };
+    collect(link.firstLayer() - reach, link.firstLayer(), result.neighboursBefore);
+    collect(link.lastLayer(), link.lastLayer() + reach, result.neighboursAfter);
+  }
+}
+
 } // namespace
 
 std::vector<std::string> validateOptions(const SurfaceOptions& o) {
@@ -799,13 +969,10 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
   // spread), hence kGhostLayers layers of sqrt(3) d.
   withThreads(options.threads, [&] {
     const auto t0 = Clock::now();
-    constexpr int kPhases = PoissonGrid::kPhases;
     std::vector<std::uint64_t> keys;
     BufferVector<std::uint32_t> order;
     BufferVector<Candidate> candidates;
-    std::array<std::size_t, kPhases + 1> phaseBegin;
-    std::array<std::vector<std::uint64_t>, kPhases> phaseBricks; // brick key of each cell
-    std::array<std::vector<std::size_t>, kPhases> phaseRuns;     // first candidate of each cell
+    PhaseTables phases;
     std::vector<std::uint64_t> bricks;
     // First step: the candidates and bricks of this piece; the bricks near a
     // peer go to it, which makes them as ghost bricks.
@@ -817,40 +984,8 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
       candidates = generateCandidates(mesh, areas, area, wanted, options.seed, grid, keys, order, link);
       progress.report(0.2);
 
-      // The cells, phase after phase (the keys are phase-major), each phase in
-      // brick order; the phases are independent, so they are built in parallel.
-      for (int p = 0; p <= kPhases; ++p)
-        phaseBegin[p] =
-            static_cast<std::size_t>(std::lower_bound(keys.begin(), keys.end(), grid.firstPhaseKey(p)) - keys.begin());
-      parallelFor(0, kPhases, [&](std::size_t p0, std::size_t p1) {
-        for (std::size_t p = p0; p < p1; ++p)
-          for (std::size_t i = phaseBegin[p]; i < phaseBegin[p + 1]; ++i)
-            if (i == phaseBegin[p] || keys[i] != keys[i - 1]) {
-              phaseRuns[p].push_back(i);
-              phaseBricks[p].push_back(grid.brickKeyOfSortKey(grid.cellSortKeyOfPhaseKey(keys[i])));
-            }
-      });
-      // Each phase lists its bricks in key order: their union, pairwise.
-      std::vector<std::vector<std::uint64_t>> lists(phaseBricks.begin(), phaseBricks.end());
-      while (lists.size() > 1) {
-        std::vector<std::vector<std::uint64_t>> merged((lists.size() + 1) / 2);
-        parallelFor(
-            0, merged.size(),
-            [&](std::size_t m0, std::size_t m1) {
-              for (std::size_t m = m0; m < m1; ++m) {
-                if (2 * m + 1 == lists.size()) {
-                  merged[m].swap(lists[2 * m]);
-                  continue;
-                }
-                const auto &x = lists[2 * m], &y = lists[2 * m + 1];
-                merged[m].reserve(std::max(x.size(), y.size()));
-                std::set_union(x.begin(), x.end(), y.begin(), y.end(), std::back_inserter(merged[m]));
-              }
-            },
-            1);
-        lists.swap(merged);
-      }
-      bricks.swap(lists.front());
+      phases = phaseTables(keys, grid);
+      bricks = unionOfSorted(std::vector<std::vector<std::uint64_t>>(phases.bricks.begin(), phases.bricks.end()));
       if (link.distributed())
         for (const std::uint64_t key : bricks)
           link.sendKey(out, key);
@@ -862,88 +997,16 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
     }
     grid.setBricks(std::move(bricks));
 
-    std::array<std::size_t, kPhases + 1> cellBegin{};
-    for (int p = 0; p < kPhases; ++p)
-      cellBegin[p + 1] = cellBegin[p] + phaseRuns[p].size();
-    BufferVector<CandidateCell> cells(cellBegin[kPhases]);
-    std::array<std::vector<std::uint32_t>, kPhases> byPhase;
-    parallelFor(0, kPhases, [&](std::size_t p0, std::size_t p1) {
-      for (std::size_t p = p0; p < p1; ++p) {
-        const std::vector<std::size_t>& runs = phaseRuns[p];
-        // The bricks of one phase come in key order: a merge walk finds them.
-        std::size_t b = 0;
-        for (std::size_t r = 0; r < runs.size(); ++r) {
-          while (grid.brickKey(b) != phaseBricks[p][r])
-            ++b;
-          const std::size_t end = r + 1 < runs.size() ? runs[r + 1] : phaseBegin[p + 1];
-          cells[cellBegin[p] + r] = {{static_cast<std::int32_t>(b), static_cast<int>(p)}, {-1, 0}, runs[r], end};
-          byPhase[p].push_back(static_cast<std::uint32_t>(cellBegin[p] + r));
-        }
-      }
-    });
+    PhaseCells byPhase;
+    BufferVector<CandidateCell> cells = candidateCells(phases, grid, byPhase);
     std::vector<std::uint64_t>().swap(keys);
     result.stats.candidates = candidates.size();
     result.stats.cells = cells.size();
     progress.report(0.25);
 
     // Algorithm 1: in trial t every empty cell tries its t-th candidate.
-    const Progress trialProgress = progress.sub(0.25, options.fillGaps ? 0.6 : 0.95);
-    constexpr std::size_t kPrefetch = 8;
-    for (int t = 0; t < options.trials; ++t) {
-      for (int p = 0; p < kPhases; ++p) {
-        const auto& phase = byPhase[p];
-        link.step([&](std::vector<std::vector<char>>& out) {
-          parallelFor(
-              0, phase.size(),
-              [&](std::size_t i0, std::size_t i1) {
-                for (std::size_t i = i0; i < i1; ++i) {
-                  if (i + kPrefetch < i1) { // candidates lie in triangle order: fetch ahead
-                    const CandidateCell& ahead = cells[phase[i + kPrefetch]];
-                    if (ahead.begin + static_cast<std::size_t>(t) < ahead.end)
-                      __builtin_prefetch(&candidates[order[ahead.begin + static_cast<std::size_t>(t)]]);
-                  }
-                  CandidateCell& c = cells[phase[i]];
-                  const std::size_t k = c.begin + static_cast<std::size_t>(t);
-                  if (k >= c.end || grid.occupied(c.cell))
-                    continue;
-                  const Candidate& cand = candidates[order[k]];
-                  const PoissonGrid::Cell last = c.rejectedBy;
-                  if (last.brick >= 0 && metric.closer(cand.p, cand.triangle, grid.sample(last), grid.tag(last)))
-                    continue;
-                  c.rejectedBy = grid.firstNeighbour(c.cell, [&](const Vec3& q, std::int32_t tq) {
-                    return metric.closer(cand.p, cand.triangle, q, tq);
-                  });
-                  if (c.rejectedBy.brick < 0)
-                    grid.place(c.cell, cand.p, cand.triangle);
-                }
-              },
-              256);
-          // The phase's cells were empty when the trial began: the occupied ones are new.
-          if (link.distributed())
-            for (const std::uint32_t i : phase) {
-              const CandidateCell& c = cells[i];
-              const std::uint64_t key = grid.brickKey(static_cast<std::size_t>(c.cell.brick));
-              if (grid.occupied(c.cell) && link.nearAnyPeer(key))
-                link.send(out, key, c.cell.local, grid.sample(c.cell), grid.tag(c.cell));
-            }
-          if (p + 1 == kPhases)
-            trialProgress.report(static_cast<double>(t + 1) / options.trials);
-          return 0u;
-        });
-        if (link.distributed())
-          link.placeReceived(grid);
-      }
-      // Cells that got a sample or have no candidate left drop out of the later trials.
-      parallelFor(0, kPhases, [&](std::size_t p0, std::size_t p1) {
-        for (std::size_t p = p0; p < p1; ++p)
-          byPhase[p].erase(std::remove_if(byPhase[p].begin(), byPhase[p].end(),
-                                          [&](std::uint32_t c) {
-                                            return grid.occupied(cells[c].cell) ||
-                                                   cells[c].begin + static_cast<std::size_t>(t) + 1 >= cells[c].end;
-                                          }),
-                           byPhase[p].end());
-      });
-    }
+    runTrials(options.trials, cells, byPhase, candidates, order, grid, metric, link,
+              progress.sub(0.25, options.fillGaps ? 0.6 : 0.95));
     BufferVector<Candidate>().swap(candidates);
     const std::uint64_t firstKey = PoissonGrid::layerKey(link.firstLayer());
     const std::uint64_t lastKey = PoissonGrid::layerKey(link.lastLayer());
@@ -964,23 +1027,7 @@ SurfaceSamples sampleSurface(const TriangleMesh& input, const SurfaceOptions& op
     }
     result.stats.afterFill = ownSamples();
 
-    result.positions.reserve(result.stats.afterFill);
-    grid.forEachSample(firstKey, lastKey, [&](const Vec3& p, std::int32_t tri, std::uint64_t, int) {
-      result.positions.push_back(p);
-      result.triangles.push_back(tri);
-    });
-    if (options.pieces > 1) {
-      // The other pieces' samples next to the slab (all of them when this
-      // process sampled everything).
-      const std::int64_t reach = link.distributed() ? SurfaceSamples::kNeighbourLayers : grid.brickLayers();
-      const auto collect = [&](std::int64_t from, std::int64_t to, std::vector<Vec3>& into) {
-        grid.forEachSample(PoissonGrid::layerKey(std::max<std::int64_t>(from, 0)),
-                           PoissonGrid::layerKey(std::max<std::int64_t>(to, 0)),
-                           [&](const Vec3& p, std::int32_t, std::uint64_t, int) { into.push_back(p); });
-      };
-      collect(link.firstLayer() - reach, link.firstLayer(), result.neighboursBefore);
-      collect(link.lastLayer(), link.lastLayer() + reach, result.neighboursAfter);
-    }
+    collectSamples(grid, link, options.pieces, result);
   });
   result.stats.exchangeSteps = link.steps();
   result.stats.exchangeBuffers = link.buffers();
