@@ -113,57 +113,6 @@ ParticleVolumes latticeVolumes(std::size_t count, double volumePerPoint, const A
   return out;
 }
 
-ParticleVolumes blueNoiseVolumes(const std::vector<Vec3>& positions, const SignedDistanceField& field,
-                                 const VolumeDomainOptions& domainOptions, const AxisAlignedMap& toPrepared,
-                                 OutputFrame frame, int threads) {
-  const auto t0 = Clock::now();
-  const VolumeDomain domain(field, domainOptions);
-  double target = domain.volume();
-  for (const auto& obstacle : domainOptions.obstacles)
-    target -= obstacle->exact().mesh().enclosedVolume();
-  ParticleVolumes out;
-  out.method = "SphNumberDensity";
-  out.kernel = "CubicSplineM4";
-  out.smoothingLength = 2.0 * domainOptions.radius;
-  out.support = 2.0 * out.smoothingLength;
-  const double unit = volumeUnit(toPrepared, frame);
-  out.target = target * unit;
-  if (positions.empty())
-    return out;
-  if (!(target > 0.0) || !std::isfinite(target))
-    throw InvalidInput("the sampled volume (" + std::to_string(target) +
-                       ", the domain's less the obstacles') must be positive to share it among the particles");
-  std::vector<char> layer;
-  withThreads(threads, [&] {
-    const std::vector<Vec3> prepared = preparedPositions(positions, toPrepared, frame);
-    out.volume = inverseKernelSums(prepared, out.smoothingLength);
-    layer = firstLayer(prepared, field, domain, out.smoothingLength);
-  });
-  double inLayer = 0.0;
-  for (std::size_t i = 0; i < layer.size(); ++i)
-    if (layer[i]) {
-      inLayer += out.volume[i];
-      ++out.boundaryParticles;
-    }
-  out.rawSum = sumOf(out.volume);
-  // The first layer takes what the interior's volumes leave of the target.
-  const double factor = inLayer > 0.0 ? 1.0 + (target - out.rawSum) / inLayer : 0.0;
-  if (factor > 0.0) {
-    out.scale = factor;
-    for (std::size_t i = 0; i < layer.size(); ++i)
-      out.volume[i] *= (layer[i] ? factor : 1.0) * unit;
-  } else {
-    out.boundaryParticles = 0;
-    out.scale = target / out.rawSum;
-    for (double& v : out.volume)
-      v *= out.scale * unit;
-  }
-  out.rawSum *= unit;
-  out.sum = sumOf(out.volume);
-  out.seconds = secondsSince(t0);
-  return out;
-}
-
 namespace {
 /// One step of \p exchange with \p peers, sending doubles; returns what each sent.
 std::vector<std::vector<double>> exchangeValues(PieceExchange& exchange, const std::vector<int>& peers,
@@ -249,9 +198,12 @@ ParticleVolumes blueNoiseVolumesOfPiece(const std::vector<Vec3>& positions, std:
     // Without an exchange this process has every particle: it sums them all.
     const std::size_t from = exchange ? first : 0, to = exchange ? first + count : prepared.size();
     out.volume.assign(all.begin() + static_cast<std::ptrdiff_t>(from), all.begin() + static_cast<std::ptrdiff_t>(to));
-    layer = firstLayer(std::vector<Vec3>(prepared.begin() + static_cast<std::ptrdiff_t>(from),
-                                         prepared.begin() + static_cast<std::ptrdiff_t>(to)),
-                       field, domain, out.smoothingLength);
+    if (from == 0 && to == prepared.size())
+      layer = firstLayer(prepared, field, domain, out.smoothingLength);
+    else
+      layer = firstLayer(std::vector<Vec3>(prepared.begin() + static_cast<std::ptrdiff_t>(from),
+                                           prepared.begin() + static_cast<std::ptrdiff_t>(to)),
+                         field, domain, out.smoothingLength);
   });
   // The sums, folded in the whole set's order: piece p continues piece p - 1's.
   double sums[3] = {0.0, 0.0, 0.0}; // inLayer, rawSum, particles in the layer
@@ -316,6 +268,13 @@ ParticleVolumes blueNoiseVolumesOfPiece(const std::vector<Vec3>& positions, std:
   out.sum = sumOf(out.volume);
   out.seconds = secondsSince(t0);
   return out;
+}
+
+ParticleVolumes blueNoiseVolumes(const std::vector<Vec3>& positions, const SignedDistanceField& field,
+                                 const VolumeDomainOptions& domainOptions, const AxisAlignedMap& toPrepared,
+                                 OutputFrame frame, int threads) {
+  return blueNoiseVolumesOfPiece(positions, 0, positions.size(), field, domainOptions, toPrepared, frame, 0, 1, nullptr,
+                                 threads);
 }
 
 ParticleVolumes boundaryVolumes(const std::vector<Vec3>& positions, double spacing, const AxisAlignedMap& toPrepared,
