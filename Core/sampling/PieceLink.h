@@ -92,6 +92,19 @@ public:
   std::int64_t firstLayer() const { return first_; }
   std::int64_t lastLayer() const { return last_; }
   const std::vector<int>& peers() const { return peers_; }
+  /// The samples of \p grid within \p reach brick layers below the slab
+  /// (into \p before) and above it (into \p after), in output order: the
+  /// other pieces' particles next to this one's.
+  void collectNeighbours(const PoissonGrid& grid, std::int64_t reach, std::vector<Vec3>& before,
+                         std::vector<Vec3>& after) const {
+    const auto collect = [&](std::int64_t from, std::int64_t to, std::vector<Vec3>& into) {
+      grid.forEachSample(PoissonGrid::layerKey(std::max<std::int64_t>(from, 0)),
+                         PoissonGrid::layerKey(std::max<std::int64_t>(to, 0)),
+                         [&](const Vec3& p, std::int32_t, std::uint64_t, int) { into.push_back(p); });
+    };
+    collect(first_ - reach, first_, before);
+    collect(last_, last_ + reach, after);
+  }
   /// The fraction of the whole work this process does (for the memory estimate).
   double share() const { return share_; }
   bool owns(std::uint64_t brickKey) const {

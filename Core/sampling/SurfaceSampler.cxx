@@ -891,13 +891,7 @@ void collectSamples(const PoissonGrid& grid, const PieceLink& link, int pieces, 
     // The other pieces' samples next to the slab (all of them when this
     // process sampled everything).
     const std::int64_t reach = link.distributed() ? SurfaceSamples::kNeighbourLayers : grid.brickLayers();
-    const auto collect = [&](std::int64_t from, std::int64_t to, std::vector<Vec3>& into) {
-      grid.forEachSample(PoissonGrid::layerKey(std::max<std::int64_t>(from, 0)),
-                         PoissonGrid::layerKey(std::max<std::int64_t>(to, 0)),
-                         [&](const Vec3& p, std::int32_t, std::uint64_t, int) { into.push_back(p); });
-    };
-    collect(link.firstLayer() - reach, link.firstLayer(), result.neighboursBefore);
-    collect(link.lastLayer(), link.lastLayer() + reach, result.neighboursAfter);
+    link.collectNeighbours(grid, reach, result.neighboursBefore, result.neighboursAfter);
   }
 }
 

@@ -563,15 +563,8 @@ VolumeBlueNoiseSamples sampleVolumeBlueNoise(const SignedDistanceField& field, c
     result.positions.reserve(result.stats.afterFill);
     grid.forEachSample(firstKey, lastKey,
                        [&](const Vec3& p, std::int32_t, std::uint64_t, int) { result.positions.push_back(p); });
-    if (distributed) {
-      const auto collect = [&](std::int64_t from, std::int64_t to, std::vector<Vec3>& into) {
-        grid.forEachSample(PoissonGrid::layerKey(std::max<std::int64_t>(from, 0)),
-                           PoissonGrid::layerKey(std::max<std::int64_t>(to, 0)),
-                           [&](const Vec3& p, std::int32_t, std::uint64_t, int) { into.push_back(p); });
-      };
-      collect(link.firstLayer() - kBlueNoiseGhostLayers, link.firstLayer(), result.neighboursBefore);
-      collect(link.lastLayer(), link.lastLayer() + kBlueNoiseGhostLayers, result.neighboursAfter);
-    }
+    if (distributed)
+      link.collectNeighbours(grid, kBlueNoiseGhostLayers, result.neighboursBefore, result.neighboursAfter);
     // One process sampling everything for pieces > 1: its slab's particles, by
     // layer (the output is in brick order) or, when relaxation without the
     // fill keeps the order of the particles it moved, by their place before.
